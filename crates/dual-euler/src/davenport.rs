@@ -1,0 +1,449 @@
+//! Generalized (Davenport) Euler angles about three arbitrary axes.
+//!
+//! # The equation
+//! Given unit axes `n1, n2, n3` and a rotation `R`, find `a1, a2, a3` with
+//!
+//! ```text
+//! R = R_n1(a1) R_n2(a2) R_n3(a3)                      (intrinsic, paper eq. (1))
+//! R = R_n3(a3) R_n2(a2) R_n1(a1)                      (extrinsic: about fixed axes, n1 first)
+//! ```
+//!
+//! (Davenport 1973; Shuster and Markley 2003, "Generalization of the Euler Angles", J.
+//! Astronaut. Sci. 51(2); the paper "On Generalized Dual Euler Angles", Section 2.)
+//!
+//! # The method (paper, Section 2)
+//! With rotations `C_i` taking `z` to `n_i` (here the branch-free orthonormal basis of Duff et
+//! al. 2017), `A_1 = C_3^T R^T C_1`, `A_2 = C_1^T C_2`, `A_3 = C_2^T C_3` and their ZXZ angles
+//! `A_i = R_z(beta_i) R_x(gamma_i) R_z(delta_i)`, equation (1) becomes the closure of a spherical
+//! triangle, `R_x(g1) R_z(t1) R_x(g2) R_z(t2) R_x(g3) R_z(t3) = I`, and
+//!
+//! ```text
+//! cos t1 = (cos g1 cos g2 - cos g3) / (sin g1 sin g2)      (law of cosines, eq. (3))
+//! sin t2 = sin g1 / sin g3 sin t1,  sin t3 = sin g2 / sin g3 sin t1   (law of sines)
+//! a1 = t1 - delta_1 - beta_2,  a2 = t2 - delta_2 - beta_3,  a3 = t3 - delta_3 - beta_1.
+//! ```
+//!
+//! `A_2`, `A_3` and everything derived from them depend only on the axes and are computed once,
+//! in [`DavenportSolver::new`]. Per rotation the solver needs `cos g1 = n1 . R n3` and the two
+//! phases `beta_1`, `delta_1`, read off five dot products. The angle sums above are evaluated
+//! as arguments of products of complex numbers, which needs no `arccos` and no division: with
+//! `W = cos g1 - (n1.n2)(n2.n3)` and `Y = +-sqrt(|n1 x n2|^2 |n2 x n3|^2 - W^2)`,
+//! `e^{i t1}`, `e^{i t2}`, `e^{i t3}` are proportional to `X_k + i Y` with
+//! `X_1 = cos g1 cos g2 - cos g3`, `X_2 = cos g3 cos g2 - cos g1`, `X_3 = cos g3 cos g1 - cos g2`.
+//! Both sets then cost six `atan2` and one square root.
+//!
+//! # Cases
+//! - **Reachability.** `R` has an exact decomposition iff
+//!   `|n1.R n3 - (n1.n2)(n2.n3)| <= |n1 x n2| |n2 x n3|` (`|cos t1| <= 1`). The margin
+//!   `|n1 x n2||n2 x n3| - |W|` is compared with [`Tolerances::boundary`].
+//! - [`Davenport::Regular`]: two sets; `sets[0]` takes `Y > 0` (`t1 = +arccos(...)` in the paper).
+//! - [`Davenport::DoubleRoot`]: the margin is within the tolerance; the two sets coincide.
+//! - [`Davenport::GimbalLock`]: `R n3 = +-n1` (`sin g1 = 0`); only `a1 + a3` (for `+n1`) or
+//!   `a1 - a3` (for `-n1`) is determined. Possible only when `n1.n2 = +-n2.n3`.
+//! - [`Davenport::Unreachable`]: no exact decomposition. The nearest one in the sense of
+//!   IK-Geo's least-squares subproblems is returned: `a2` makes `n1 . R_n2(a2) n3` as close as
+//!   possible to `n1 . R n3` (subproblem 4), `a1` rotates `R_n2(a2) n3` about `n1` as close as
+//!   possible to `R n3` (subproblem 1), and `a3` minimizes `|R - R_n1(a1) R_n2(a2) R_n3(a3)|_F`;
+//!   `residual` is the largest entry of the difference.
+//!
+//! # Accuracy
+//! Next to gimbal lock (`sin g1 < 1/2`) the phases `beta_1`, `delta_1` are ill-conditioned
+//! individually, so `a3` is then refitted from the whole matrix given `a1` and `a2`; results
+//! compose back to a few ulps for every reachable rotation (see the tests and README for the
+//! measured bound).
+//!
+//! # Example: the paper's Section 2 example
+//! ```
+//! use dual_euler::{Davenport, DavenportSolver};
+//! use nalgebra::{Rotation3, Unit, Vector3};
+//! let d = |x: f64| x.to_radians();
+//! let n1 = Vector3::new(d(80.).cos() * d(45.).cos(), d(80.).cos() * d(45.).sin(), d(80.).sin());
+//! let n2 = Vector3::new(d(60.).sin(), d(60.).cos(), 0.0);
+//! let n3 = Vector3::x();
+//! let n = Vector3::new(d(50.).cos() * d(25.).cos(), d(50.).cos() * d(25.).sin(), d(50.).sin());
+//! let r = Rotation3::from_axis_angle(&Unit::new_normalize(n), d(60.));
+//! let solver = DavenportSolver::new([n1, n2, n3])?;
+//! let Davenport::Regular { sets } = solver.decompose(&r) else { panic!("regular") };
+//! for set in sets {
+//!     assert!((solver.compose(set).matrix() - r.matrix()).abs().max() < 1e-14);
+//! }
+//! let deg = sets.map(|s| s.map(f64::to_degrees));
+//! assert!((deg[0][0] - 48.64).abs() < 0.01 && (deg[0][1] + 4.50).abs() < 0.01);
+//! # Ok::<(), dual_euler::Error>(())
+//! ```
+
+use crate::error::{Error, Result};
+use crate::euler::{Combination, Frame, GimbalLock, wrap};
+use crate::rotation::{check_rotation_named, complete_basis, residual, unit_axis};
+use crate::tolerance::Tolerances;
+use crate::to_f64;
+use nalgebra::{Matrix3, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
+
+/// The outcome of a generalized Euler decomposition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Davenport<T> {
+    /// Two distinct exact sets; `sets[0]` is the paper's `t1 = +arccos(...)` branch.
+    Regular {
+        /// `[a1, a2, a3]` each, in `[-pi, pi]`.
+        sets: [[T; 3]; 2],
+    },
+    /// `R` is on the reachability boundary: the two sets coincide.
+    DoubleRoot {
+        /// The one set.
+        set: [T; 3],
+    },
+    /// `R n3 = +-n1`: a one-parameter family (`a1 + a3` or `a1 - a3` fixed); the representative
+    /// has its third angle (in the order of the output) zero.
+    GimbalLock(GimbalLock<T>),
+    /// No exact decomposition exists; the nearest one (see the module docs) and its residual.
+    Unreachable {
+        /// The nearest set.
+        nearest: [T; 3],
+        /// `max_ij |R - compose(nearest)|_ij`.
+        residual: T,
+    },
+}
+
+impl<T: RealField + Copy> Davenport<T> {
+    /// The exact sets: two, one (double root; gimbal-lock representative) or none (unreachable).
+    pub fn sets(&self) -> &[[T; 3]] {
+        match self {
+            Davenport::Regular { sets } => sets,
+            Davenport::DoubleRoot { set } => core::slice::from_ref(set),
+            Davenport::GimbalLock(lock) => core::slice::from_ref(&lock.representative),
+            Davenport::Unreachable { .. } => &[],
+        }
+    }
+
+    /// Whether an exact decomposition exists.
+    pub fn is_reachable(&self) -> bool {
+        !matches!(self, Davenport::Unreachable { .. })
+    }
+}
+
+/// A solver for one axis triple: all that depends only on the axes is computed once here.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DavenportSolver<T: RealField + Copy> {
+    /// The axes as given (normalized), in the user's order.
+    axes: [Unit<Vector3<T>>; 3],
+    frame: Frame,
+    tol: Tolerances<T>,
+    /// The axes in product order (`R = R_p1 R_p2 R_p3`) and the bases completing them.
+    n1: Vector3<T>,
+    n2: Vector3<T>,
+    n3: Vector3<T>,
+    x1: Vector3<T>,
+    y1: Vector3<T>,
+    x3: Vector3<T>,
+    y3: Vector3<T>,
+    /// cos g2 = n1.n2, cos g3 = n2.n3 and |n1 x n2| |n2 x n3|.
+    c2: T,
+    c3: T,
+    c2c3: T,
+    s2s3: T,
+    /// e^{-i beta_2}, e^{-i (delta_2 + beta_3)}, e^{-i delta_3} as (re, im).
+    rot_b2: (T, T),
+    rot_d2b3: (T, T),
+    rot_d3: (T, T),
+}
+
+#[inline(always)]
+fn cmul<T: RealField + Copy>(a: (T, T), b: (T, T)) -> (T, T) {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+
+#[inline(always)]
+fn arg<T: RealField + Copy>(z: (T, T)) -> T {
+    z.1.atan2(z.0)
+}
+
+/// The unit complex number `e^{-i phi}` from an unnormalized `e^{i phi}`.
+fn unit_conj<T: RealField + Copy>(z: (T, T)) -> (T, T) {
+    let h = z.0.hypot(z.1);
+    (z.0 / h, -z.1 / h)
+}
+
+/// `R_n(angle) v` by Rodrigues' formula, with `(cos, sin)` of the angle given.
+#[inline(always)]
+fn rotate<T: RealField + Copy>(n: &Vector3<T>, cs: (T, T), v: &Vector3<T>) -> Vector3<T> {
+    v * cs.0 + n.cross(v) * cs.1 + n * (n.dot(v) * (T::one() - cs.0))
+}
+
+/// `(cos, sin)` of the argument of `z`.
+#[inline(always)]
+fn unit<T: RealField + Copy>(z: (T, T)) -> (T, T) {
+    let h = z.0.hypot(z.1);
+    if h > T::zero() { (z.0 / h, z.1 / h) } else { (T::one(), T::zero()) }
+}
+
+impl<T: RealField + Copy> DavenportSolver<T> {
+    /// An intrinsic solver (`R = R_n1(a1) R_n2(a2) R_n3(a3)`) with the default tolerances.
+    ///
+    /// The axes need not be normalized. Fails on non-finite or zero axes and when `n1 || n2` or
+    /// `n2 || n3` (see [`Error::ParallelAxes`]); `n1 = n3` is allowed (proper Euler angles).
+    pub fn new(axes: [Vector3<T>; 3]) -> Result<Self> {
+        Self::with_tolerances(axes, Frame::Intrinsic, &Tolerances::default())
+    }
+
+    /// An extrinsic solver (`R = R_n3(a3) R_n2(a2) R_n1(a1)`) with the default tolerances.
+    pub fn extrinsic(axes: [Vector3<T>; 3]) -> Result<Self> {
+        Self::with_tolerances(axes, Frame::Extrinsic, &Tolerances::default())
+    }
+
+    /// A solver for either frame with explicit tolerances.
+    pub fn with_tolerances(
+        axes: [Vector3<T>; 3],
+        frame: Frame,
+        tol: &Tolerances<T>,
+    ) -> Result<Self> {
+        let tol = tol.validate()?;
+        let a = [
+            unit_axis(&axes[0], 0)?,
+            unit_axis(&axes[1], 1)?,
+            unit_axis(&axes[2], 2)?,
+        ];
+        for first in 0..2 {
+            let sine = a[first].cross(&a[first + 1]).norm();
+            if sine <= tol.parallel {
+                return Err(Error::ParallelAxes {
+                    first,
+                    sine: to_f64(sine),
+                    tolerance: to_f64(tol.parallel),
+                });
+            }
+        }
+        // Extrinsic about (n1, n2, n3) is intrinsic about (n3, n2, n1).
+        let [p1, p2, p3] = match frame {
+            Frame::Intrinsic => [a[0], a[1], a[2]],
+            Frame::Extrinsic => [a[2], a[1], a[0]],
+        }
+        .map(|u| u.into_inner());
+        let (x1, y1) = complete_basis(&p1);
+        let (x2, y2) = complete_basis(&p2);
+        let (x3, y3) = complete_basis(&p3);
+        // ZXZ phases of A_2 = C_1^T C_2 and A_3 = C_2^T C_3 (times sin g2, sin g3):
+        // e^{i beta} sin g = -A[1][2] + i A[0][2], e^{i delta} sin g = A[2][1] + i A[2][0].
+        let beta2 = (-y1.dot(&p2), x1.dot(&p2));
+        let delta2 = (p1.dot(&y2), p1.dot(&x2));
+        let beta3 = (-y2.dot(&p3), x2.dot(&p3));
+        let delta3 = (p2.dot(&y3), p2.dot(&x3));
+        let rot_d2b3 = cmul(unit_conj(delta2), unit_conj(beta3));
+        let c2 = p1.dot(&p2);
+        let c3 = p2.dot(&p3);
+        let s2s3 = p1.cross(&p2).norm() * p2.cross(&p3).norm();
+        Ok(Self {
+            axes: a,
+            frame,
+            tol,
+            n1: p1,
+            n2: p2,
+            n3: p3,
+            x1,
+            y1,
+            x3,
+            y3,
+            c2,
+            c3,
+            c2c3: c2 * c3,
+            s2s3,
+            rot_b2: unit_conj(beta2),
+            rot_d2b3,
+            rot_d3: unit_conj(delta3),
+        })
+    }
+
+    /// The unit axes, in the order given.
+    pub fn axes(&self) -> [Unit<Vector3<T>>; 3] {
+        self.axes
+    }
+
+    /// Intrinsic or extrinsic.
+    pub fn frame(&self) -> Frame {
+        self.frame
+    }
+
+    /// The tolerances in use.
+    pub fn tolerances(&self) -> &Tolerances<T> {
+        &self.tol
+    }
+
+    /// `R_n1(a1) R_n2(a2) R_n3(a3)` (intrinsic) or `R_n3(a3) R_n2(a2) R_n1(a1)` (extrinsic).
+    pub fn compose(&self, angles: [T; 3]) -> Rotation3<T> {
+        compose(&self.axes, angles, self.frame)
+    }
+
+    /// Decomposes a rotation matrix after checking it (see
+    /// [`crate::rotation::check_rotation`]).
+    pub fn decompose_matrix(&self, m: &Matrix3<T>) -> Result<Davenport<T>> {
+        let r = check_rotation_named(m, "rotation matrix", &self.tol)?;
+        Ok(self.decompose(&r))
+    }
+
+    /// Decomposes the rotation of a unit quaternion.
+    pub fn decompose_quaternion(&self, q: &UnitQuaternion<T>) -> Davenport<T> {
+        self.decompose(&q.to_rotation_matrix())
+    }
+
+    /// Decomposes a rotation; see the module docs for the cases.
+    pub fn decompose(&self, r: &Rotation3<T>) -> Davenport<T> {
+        let m = r.matrix();
+        let rt_n1 = m.tr_mul(&self.n1);
+        let r_n3 = m * self.n3;
+        // Entries of A_1 = C_3^T R^T C_1: A[r][c] = (R w_r) . v_c.
+        let a02 = self.x3.dot(&rt_n1);
+        let a12 = self.y3.dot(&rt_n1);
+        let a20 = r_n3.dot(&self.x1);
+        let a21 = r_n3.dot(&self.y1);
+        let c1 = r_n3.dot(&self.n1);
+        let s1_sq = a02 * a02 + a12 * a12;
+        let w = c1 - self.c2c3;
+        let margin = self.s2s3 - w.abs();
+        let tol = &self.tol;
+        if margin < -tol.boundary {
+            return self.unreachable(m, c1, w);
+        }
+        let y = if margin <= tol.boundary {
+            T::zero()
+        } else {
+            (margin * (self.s2s3 + w.abs())).sqrt()
+        };
+        let x1 = c1 * self.c2 - self.c3;
+        let x2 = -w;
+        let x3 = self.c3 * c1 - self.c2;
+        // e^{-i delta_1} e^{-i beta_2} and e^{-i delta_3} e^{-i beta_1}, times sin g1.
+        let q1 = cmul((a21, -a20), self.rot_b2);
+        let q3 = cmul(self.rot_d3, (-a12, -a02));
+        let solve = |y: T| {
+            let z1 = cmul((x1, y), q1);
+            let z2 = cmul((x2, y), self.rot_d2b3);
+            let z3 = cmul((x3, y), q3);
+            (z1, z2, z3)
+        };
+        if s1_sq <= tol.gimbal_lock * tol.gimbal_lock {
+            return self.gimbal_lock(m, c1, solve(y).1);
+        }
+        let quarter: T = nalgebra::convert(0.25);
+        let near_lock = s1_sq < quarter;
+        let finish = |(z1, z2, z3): ((T, T), (T, T), (T, T))| {
+            let a3 = if near_lock {
+                arg(self.fit_third(m, unit(z1), unit(z2)))
+            } else {
+                arg(z3)
+            };
+            self.order([arg(z1), arg(z2), a3])
+        };
+        if y == T::zero() {
+            Davenport::DoubleRoot {
+                set: finish(solve(y)),
+            }
+        } else {
+            Davenport::Regular {
+                sets: [finish(solve(y)), finish(solve(-y))],
+            }
+        }
+    }
+
+    /// The `a3` (as unnormalized `e^{i a3}`) minimizing `|R - R_n1(a1) R_n2(a2) R_n3(a3)|_F`:
+    /// with `M = R_n2(-a2) R_n1(-a1) R`, the rotation about `n3` closest to `M`.
+    fn fit_third(&self, m: &Matrix3<T>, a1: (T, T), a2: (T, T)) -> (T, T) {
+        let back = |v: Vector3<T>| {
+            let v = rotate(&self.n1, (a1.0, -a1.1), &v);
+            rotate(&self.n2, (a2.0, -a2.1), &v)
+        };
+        let mx = back(m * self.x3);
+        let my = back(m * self.y3);
+        (
+            self.x3.dot(&mx) + self.y3.dot(&my),
+            self.y3.dot(&mx) - self.x3.dot(&my),
+        )
+    }
+
+    fn gimbal_lock(&self, m: &Matrix3<T>, c1: T, z2: (T, T)) -> Davenport<T> {
+        // R = R_n1(a1) R_n2(a2) R_n3(a3) = R_n1(a1 + s a3) R_n2(a2) with R n3 = s n1:
+        // a1 is the rotation about n1 closest to M = R R_n2(-a2) (a3 = 0).
+        let a2 = unit(z2);
+        let fwd = |v: &Vector3<T>| m * rotate(&self.n2, (a2.0, -a2.1), v);
+        let mx = fwd(&self.x1);
+        let my = fwd(&self.y1);
+        let a1 = arg((
+            self.x1.dot(&mx) + self.y1.dot(&my),
+            self.y1.dot(&mx) - self.x1.dot(&my),
+        ));
+        let combination = if c1 > T::zero() {
+            Combination::Sum
+        } else {
+            Combination::Difference
+        };
+        let middle = arg(z2);
+        // In the output order a3 comes last for intrinsic, first for extrinsic; reversing turns
+        // a1 - a3 = v into a3 - a1 = v.
+        let value = match (self.frame, combination) {
+            (Frame::Extrinsic, Combination::Difference) => -a1,
+            _ => a1,
+        };
+        GimbalLock {
+            representative: [value, middle, T::zero()],
+            combination,
+            value,
+        }
+        .into()
+    }
+
+    fn unreachable(&self, m: &Matrix3<T>, c1: T, w: T) -> Davenport<T> {
+        // Subproblem 4 in least squares: n1 . R_n2(a2) n3 at its extreme nearest to c1,
+        // that is Y = 0 in e^{i t2} ~ X2 + i Y.
+        let _ = c1;
+        let a2c = unit(cmul((-w, T::zero()), self.rot_d2b3));
+        // Subproblem 1 in least squares: rotate p = R_n2(a2) n3 about n1 towards q = R n3.
+        let p = rotate(&self.n2, a2c, &self.n3);
+        let q = m * self.n3;
+        let k = &self.n1;
+        let a1c = unit((p.dot(&q) - k.dot(&p) * k.dot(&q), k.dot(&p.cross(&q))));
+        let a3c = self.fit_third(m, a1c, a2c);
+        let angles = [arg(a1c), arg(a2c), arg(a3c)];
+        let composed = compose_product([self.n1, self.n2, self.n3], angles);
+        Davenport::Unreachable {
+            nearest: self.order(angles),
+            residual: residual(&composed, m),
+        }
+    }
+
+    /// Product order to output order.
+    #[inline(always)]
+    fn order(&self, [a1, a2, a3]: [T; 3]) -> [T; 3] {
+        match self.frame {
+            Frame::Intrinsic => [a1, a2, a3],
+            Frame::Extrinsic => [a3, a2, a1],
+        }
+    }
+}
+
+impl<T> From<GimbalLock<T>> for Davenport<T> {
+    fn from(lock: GimbalLock<T>) -> Self {
+        Davenport::GimbalLock(lock)
+    }
+}
+
+/// `R_n1(a1) R_n2(a2) R_n3(a3)` (intrinsic) or `R_n3(a3) R_n2(a2) R_n1(a1)` (extrinsic).
+pub fn compose<T: RealField + Copy>(
+    axes: &[Unit<Vector3<T>>; 3],
+    angles: [T; 3],
+    frame: Frame,
+) -> Rotation3<T> {
+    let r = |k: usize| Rotation3::from_axis_angle(&axes[k], angles[k]);
+    match frame {
+        Frame::Intrinsic => r(0) * r(1) * r(2),
+        Frame::Extrinsic => r(2) * r(1) * r(0),
+    }
+}
+
+fn compose_product<T: RealField + Copy>(axes: [Vector3<T>; 3], angles: [T; 3]) -> Matrix3<T> {
+    let r = |k: usize| Rotation3::from_axis_angle(&Unit::new_unchecked(axes[k]), angles[k]);
+    *(r(0) * r(1) * r(2)).matrix()
+}
+
+#[allow(dead_code)]
+fn _wrap_used<T: RealField + Copy>(x: T) -> T {
+    wrap(x)
+}

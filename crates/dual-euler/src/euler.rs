@@ -1,0 +1,618 @@
+//! Standard Euler angles: all 12 axis sequences, intrinsic and extrinsic (24 conventions).
+//!
+//! # Conventions
+//! A convention is named as SciPy names it: three letters from `X`, `Y`, `Z`, no letter twice in a
+//! row; upper case is intrinsic, lower case extrinsic.
+//!
+//! - intrinsic `"IJK"` with angles `[a, b, c]`: `R = R_I(a) R_J(b) R_K(c)` (rotations about the
+//!   moving axes, first `a` about `I`);
+//! - extrinsic `"ijk"` with angles `[a, b, c]`: `R = R_k(c) R_j(b) R_i(a)` (rotations about the
+//!   fixed axes, first `a` about `i`).
+//!
+//! Proper Euler sequences repeat the first axis (`ZXZ`), Tait-Bryan sequences use three distinct
+//! axes (`XYZ`). The primary set uses SciPy's ranges: first and third angle in `[-pi, pi]`, middle
+//! angle in `[0, pi]` (proper) or `[-pi/2, pi/2]` (Tait-Bryan). The alternate set is
+//! `[a + pi, -b, c + pi]` (proper) or `[a + pi, pi - b, c + pi]` (Tait-Bryan), wrapped to
+//! `[-pi, pi]`.
+//!
+//! # Gimbal lock
+//! When the middle angle is at a singular value (`0` or `pi` for proper sequences, `+-pi/2` for
+//! Tait-Bryan) only `a + c` or `a - c` is determined. The result is then
+//! [`EulerAngles::GimbalLock`], naming the combination and its value, with SciPy's representative
+//! (third angle zero). The test is `sin(distance of the middle angle to the singular value) <=
+//! Tolerances::gimbal_lock` (default `16 eps`; [`Tolerances::scipy`] gives SciPy's `1e-7`).
+//!
+//! # Accuracy
+//! From a matrix, the middle angle is `atan2` of a hypotenuse and a diagonal entry (never `acos`
+//! or `asin`), the outer angles are `atan2` of off-diagonal pairs, and when `|sin b| < 1/2` the third
+//! angle is taken from the combination `a +- c` given by the opposite 2x2 block, so that results
+//! compose back to a few ulps also next to gimbal lock. From a quaternion the method is that of
+//! Bernardes and Viollet (2022, "Quaternion to Euler angles conversion: A direct, general and
+//! computationally efficient method", PLoS ONE 17(11)), which SciPy uses.
+//!
+//! # Example
+//! ```
+//! use dual_euler::euler::Convention;
+//! use nalgebra::{Rotation3, Vector3};
+//! let zxz: Convention = "ZXZ".parse()?;
+//! let r = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.1)
+//!     * Rotation3::from_axis_angle(&Vector3::x_axis(), 0.2)
+//!     * Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3);
+//! let [a, b, c] = zxz.decompose(&r).primary();
+//! assert!((a - 0.1).abs() < 1e-15 && (b - 0.2).abs() < 1e-15 && (c - 0.3).abs() < 1e-15);
+//! # Ok::<(), dual_euler::Error>(())
+//! ```
+
+use crate::error::{ConventionName, Error, Result};
+use crate::rotation::{check_rotation_named, check_unit_quaternion};
+use crate::tolerance::Tolerances;
+use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
+
+/// A coordinate axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// The x axis.
+    X,
+    /// The y axis.
+    Y,
+    /// The z axis.
+    Z,
+}
+
+impl Axis {
+    /// `0`, `1` or `2`.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The unit vector along this axis.
+    pub fn unit<T: RealField + Copy>(self) -> Unit<Vector3<T>> {
+        match self {
+            Axis::X => Vector3::x_axis(),
+            Axis::Y => Vector3::y_axis(),
+            Axis::Z => Vector3::z_axis(),
+        }
+    }
+
+    const fn from_index(i: usize) -> Self {
+        match i {
+            0 => Axis::X,
+            1 => Axis::Y,
+            _ => Axis::Z,
+        }
+    }
+}
+
+/// Whether the rotations are about moving (intrinsic) or fixed (extrinsic) axes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Frame {
+    /// About the moving axes, `R = R_1(a) R_2(b) R_3(c)`. Upper-case names (`"ZXZ"`).
+    Intrinsic,
+    /// About the fixed axes, `R = R_3(c) R_2(b) R_1(a)`. Lower-case names (`"zxz"`).
+    Extrinsic,
+}
+
+/// Which combination of the outer angles a gimbal lock determines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Combination {
+    /// `angles[0] + angles[2]` is determined.
+    Sum,
+    /// `angles[0] - angles[2]` is determined.
+    Difference,
+}
+
+impl Combination {
+    /// `+1` for [`Combination::Sum`], `-1` for [`Combination::Difference`].
+    pub fn sign<T: RealField>(self) -> T {
+        match self {
+            Combination::Sum => T::one(),
+            Combination::Difference => -T::one(),
+        }
+    }
+
+    fn flipped(self) -> Self {
+        match self {
+            Combination::Sum => Combination::Difference,
+            Combination::Difference => Combination::Sum,
+        }
+    }
+}
+
+/// A one-parameter family of angle sets at gimbal lock: every `[a, b, c]` with
+/// `a + s c = value` (`s` the sign of [`Combination`]) and the middle angle `b` of
+/// `representative` gives the same rotation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GimbalLock<T> {
+    /// The member with the third angle zero (SciPy's choice).
+    pub representative: [T; 3],
+    /// Which combination of the outer angles is determined.
+    pub combination: Combination,
+    /// Its value, in `[-pi, pi]`.
+    pub value: T,
+}
+
+impl<T: RealField + Copy> GimbalLock<T> {
+    /// The member of the family whose third angle is `third`.
+    pub fn member(&self, third: T) -> [T; 3] {
+        let s: T = self.combination.sign();
+        [
+            wrap(self.value - s * third),
+            self.representative[1],
+            wrap(third),
+        ]
+    }
+}
+
+/// Euler angles of a rotation in one convention.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum EulerAngles<T> {
+    /// Two distinct sets, both exact.
+    Regular {
+        /// The set in SciPy's ranges.
+        primary: [T; 3],
+        /// The other set.
+        alternate: [T; 3],
+    },
+    /// The middle angle is singular; see [`GimbalLock`].
+    GimbalLock(GimbalLock<T>),
+}
+
+impl<T: RealField + Copy> EulerAngles<T> {
+    /// The set in SciPy's ranges (at gimbal lock, the representative with third angle zero).
+    pub fn primary(&self) -> [T; 3] {
+        match self {
+            EulerAngles::Regular { primary, .. } => *primary,
+            EulerAngles::GimbalLock(lock) => lock.representative,
+        }
+    }
+
+    /// The second set, if the solution is regular.
+    pub fn alternate(&self) -> Option<[T; 3]> {
+        match self {
+            EulerAngles::Regular { alternate, .. } => Some(*alternate),
+            EulerAngles::GimbalLock(_) => None,
+        }
+    }
+
+    /// Whether the rotation is at gimbal lock.
+    pub fn is_gimbal_lock(&self) -> bool {
+        matches!(self, EulerAngles::GimbalLock(_))
+    }
+}
+
+/// One of the 24 Euler-angle conventions.
+///
+/// Each convention composes elementary rotations as its name says; for instance intrinsic `XYZ`
+/// is `R_x(a) R_y(b) R_z(c)` and extrinsic `xyz` is `R_z(c) R_y(b) R_x(a)`:
+/// ```
+/// use dual_euler::euler::Convention;
+/// use nalgebra::{Rotation3, Vector3};
+/// let (a, b, c) = (0.3, -0.4, 1.2);
+/// let rx = Rotation3::from_axis_angle(&Vector3::x_axis(), a);
+/// let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), b);
+/// let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), c);
+/// let intrinsic = Convention::parse("XYZ")?.compose([a, b, c]);
+/// let extrinsic = Convention::parse("xyz")?.compose([a, b, c]);
+/// assert!((intrinsic.matrix() - (rx * ry * rz).matrix()).abs().max() < 1e-15);
+/// assert!((extrinsic.matrix() - (rz * ry * rx).matrix()).abs().max() < 1e-15);
+/// # Ok::<(), dual_euler::Error>(())
+/// ```
+/// Every one of the 24 is pinned the same way in the doctest of [`Convention::all`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Convention {
+    axes: [Axis; 3],
+    frame: Frame,
+}
+
+const NAMES: [&str; 24] = [
+    "XYX", "XYZ", "XZX", "XZY", "YXY", "YXZ", "YZX", "YZY", "ZXY", "ZXZ", "ZYX", "ZYZ", "xyx",
+    "xyz", "xzx", "xzy", "yxy", "yxz", "yzx", "yzy", "zxy", "zxz", "zyx", "zyz",
+];
+
+impl Convention {
+    /// A convention from its three axes, or `None` when an axis repeats twice in a row.
+    pub const fn new(axes: [Axis; 3], frame: Frame) -> Option<Self> {
+        if axes[0] as usize == axes[1] as usize || axes[1] as usize == axes[2] as usize {
+            None
+        } else {
+            Some(Self { axes, frame })
+        }
+    }
+
+    /// Parses a SciPy-style name: `"ZXZ"` (intrinsic) or `"zxz"` (extrinsic).
+    pub fn parse(name: &str) -> Result<Self> {
+        let err = || Error::UnknownConvention {
+            name: ConventionName::new(name),
+        };
+        let b = name.as_bytes();
+        if b.len() != 3 {
+            return Err(err());
+        }
+        let upper = b.iter().all(|c| matches!(c, b'X' | b'Y' | b'Z'));
+        let lower = b.iter().all(|c| matches!(c, b'x' | b'y' | b'z'));
+        if !(upper || lower) {
+            return Err(err());
+        }
+        let ax = |c: u8| Axis::from_index((c.to_ascii_lowercase() - b'x') as usize);
+        let frame = if upper {
+            Frame::Intrinsic
+        } else {
+            Frame::Extrinsic
+        };
+        Self::new([ax(b[0]), ax(b[1]), ax(b[2])], frame).ok_or_else(err)
+    }
+
+    /// All 24 conventions, intrinsic first, each in alphabetical order.
+    ///
+    /// Each one composes its elementary rotations as its name says:
+    /// ```
+    /// use dual_euler::euler::{Convention, Frame};
+    /// use nalgebra::Rotation3;
+    /// let angles = [0.7, -1.1, 2.9];
+    /// for conv in Convention::all() {
+    ///     let [i, j, k] = conv.axes();
+    ///     let r = |axis: dual_euler::euler::Axis, t: f64| Rotation3::from_axis_angle(&axis.unit(), t);
+    ///     let expected = match conv.frame() {
+    ///         Frame::Intrinsic => r(i, angles[0]) * r(j, angles[1]) * r(k, angles[2]),
+    ///         Frame::Extrinsic => r(k, angles[2]) * r(j, angles[1]) * r(i, angles[0]),
+    ///     };
+    ///     assert!((conv.compose(angles).matrix() - expected.matrix()).abs().max() < 1e-15);
+    ///     // and the decomposition gives back a set that composes to the same rotation
+    ///     let back = conv.compose(conv.decompose(&expected).primary());
+    ///     assert!((back.matrix() - expected.matrix()).abs().max() < 1e-15, "{conv}");
+    /// }
+    /// ```
+    pub fn all() -> [Self; 24] {
+        let mut out = [Self {
+            axes: [Axis::X, Axis::Y, Axis::X],
+            frame: Frame::Intrinsic,
+        }; 24];
+        for (slot, name) in out.iter_mut().zip(NAMES) {
+            if let Ok(c) = Self::parse(name) {
+                *slot = c;
+            }
+        }
+        out
+    }
+
+    /// The three axes in the order of the name.
+    pub const fn axes(&self) -> [Axis; 3] {
+        self.axes
+    }
+
+    /// Intrinsic or extrinsic.
+    pub const fn frame(&self) -> Frame {
+        self.frame
+    }
+
+    /// Whether the first and third axes coincide (`ZXZ`), as opposed to Tait-Bryan (`XYZ`).
+    pub const fn is_proper(&self) -> bool {
+        self.axes[0] as usize == self.axes[2] as usize
+    }
+
+    /// The SciPy-style name.
+    pub fn name(&self) -> &'static str {
+        let [i, j, k] = self.axes.map(Axis::index);
+        let mut idx = 0;
+        for (n, name) in NAMES.iter().enumerate() {
+            let b = name.as_bytes();
+            let ax = |c: u8| (c.to_ascii_lowercase() - b'x') as usize;
+            let frame_ok = b[0].is_ascii_uppercase() == (self.frame == Frame::Intrinsic);
+            if frame_ok && ax(b[0]) == i && ax(b[1]) == j && ax(b[2]) == k {
+                idx = n;
+            }
+        }
+        NAMES[idx]
+    }
+
+    /// The axes in the order the rotations multiply, left to right: `(I, J, K)` for intrinsic
+    /// `IJK`, `(k, j, i)` for extrinsic `ijk`.
+    fn product_axes(&self) -> [usize; 3] {
+        let [i, j, k] = self.axes.map(Axis::index);
+        match self.frame {
+            Frame::Intrinsic => [i, j, k],
+            Frame::Extrinsic => [k, j, i],
+        }
+    }
+
+    /// The rotation with these Euler angles (see the type's docs for the product).
+    pub fn compose<T: RealField + Copy>(&self, angles: [T; 3]) -> Rotation3<T> {
+        let [i, j, k] = self.axes;
+        let r = |axis: Axis, t: T| Rotation3::from_axis_angle(&axis.unit(), t);
+        match self.frame {
+            Frame::Intrinsic => r(i, angles[0]) * r(j, angles[1]) * r(k, angles[2]),
+            Frame::Extrinsic => r(k, angles[2]) * r(j, angles[1]) * r(i, angles[0]),
+        }
+    }
+
+    /// The unit quaternion with these Euler angles.
+    pub fn compose_quaternion<T: RealField + Copy>(&self, angles: [T; 3]) -> UnitQuaternion<T> {
+        let [i, j, k] = self.axes;
+        let q = |axis: Axis, t: T| UnitQuaternion::from_axis_angle(&axis.unit(), t);
+        match self.frame {
+            Frame::Intrinsic => q(i, angles[0]) * q(j, angles[1]) * q(k, angles[2]),
+            Frame::Extrinsic => q(k, angles[2]) * q(j, angles[1]) * q(i, angles[0]),
+        }
+    }
+
+    /// Euler angles of a rotation, with the default [`Tolerances`].
+    pub fn decompose<T: RealField + Copy>(&self, r: &Rotation3<T>) -> EulerAngles<T> {
+        self.decompose_with(r, &Tolerances::default())
+    }
+
+    /// Euler angles of a rotation, with explicit tolerances (only `gimbal_lock` is used).
+    pub fn decompose_with<T: RealField + Copy>(
+        &self,
+        r: &Rotation3<T>,
+        tol: &Tolerances<T>,
+    ) -> EulerAngles<T> {
+        let [p, q, _] = self.product_axes();
+        let raw = from_matrix(r.matrix(), p, q, !self.is_proper(), tol.gimbal_lock);
+        self.finish(raw)
+    }
+
+    /// Euler angles of a matrix, checked to be a rotation first (see
+    /// [`crate::rotation::check_rotation`]).
+    pub fn decompose_matrix<T: RealField + Copy>(
+        &self,
+        m: &Matrix3<T>,
+        tol: &Tolerances<T>,
+    ) -> Result<EulerAngles<T>> {
+        let r = check_rotation_named(m, "rotation matrix", tol)?;
+        Ok(self.decompose_with(&r, tol))
+    }
+
+    /// Euler angles of a unit quaternion, with the default [`Tolerances`].
+    pub fn decompose_quaternion<T: RealField + Copy>(
+        &self,
+        q: &UnitQuaternion<T>,
+    ) -> EulerAngles<T> {
+        self.decompose_quaternion_with(q, &Tolerances::default())
+    }
+
+    /// Euler angles of a unit quaternion (Bernardes and Viollet 2022, as in SciPy).
+    pub fn decompose_quaternion_with<T: RealField + Copy>(
+        &self,
+        q: &UnitQuaternion<T>,
+        tol: &Tolerances<T>,
+    ) -> EulerAngles<T> {
+        let [p, m, _] = self.product_axes();
+        let raw = from_quaternion(q.quaternion(), p, m, !self.is_proper(), tol.gimbal_lock);
+        self.finish(raw)
+    }
+
+    /// Euler angles of a quaternion `[w, x, y, z]`, checked to be of unit norm first.
+    pub fn decompose_quaternion_checked<T: RealField + Copy>(
+        &self,
+        q: &Quaternion<T>,
+        tol: &Tolerances<T>,
+    ) -> Result<EulerAngles<T>> {
+        let q = check_unit_quaternion(q, tol)?;
+        Ok(self.decompose_quaternion_with(&q, tol))
+    }
+
+    /// Turns angles of the product order into angles of the name's order, adds the alternate set.
+    fn finish<T: RealField + Copy>(&self, raw: Raw<T>) -> EulerAngles<T> {
+        let extrinsic = self.frame == Frame::Extrinsic;
+        let order = |[a, b, c]: [T; 3]| if extrinsic { [c, b, a] } else { [a, b, c] };
+        match raw.lock {
+            None => {
+                let primary = order(raw.angles);
+                let [a, b, c] = primary;
+                let pi = T::pi();
+                let middle = if self.is_proper() { -b } else { wrap(pi - b) };
+                EulerAngles::Regular {
+                    primary,
+                    alternate: [wrap(a + pi), middle, wrap(c + pi)],
+                }
+            }
+            Some((combination, value)) => {
+                // Reversing the order turns a - c = v into c - a = v, i.e. a - c = -v.
+                let value = match (extrinsic, combination) {
+                    (true, Combination::Difference) => -value,
+                    _ => value,
+                };
+                let value = wrap(value);
+                EulerAngles::GimbalLock(GimbalLock {
+                    representative: [value, raw.angles[1], T::zero()],
+                    combination,
+                    value,
+                })
+            }
+        }
+    }
+}
+
+impl core::str::FromStr for Convention {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::parse(s)
+    }
+}
+
+impl core::fmt::Display for Convention {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Convention {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> core::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Convention {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> core::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Convention;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("a convention name such as \"ZXZ\" or \"xyz\"")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> core::result::Result<Convention, E> {
+                Convention::parse(v).map_err(E::custom)
+            }
+        }
+        d.deserialize_str(Visitor)
+    }
+}
+
+/// Angles in product order (`R = R_p(a0) R_q(a1) R_r(a2)`) and, at a lock, the combination of
+/// `a0 +- a2` and its value (then only the middle angle of `angles` is used).
+struct Raw<T> {
+    angles: [T; 3],
+    lock: Option<(Combination, T)>,
+}
+
+/// Wraps an angle in `[-3 pi, 3 pi]` into `[-pi, pi]`.
+pub(crate) fn wrap<T: RealField + Copy>(x: T) -> T {
+    let pi = T::pi();
+    if x > pi {
+        x - T::two_pi()
+    } else if x < -pi {
+        x + T::two_pi()
+    } else {
+        x
+    }
+}
+
+/// `+1` when `(i, j, (i+j) third)` is a cyclic permutation of `(0, 1, 2)`.
+fn parity<T: RealField>(i: usize, j: usize) -> T {
+    if j == (i + 1) % 3 { T::one() } else { -T::one() }
+}
+
+/// Decomposes `m = R_i(a) R_j(b) R_k(c)` (`k = i` proper, else Tait-Bryan).
+fn from_matrix<T: RealField + Copy>(
+    m: &Matrix3<T>,
+    i: usize,
+    j: usize,
+    tait_bryan: bool,
+    lock_tol: T,
+) -> Raw<T> {
+    // Monomorphize the index arithmetic: the six (i, j) pairs.
+    match (i, j) {
+        (0, 1) => from_matrix_ij::<T, 0, 1>(m, tait_bryan, lock_tol),
+        (0, 2) => from_matrix_ij::<T, 0, 2>(m, tait_bryan, lock_tol),
+        (1, 0) => from_matrix_ij::<T, 1, 0>(m, tait_bryan, lock_tol),
+        (1, 2) => from_matrix_ij::<T, 1, 2>(m, tait_bryan, lock_tol),
+        (2, 0) => from_matrix_ij::<T, 2, 0>(m, tait_bryan, lock_tol),
+        _ => from_matrix_ij::<T, 2, 1>(m, tait_bryan, lock_tol),
+    }
+}
+
+#[inline(always)]
+fn from_matrix_ij<T: RealField + Copy, const I: usize, const J: usize>(
+    r: &Matrix3<T>,
+    tait_bryan: bool,
+    lock_tol: T,
+) -> Raw<T> {
+    let l = 3 - I - J;
+    let e: T = parity(I, J);
+    // Tait-Bryan IJK reduces to proper IJI: with R_J(pi/2) e_K = e e_I,
+    // R R_J(pi/2) = R_I(a) R_J(b + pi/2) R_I(-e c). Only columns move, so this is exact.
+    let m = if tait_bryan {
+        let mut m = *r;
+        m.set_column(l, &(r.column(I) * e));
+        m.set_column(I, &(r.column(l) * -e));
+        m
+    } else {
+        *r
+    };
+    let sb = m[(I, J)].hypot(m[(I, l)]);
+    let cb = m[(I, I)];
+    let b = sb.atan2(cb);
+    let (a, c, lock) = if sb <= lock_tol {
+        let (comb, v) = if cb > T::zero() {
+            let sum = (e * (m[(l, J)] - m[(J, l)])).atan2(m[(J, J)] + m[(l, l)]);
+            (Combination::Sum, sum)
+        } else {
+            let diff = (e * (m[(l, J)] + m[(J, l)])).atan2(m[(J, J)] - m[(l, l)]);
+            (Combination::Difference, diff)
+        };
+        (v, T::zero(), Some((comb, v)))
+    } else {
+        let a = m[(J, I)].atan2(-e * m[(l, I)]);
+        let half: T = nalgebra::convert(0.5);
+        let c = if sb >= half {
+            m[(I, J)].atan2(e * m[(I, l)])
+        } else if cb > T::zero() {
+            // Near b = 0 only a + c is well conditioned: take it from the 2x2 block.
+            let sum = (e * (m[(l, J)] - m[(J, l)])).atan2(m[(J, J)] + m[(l, l)]);
+            wrap(sum - a)
+        } else {
+            let diff = (e * (m[(l, J)] + m[(J, l)])).atan2(m[(J, J)] - m[(l, l)]);
+            wrap(a - diff)
+        };
+        (a, c, None)
+    };
+    if tait_bryan {
+        // Undo the reduction: b = b' - pi/2, c = -e c'; a lock's combination flips when e = +1.
+        let lock = lock.map(|(comb, v)| (if e > T::zero() { comb.flipped() } else { comb }, v));
+        Raw {
+            angles: [a, b - T::frac_pi_2(), -e * c],
+            lock,
+        }
+    } else {
+        Raw {
+            angles: [a, b, c],
+            lock,
+        }
+    }
+}
+
+/// Decomposes the rotation of `q` as `R_i(a) R_j(b) R_k(c)` by Bernardes and Viollet (2022).
+fn from_quaternion<T: RealField + Copy>(
+    q: &Quaternion<T>,
+    i: usize,
+    j: usize,
+    tait_bryan: bool,
+    lock_tol: T,
+) -> Raw<T> {
+    // Bernardes-Viollet is stated for the extrinsic sequence (first rotation rightmost):
+    // R = R_i(a) R_j(b) R_k(c) is extrinsic k, j, i with angles (c, b, a).
+    let (ei, ej) = if tait_bryan { (3 - i - j, j) } else { (i, j) };
+    let ek = if tait_bryan { i } else { 3 - ei - ej };
+    let v = [q.i, q.j, q.k];
+    let w = q.w;
+    let sign: T = parity(ei, ej);
+    let (a, b, c, d) = if tait_bryan {
+        (w - v[ej], v[ei] + v[ek] * sign, v[ej] + w, v[ek] * sign - v[ei])
+    } else {
+        (w, v[ei], v[ej], v[ek] * sign)
+    };
+    let h_cd = c.hypot(d);
+    let h_ab = a.hypot(b);
+    let two: T = nalgebra::convert(2.0);
+    let mut mid = two * h_cd.atan2(h_ab);
+    let plus = b.atan2(a);
+    let minus = d.atan2(c);
+    // sin(mid) = 2 sin(mid/2) cos(mid/2).
+    let sin_mid = two * h_cd * h_ab / (h_cd * h_cd + h_ab * h_ab);
+    // Product order: a = theta_3 = plus + minus, c = theta_1 = plus - minus.
+    let (mut a, c) = (plus + minus, plus - minus);
+    let mut lock = if sin_mid > lock_tol {
+        None
+    } else if mid < T::frac_pi_2() {
+        Some((Combination::Sum, wrap(two * plus)))
+    } else {
+        Some((Combination::Difference, wrap(two * minus)))
+    };
+    if tait_bryan {
+        // a was scaled by `sign`: a +- c = v becomes a -+ c = -v when sign = -1.
+        a *= sign;
+        mid -= T::frac_pi_2();
+        if sign < T::zero() {
+            lock = lock.map(|(comb, v)| (comb.flipped(), -v));
+        }
+    }
+    Raw {
+        angles: [wrap(a), mid, wrap(c)],
+        lock,
+    }
+}

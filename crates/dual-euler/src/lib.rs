@@ -1,0 +1,20 @@
+#![doc = include_str!("../../../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod davenport;
+pub mod error;
+pub mod euler;
+pub mod rotation;
+pub mod tolerance;
+
+pub use davenport::{Davenport, DavenportSolver};
+pub use error::{Error, Result};
+pub use euler::{Combination, Convention, EulerAngles};
+pub use tolerance::Tolerances;
+
+/// A scalar as `f64`, for error messages (NaN if it has no `f64` value).
+pub(crate) fn to_f64<T: nalgebra::RealField + Copy>(x: T) -> f64 {
+    x.to_subset().unwrap_or(f64::NAN)
+}

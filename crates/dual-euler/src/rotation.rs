@@ -1,0 +1,151 @@
+//! Checked conversion of matrices and quaternions to rotations, the nearest rotation to a
+//! matrix, and unit axes from arbitrary vectors.
+
+use crate::error::{AxisIndex, Error, Result};
+use crate::tolerance::Tolerances;
+use crate::to_f64;
+use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
+
+/// `max_ij |(M^T M - I)_ij|`, the orthonormality deviation that [`check_rotation`] measures.
+pub fn orthonormality_deviation<T: RealField + Copy>(m: &Matrix3<T>) -> T {
+    let g = m.transpose() * m - Matrix3::identity();
+    g.iter().fold(T::zero(), |acc, x| acc.max(x.abs()))
+}
+
+/// Checks that `m` is a rotation matrix and returns it as a [`Rotation3`].
+///
+/// `m` is accepted when every entry is finite, `max_ij |(M^T M - I)_ij| <= tol.orthonormality`
+/// and `|det M - 1| <= tol.determinant`. The matrix is returned unchanged (not re-orthonormalized):
+/// use [`nearest_rotation`] to project a matrix that fails the check.
+pub fn check_rotation<T: RealField + Copy>(
+    m: &Matrix3<T>,
+    tol: &Tolerances<T>,
+) -> Result<Rotation3<T>> {
+    check_rotation_named(m, "rotation matrix", tol)
+}
+
+pub(crate) fn check_rotation_named<T: RealField + Copy>(
+    m: &Matrix3<T>,
+    what: &'static str,
+    tol: &Tolerances<T>,
+) -> Result<Rotation3<T>> {
+    check_finite(m.transpose().as_slice(), what)?;
+    let deviation = orthonormality_deviation(m);
+    if deviation > tol.orthonormality {
+        return Err(Error::NotOrthonormal {
+            what,
+            deviation: to_f64(deviation),
+            tolerance: to_f64(tol.orthonormality),
+        });
+    }
+    let det = m.determinant();
+    if (det - T::one()).abs() > tol.determinant {
+        return Err(Error::NotProperRotation {
+            what,
+            determinant: to_f64(det),
+            tolerance: to_f64(tol.determinant),
+        });
+    }
+    Ok(Rotation3::from_matrix_unchecked(*m))
+}
+
+/// Checks that `q` (`w + x i + y j + z k`) is a unit quaternion, within `tol.unit_norm`.
+pub fn check_unit_quaternion<T: RealField + Copy>(
+    q: &Quaternion<T>,
+    tol: &Tolerances<T>,
+) -> Result<UnitQuaternion<T>> {
+    let what = "quaternion";
+    check_finite(&[q.w, q.i, q.j, q.k], what)?;
+    let norm = q.norm();
+    if (norm - T::one()).abs() > tol.unit_norm {
+        return Err(Error::NotUnitQuaternion {
+            what,
+            norm: to_f64(norm),
+            tolerance: to_f64(tol.unit_norm),
+        });
+    }
+    Ok(UnitQuaternion::new_unchecked(*q))
+}
+
+/// The rotation nearest to `m` in the Frobenius norm (the orthogonal Procrustes solution).
+///
+/// With the SVD `M = U S V^T`, the answer is `U diag(1, 1, det(U V^T)) V^T` (Higham 1989). It is
+/// unique unless `M` has rank at most one, which is returned as [`Error::NoNearestRotation`].
+pub fn nearest_rotation<T: RealField + Copy>(m: &Matrix3<T>) -> Result<Rotation3<T>> {
+    let what = "matrix";
+    check_finite(m.transpose().as_slice(), what)?;
+    // Scale first so that the SVD neither overflows nor underflows.
+    let scale = m.iter().fold(T::zero(), |acc, x| acc.max(x.abs()));
+    if scale == T::zero() {
+        return Err(Error::NoNearestRotation {
+            what,
+            smallest_singular_value: 0.0,
+        });
+    }
+    let svd = (m / scale).svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return Err(Error::NoNearestRotation {
+            what,
+            smallest_singular_value: f64::NAN,
+        });
+    };
+    // `svd` sorts the singular values in decreasing order.
+    let s = svd.singular_values;
+    if !(s[1] > T::default_epsilon() * s[0]) {
+        return Err(Error::NoNearestRotation {
+            what,
+            smallest_singular_value: to_f64(s[2] * scale),
+        });
+    }
+    let mut fix = Matrix3::identity();
+    if (u * v_t).determinant() < T::zero() {
+        // Flip the direction of the smallest singular value.
+        fix[(2, 2)] = -T::one();
+    }
+    let r = u * fix * v_t;
+    Ok(Rotation3::from_matrix_unchecked(r))
+}
+
+/// Normalizes `v` into a unit axis, robustly for huge and tiny norms.
+///
+/// Fails with [`Error::NonFinite`] or [`Error::ZeroAxis`]; `axis` names the argument (`0` for
+/// `n1`).
+pub fn unit_axis<T: RealField + Copy>(v: &Vector3<T>, axis: AxisIndex) -> Result<Unit<Vector3<T>>> {
+    check_finite(v.as_slice(), AXIS_NAMES[axis.min(2)])?;
+    let scale = v.iter().fold(T::zero(), |acc, x| acc.max(x.abs()));
+    if scale == T::zero() {
+        return Err(Error::ZeroAxis {
+            axis,
+            magnitude: to_f64(scale),
+        });
+    }
+    let w = v / scale;
+    Ok(Unit::new_normalize(w))
+}
+
+const AXIS_NAMES: [&str; 3] = ["axis n1", "axis n2", "axis n3"];
+
+pub(crate) fn check_finite<T: RealField + Copy>(values: &[T], what: &'static str) -> Result<()> {
+    match values.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(Error::NonFinite { what, index }),
+        None => Ok(()),
+    }
+}
+
+/// The largest absolute entry of `a - b`: the composition residual used throughout the crate's
+/// tests and docs.
+pub fn residual<T: RealField + Copy>(a: &Matrix3<T>, b: &Matrix3<T>) -> T {
+    (a - b).iter().fold(T::zero(), |acc, x| acc.max(x.abs()))
+}
+
+/// A right-handed orthonormal basis `(x, y, n)` completing the unit vector `n`, without
+/// trigonometry or branches on near-zero values (Duff et al. 2017, "Building an Orthonormal
+/// Basis, Revisited"). The matrix with these columns is a rotation `C` with `C z = n`.
+pub(crate) fn complete_basis<T: RealField + Copy>(n: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
+    let sign = T::one().copysign(n.z);
+    let a = -T::one() / (sign + n.z);
+    let b = n.x * n.y * a;
+    let x = Vector3::new(T::one() + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    let y = Vector3::new(b, sign + n.y * n.y * a, -n.y);
+    (x, y)
+}
