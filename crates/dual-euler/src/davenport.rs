@@ -325,13 +325,19 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         }
         let quarter: T = nalgebra::convert(0.25);
         let near_lock = s1_sq < quarter;
+        let polish_below: T = nalgebra::convert(0.01);
         let finish = |(z1, z2, z3): ((T, T), (T, T), (T, T))| {
-            let a3 = if near_lock {
-                arg(self.fit_third(m, unit(z1), unit(z2)))
+            if near_lock {
+                let a3 = unit(self.fit_third(m, unit(z1), unit(z2)));
+                let set = [arg(z1), arg(z2), arg(a3)];
+                if s1_sq < polish_below {
+                    self.order(self.polish(m, set))
+                } else {
+                    self.order(set)
+                }
             } else {
-                arg(z3)
-            };
-            self.order([arg(z1), arg(z2), a3])
+                self.order([arg(z1), arg(z2), arg(z3)])
+            }
         };
         if y == T::zero() {
             Davenport::DoubleRoot {
@@ -357,6 +363,26 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             self.x3.dot(&mx) + self.y3.dot(&my),
             self.y3.dot(&mx) - self.x3.dot(&my),
         )
+    }
+
+    /// One Gauss-Newton step on all three angles: with the space-frame rates
+    /// `w = [n1, R1 n2, R1 R2 n3]` and the small rotation `e` of `R R(a)^T`, solve `w da = e` in
+    /// the least-squares, minimum-norm sense (the system is nearly rank two next to a lock).
+    fn polish(&self, m: &Matrix3<T>, a: [T; 3]) -> [T; 3] {
+        let r1 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n1), a[0]);
+        let r2 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n2), a[1]);
+        let r3 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n3), a[2]);
+        let r12 = r1 * r2;
+        let c = r12 * r3;
+        let e = m * c.matrix().transpose();
+        let half: T = nalgebra::convert(0.5);
+        let err = Vector3::new(e[(2, 1)] - e[(1, 2)], e[(0, 2)] - e[(2, 0)], e[(1, 0)] - e[(0, 1)]) * half;
+        let w = Matrix3::from_columns(&[self.n1, r1 * self.n2, r12 * self.n3]);
+        let eps = T::default_epsilon() * nalgebra::convert(64.0);
+        match w.svd(true, true).solve(&err, eps) {
+            Ok(d) => [wrap(a[0] + d[0]), wrap(a[1] + d[1]), wrap(a[2] + d[2])],
+            Err(_) => a,
+        }
     }
 
     fn gimbal_lock(&self, m: &Matrix3<T>, c1: T, z2: (T, T)) -> Davenport<T> {
