@@ -36,7 +36,11 @@
 //! - **Reachability.** `R` has an exact decomposition iff
 //!   `|n1.R n3 - (n1.n2)(n2.n3)| <= |n1 x n2| |n2 x n3|` (`|cos t1| <= 1`). The margin
 //!   `|n1 x n2||n2 x n3| - |W|` is compared with [`Tolerances::boundary`].
-//! - [`Davenport::Regular`]: two sets; `sets[0]` takes `Y > 0` (`t1 = +arccos(...)` in the paper).
+//! - [`Davenport::Regular`]: two sets. `sets[0]` is the root of
+//!   `n1 . R_n2(a2) n3 = n1 . R n3` at which the left side decreases with `a2`, that is
+//!   `sin(a2 - phi) >= 0` with `phi = atan2(n1.(n2 x n3), n1.n3 - (n1.n2)(n2.n3))`. For proper
+//!   Euler axes (`n1 = n3 _|_ n2`) this is SciPy's primary set (middle angle in `[0, pi]`), and
+//!   for the paper's example it is the set the paper lists first.
 //! - [`Davenport::DoubleRoot`]: the margin is within the tolerance; the two sets coincide.
 //! - [`Davenport::GimbalLock`]: `R n3 = +-n1` (`sin g1 = 0`); only `a1 + a3` (for `+n1`) or
 //!   `a1 - a3` (for `-n1`) is determined. Possible only when `n1.n2 = +-n2.n3`.
@@ -75,15 +79,15 @@
 use crate::error::{Error, Result};
 use crate::euler::{Combination, Frame, GimbalLock, wrap};
 use crate::rotation::{check_rotation_named, complete_basis, residual, unit_axis};
-use crate::tolerance::Tolerances;
 use crate::to_f64;
+use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
 
 /// The outcome of a generalized Euler decomposition.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Davenport<T> {
-    /// Two distinct exact sets; `sets[0]` is the paper's `t1 = +arccos(...)` branch.
+    /// Two distinct exact sets, ordered as the module docs say (`sin(a2 - phi) >= 0` first).
     Regular {
         /// `[a1, a2, a3]` each, in `[-pi, pi]`.
         sets: [[T; 3]; 2],
@@ -142,6 +146,9 @@ pub struct DavenportSolver<T: RealField + Copy> {
     c3: T,
     c2c3: T,
     s2s3: T,
+    /// c2 - c3 = n2.(n1 - n3) and c2 + c3 = n2.(n1 + n3), exact for n1 = +-n3.
+    dm: T,
+    dp: T,
     /// e^{-i beta_2}, e^{-i (delta_2 + beta_3)}, e^{-i delta_3} as (re, im).
     rot_b2: (T, T),
     rot_d2b3: (T, T),
@@ -174,7 +181,11 @@ fn rotate<T: RealField + Copy>(n: &Vector3<T>, cs: (T, T), v: &Vector3<T>) -> Ve
 #[inline(always)]
 fn unit<T: RealField + Copy>(z: (T, T)) -> (T, T) {
     let h = z.0.hypot(z.1);
-    if h > T::zero() { (z.0 / h, z.1 / h) } else { (T::one(), T::zero()) }
+    if h > T::zero() {
+        (z.0 / h, z.1 / h)
+    } else {
+        (T::one(), T::zero())
+    }
 }
 
 impl<T: RealField + Copy> DavenportSolver<T> {
@@ -247,6 +258,8 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             c3,
             c2c3: c2 * c3,
             s2s3,
+            dm: p2.dot(&(p1 - p3)),
+            dp: p2.dot(&(p1 + p3)),
             rot_b2: unit_conj(beta2),
             rot_d2b3,
             rot_d3: unit_conj(delta3),
@@ -298,19 +311,46 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let c1 = r_n3.dot(&self.n1);
         let s1_sq = a02 * a02 + a12 * a12;
         let w = c1 - self.c2c3;
-        let margin = self.s2s3 - w.abs();
+        let quarter: T = nalgebra::convert(0.25);
+        let near_lock = s1_sq < quarter;
         let tol = &self.tol;
-        if margin < -tol.boundary {
-            return self.unreachable(m, c1, w);
-        }
-        let y = if margin <= tol.boundary {
-            T::zero()
+        // D = |n1 x n2|^2 |n2 x n3|^2 - W^2 = 1 - c1^2 - c2^2 - c3^2 + 2 c1 c2 c3 (= Y^2), and the
+        // X_k. Very close to a lock (sin^2 g1 < sqrt(eps), where 1 - c1 has lost half its digits) they
+        // are rewritten with sin^2 g1 = 1 - c1^2, measured directly, and c2 -+ c3 = n2.(n1 -+ n3).
+        let (d, margin, x1, x3) = if s1_sq < T::default_epsilon().sqrt() {
+            let two: T = nalgebra::convert(2.0);
+            let (d, x1, x3) = if c1 > T::zero() {
+                let t = s1_sq / (T::one() + c1); // 1 - c1
+                (
+                    s1_sq - self.dm * self.dm - two * self.c2c3 * t,
+                    self.dm - self.c2 * t,
+                    -self.dm - self.c3 * t,
+                )
+            } else {
+                let t = s1_sq / (T::one() - c1); // 1 + c1
+                (
+                    s1_sq - self.dp * self.dp + two * self.c2c3 * t,
+                    -self.dp + self.c2 * t,
+                    -self.dp + self.c3 * t,
+                )
+            };
+            (d, d / (self.s2s3 + w.abs()), x1, x3)
         } else {
-            (margin * (self.s2s3 + w.abs())).sqrt()
+            let margin = self.s2s3 - w.abs();
+            (
+                margin * (self.s2s3 + w.abs()),
+                margin,
+                c1 * self.c2 - self.c3,
+                self.c3 * c1 - self.c2,
+            )
         };
-        let x1 = c1 * self.c2 - self.c3;
+        if margin < -tol.boundary {
+            return self.unreachable(m, w);
+        }
+        // Not snapped to zero inside the boundary tolerance: next to a lock a tiny Y still
+        // moves t1 and t3 a lot, and the exact value composes back best.
+        let y = d.max(T::zero()).sqrt();
         let x2 = -w;
-        let x3 = self.c3 * c1 - self.c2;
         // e^{-i delta_1} e^{-i beta_2} and e^{-i delta_3} e^{-i beta_1}, times sin g1.
         let q1 = cmul((a21, -a20), self.rot_b2);
         let q3 = cmul(self.rot_d3, (-a12, -a02));
@@ -321,10 +361,9 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             (z1, z2, z3)
         };
         if s1_sq <= tol.gimbal_lock * tol.gimbal_lock {
-            return self.gimbal_lock(m, c1, solve(y).1);
+            // A lock is on the boundary: Y = 0 exactly, as sqrt of rounding noise would not be.
+            return self.gimbal_lock(m, c1, solve(T::zero()).1);
         }
-        let quarter: T = nalgebra::convert(0.25);
-        let near_lock = s1_sq < quarter;
         let polish_below: T = nalgebra::convert(0.01);
         let finish = |(z1, z2, z3): ((T, T), (T, T), (T, T))| {
             if near_lock {
@@ -339,13 +378,19 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 self.order([arg(z1), arg(z2), arg(z3)])
             }
         };
-        if y == T::zero() {
+        if margin <= tol.boundary {
+            // The two roots merge, and rounding may put R just outside, where the closed triangle
+            // no longer exists: keep whichever of the merged root and the polished
+            // least-squares set of the unreachable case composes back better.
+            let merged = finish(solve(y));
+            let ls = self.order(self.polish(m, self.nearest(m, w)));
+            let res = |set: [T; 3]| residual(self.compose(set).matrix(), m);
             Davenport::DoubleRoot {
-                set: finish(solve(y)),
+                set: if res(ls) < res(merged) { ls } else { merged },
             }
         } else {
             Davenport::Regular {
-                sets: [finish(solve(y)), finish(solve(-y))],
+                sets: [finish(solve(-y)), finish(solve(y))],
             }
         }
     }
@@ -365,10 +410,32 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         )
     }
 
-    /// One Gauss-Newton step on all three angles: with the space-frame rates
+    /// Gauss-Newton steps on all three angles: with the space-frame rates
     /// `w = [n1, R1 n2, R1 R2 n3]` and the small rotation `e` of `R R(a)^T`, solve `w da = e` in
     /// the least-squares, minimum-norm sense (the system is nearly rank two next to a lock).
+    /// Only used next to a lock or on the boundary, where the closed form loses digits.
     fn polish(&self, m: &Matrix3<T>, a: [T; 3]) -> [T; 3] {
+        // Up to four steps, while the residual keeps falling.
+        let (mut best, mut best_res) = (a, residual(self.compose_p(a).matrix(), m));
+        for _ in 0..4 {
+            let next = self.gauss_newton(m, best);
+            let res = residual(self.compose_p(next).matrix(), m);
+            if res < best_res {
+                (best, best_res) = (next, res);
+            } else {
+                break;
+            }
+        }
+        best
+    }
+
+    /// Composition in product order.
+    fn compose_p(&self, a: [T; 3]) -> Rotation3<T> {
+        let r = |n: &Vector3<T>, t: T| Rotation3::from_axis_angle(&Unit::new_unchecked(*n), t);
+        r(&self.n1, a[0]) * r(&self.n2, a[1]) * r(&self.n3, a[2])
+    }
+
+    fn gauss_newton(&self, m: &Matrix3<T>, a: [T; 3]) -> [T; 3] {
         let r1 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n1), a[0]);
         let r2 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n2), a[1]);
         let r3 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n3), a[2]);
@@ -376,7 +443,11 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let c = r12 * r3;
         let e = m * c.matrix().transpose();
         let half: T = nalgebra::convert(0.5);
-        let err = Vector3::new(e[(2, 1)] - e[(1, 2)], e[(0, 2)] - e[(2, 0)], e[(1, 0)] - e[(0, 1)]) * half;
+        let err = Vector3::new(
+            e[(2, 1)] - e[(1, 2)],
+            e[(0, 2)] - e[(2, 0)],
+            e[(1, 0)] - e[(0, 1)],
+        ) * half;
         let w = Matrix3::from_columns(&[self.n1, r1 * self.n2, r12 * self.n3]);
         let eps = T::default_epsilon() * nalgebra::convert(64.0);
         match w.svd(true, true).solve(&err, eps) {
@@ -416,10 +487,10 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         .into()
     }
 
-    fn unreachable(&self, m: &Matrix3<T>, c1: T, w: T) -> Davenport<T> {
+    /// The least-squares set of the module docs (product order).
+    fn nearest(&self, m: &Matrix3<T>, w: T) -> [T; 3] {
         // Subproblem 4 in least squares: n1 . R_n2(a2) n3 at its extreme nearest to c1,
         // that is Y = 0 in e^{i t2} ~ X2 + i Y.
-        let _ = c1;
         let a2c = unit(cmul((-w, T::zero()), self.rot_d2b3));
         // Subproblem 1 in least squares: rotate p = R_n2(a2) n3 about n1 towards q = R n3.
         let p = rotate(&self.n2, a2c, &self.n3);
@@ -427,7 +498,11 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let k = &self.n1;
         let a1c = unit((p.dot(&q) - k.dot(&p) * k.dot(&q), k.dot(&p.cross(&q))));
         let a3c = self.fit_third(m, a1c, a2c);
-        let angles = [arg(a1c), arg(a2c), arg(a3c)];
+        [arg(a1c), arg(a2c), arg(a3c)]
+    }
+
+    fn unreachable(&self, m: &Matrix3<T>, w: T) -> Davenport<T> {
+        let angles = self.nearest(m, w);
         let composed = compose_product([self.n1, self.n2, self.n3], angles);
         Davenport::Unreachable {
             nearest: self.order(angles),
@@ -467,9 +542,4 @@ pub fn compose<T: RealField + Copy>(
 fn compose_product<T: RealField + Copy>(axes: [Vector3<T>; 3], angles: [T; 3]) -> Matrix3<T> {
     let r = |k: usize| Rotation3::from_axis_angle(&Unit::new_unchecked(axes[k]), angles[k]);
     *(r(0) * r(1) * r(2)).matrix()
-}
-
-#[allow(dead_code)]
-fn _wrap_used<T: RealField + Copy>(x: T) -> T {
-    wrap(x)
 }

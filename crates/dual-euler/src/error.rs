@@ -52,7 +52,9 @@ pub enum Error {
     },
     /// A matrix is orthonormal but is not a proper rotation: `|det M - 1| > tolerance`
     /// (a reflection has determinant -1).
-    #[error("{what} is not a rotation: determinant {determinant} differs from +1 by more than {tolerance:e}")]
+    #[error(
+        "{what} is not a rotation: determinant {determinant} differs from +1 by more than {tolerance:e}"
+    )]
     NotProperRotation {
         /// The argument.
         what: &'static str,
@@ -62,7 +64,9 @@ pub enum Error {
         tolerance: f64,
     },
     /// A quaternion is not of unit norm: `| |q| - 1 | > tolerance`.
-    #[error("{what} is not a unit quaternion: norm {norm} differs from 1 by more than {tolerance:e}")]
+    #[error(
+        "{what} is not a unit quaternion: norm {norm} differs from 1 by more than {tolerance:e}"
+    )]
     NotUnitQuaternion {
         /// The argument.
         what: &'static str,
@@ -73,7 +77,9 @@ pub enum Error {
     },
     /// The nearest rotation to a matrix is not unique (the matrix is rank deficient or its SVD
     /// did not converge).
-    #[error("{what} has no unique nearest rotation (rank deficient, smallest singular value {smallest_singular_value:e})")]
+    #[error(
+        "{what} has no unique nearest rotation (rank deficient, smallest singular value {smallest_singular_value:e})"
+    )]
     NoNearestRotation {
         /// The argument.
         what: &'static str,
@@ -81,7 +87,9 @@ pub enum Error {
         smallest_singular_value: f64,
     },
     /// A convention name is not one of the 24 (`"ZXZ"`, `"xyz"`, ...).
-    #[error("convention {name:?} is not one of the 24: give three of X, Y, Z (upper case: intrinsic, lower case: extrinsic) with no axis repeated twice in a row")]
+    #[error(
+        "convention {name:?} is not one of the 24: give three of X, Y, Z (upper case: intrinsic, lower case: extrinsic) with no axis repeated twice in a row"
+    )]
     UnknownConvention {
         /// The name as given (up to 8 bytes kept).
         name: ConventionName,

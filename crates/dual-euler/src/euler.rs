@@ -455,7 +455,10 @@ impl<'de> serde::Deserialize<'de> for Convention {
             fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
                 f.write_str("a convention name such as \"ZXZ\" or \"xyz\"")
             }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> core::result::Result<Convention, E> {
+            fn visit_str<E: serde::de::Error>(
+                self,
+                v: &str,
+            ) -> core::result::Result<Convention, E> {
                 Convention::parse(v).map_err(E::custom)
             }
         }
@@ -484,7 +487,11 @@ pub(crate) fn wrap<T: RealField + Copy>(x: T) -> T {
 
 /// `+1` when `(i, j, (i+j) third)` is a cyclic permutation of `(0, 1, 2)`.
 fn parity<T: RealField>(i: usize, j: usize) -> T {
-    if j == (i + 1) % 3 { T::one() } else { -T::one() }
+    if j == (i + 1) % 3 {
+        T::one()
+    } else {
+        -T::one()
+    }
 }
 
 /// Decomposes `m = R_i(a) R_j(b) R_k(c)` (`k = i` proper, else Tait-Bryan).
@@ -582,7 +589,12 @@ fn from_quaternion<T: RealField + Copy>(
     let w = q.w;
     let sign: T = parity(ei, ej);
     let (a, b, c, d) = if tait_bryan {
-        (w - v[ej], v[ei] + v[ek] * sign, v[ej] + w, v[ek] * sign - v[ei])
+        (
+            w - v[ej],
+            v[ei] + v[ek] * sign,
+            v[ej] + w,
+            v[ek] * sign - v[ei],
+        )
     } else {
         (w, v[ei], v[ej], v[ek] * sign)
     };

@@ -2,8 +2,8 @@
 //! matrix, and unit axes from arbitrary vectors.
 
 use crate::error::{AxisIndex, Error, Result};
-use crate::tolerance::Tolerances;
 use crate::to_f64;
+use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
 
 /// `max_ij |(M^T M - I)_ij|`, the orthonormality deviation that [`check_rotation`] measures.
@@ -91,7 +91,8 @@ pub fn nearest_rotation<T: RealField + Copy>(m: &Matrix3<T>) -> Result<Rotation3
     };
     // `svd` sorts the singular values in decreasing order.
     let s = svd.singular_values;
-    if !(s[1] > T::default_epsilon() * s[0]) {
+    // Also catches NaN from a failed SVD.
+    if s[1].partial_cmp(&(T::default_epsilon() * s[0])) != Some(core::cmp::Ordering::Greater) {
         return Err(Error::NoNearestRotation {
             what,
             smallest_singular_value: to_f64(s[2] * scale),

@@ -78,7 +78,7 @@ impl<T: RealField + Copy> Tolerances<T> {
             ("boundary", self.boundary),
         ];
         for (what, value) in fields {
-            if !(value.is_finite() && value >= T::zero()) {
+            if !value.is_finite() || value < T::zero() {
                 return Err(Error::BadTolerance {
                     what,
                     value: crate::to_f64(value),

@@ -48,7 +48,11 @@ fn grid_matches_scipy_in_all_24_conventions() {
         let f: Vec<&str> = line.split(',').collect();
         let conv: Convention = f[0].parse().unwrap();
         let deg: Vec<f64> = f[1..4].iter().map(|x| x.parse().unwrap()).collect();
-        let scipy: [f64; 3] = [f[4].parse().unwrap(), f[5].parse().unwrap(), f[6].parse().unwrap()];
+        let scipy: [f64; 3] = [
+            f[4].parse().unwrap(),
+            f[5].parse().unwrap(),
+            f[6].parse().unwrap(),
+        ];
         let lock = f[7] == "1";
         let r = scipy_compose(f[0], [deg[0], deg[1], deg[2]].map(f64::to_radians));
         let q = UnitQuaternion::from_rotation_matrix(&r);
@@ -83,8 +87,14 @@ fn random_rotations_match_scipy_in_all_24_conventions() {
             let scipy = [v[13 + 3 * k], v[14 + 3 * k], v[15 + 3 * k]];
             let from_m = conv.decompose_matrix(&m, &Tolerances::default()).unwrap();
             let from_q = conv.decompose_quaternion(&q);
-            assert!(close(&from_m.primary(), &scipy, 1e-12), "{conv} {from_m:?} {scipy:?}");
-            assert!(close(&from_q.primary(), &scipy, 1e-12), "{conv} {from_q:?} {scipy:?}");
+            assert!(
+                close(&from_m.primary(), &scipy, 1e-12),
+                "{conv} {from_m:?} {scipy:?}"
+            );
+            assert!(
+                close(&from_q.primary(), &scipy, 1e-12),
+                "{conv} {from_q:?} {scipy:?}"
+            );
             let r = Rotation3::from_matrix_unchecked(m);
             assert!(residual(&conv.compose(from_m.primary()), &r) < 4e-15);
         }
@@ -112,12 +122,14 @@ fn random_round_trips_f64_and_quaternion_paths() {
         for _ in 0..5000 {
             let q = random_quaternion(&mut g);
             let r = q.to_rotation_matrix();
-            let known = [random_angle(&mut g), random_angle(&mut g), random_angle(&mut g)];
+            let known = [
+                random_angle(&mut g),
+                random_angle(&mut g),
+                random_angle(&mut g),
+            ];
             let rk = conv.compose(known);
             assert!(residual(&rk, &scipy_compose(conv.name(), known)) < 1e-15);
-            assert!(
-                residual(&conv.compose_quaternion(known).to_rotation_matrix(), &rk) < 1e-15
-            );
+            assert!(residual(&conv.compose_quaternion(known).to_rotation_matrix(), &rk) < 1e-15);
             for rot in [r, rk] {
                 let quat = UnitQuaternion::from_rotation_matrix(&rot);
                 for e in [conv.decompose(&rot), conv.decompose_quaternion(&quat)] {
@@ -131,8 +143,8 @@ fn random_round_trips_f64_and_quaternion_paths() {
             }
             // The known set is one of the two.
             let e = conv.decompose(&rk);
-            let found = close(&e.primary(), &known, 1e-9)
-                || close(&e.alternate().unwrap(), &known, 1e-9);
+            let found =
+                close(&e.primary(), &known, 1e-9) || close(&e.alternate().unwrap(), &known, 1e-9);
             assert!(found, "{conv} {known:?} {e:?}");
         }
     }
@@ -214,7 +226,11 @@ fn walk_toward_gimbal_lock() {
 #[test]
 fn exact_gimbal_lock_reports_the_combination() {
     for conv in Convention::all() {
-        let singular = if conv.is_proper() { 0.0 } else { std::f64::consts::FRAC_PI_2 };
+        let singular = if conv.is_proper() {
+            0.0
+        } else {
+            std::f64::consts::FRAC_PI_2
+        };
         for (a, c) in [(0.3, 0.5), (-2.0, 1.0), (3.0, 3.0)] {
             let r = conv.compose([a, singular, c]);
             let EulerAngles::GimbalLock(lock) = conv.decompose(&r) else {
@@ -222,7 +238,10 @@ fn exact_gimbal_lock_reports_the_combination() {
             };
             assert_eq!(lock.representative[2], 0.0);
             let s: f64 = lock.combination.sign();
-            assert!(angle_distance(a + s * c, lock.value) < 1e-12, "{conv} {lock:?}");
+            assert!(
+                angle_distance(a + s * c, lock.value) < 1e-12,
+                "{conv} {lock:?}"
+            );
             assert!(residual(&conv.compose(lock.representative), &r) < 4e-15);
         }
         if conv.is_proper() {
@@ -284,7 +303,10 @@ fn matrices_that_are_not_rotations_are_refused() {
     nan[(2, 1)] = f64::NAN;
     assert_eq!(
         conv.decompose_matrix(&nan, &tol),
-        Err(Error::NonFinite { what: "rotation matrix", index: 7 })
+        Err(Error::NonFinite {
+            what: "rotation matrix",
+            index: 7
+        })
     );
     let q = Quaternion::new(1.0, 0.1, 0.0, 0.0);
     assert!(matches!(
@@ -294,6 +316,9 @@ fn matrices_that_are_not_rotations_are_refused() {
     let q = Quaternion::new(f64::INFINITY, 0.0, 0.0, 0.0);
     assert!(matches!(
         conv.decompose_quaternion_checked(&q, &tol),
-        Err(Error::NonFinite { what: "quaternion", index: 0 })
+        Err(Error::NonFinite {
+            what: "quaternion",
+            index: 0
+        })
     ));
 }

@@ -69,7 +69,9 @@ pub fn angle_distance(a: f64, b: f64) -> f64 {
 
 /// Largest angle distance of two sets.
 pub fn set_distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    (0..3).map(|k| angle_distance(a[k], b[k])).fold(0.0, f64::max)
+    (0..3)
+        .map(|k| angle_distance(a[k], b[k]))
+        .fold(0.0, f64::max)
 }
 
 /// `R_n(angle)` with `n` normalized.

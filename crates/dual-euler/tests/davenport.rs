@@ -1,0 +1,444 @@
+//! Generalized Euler angles about arbitrary axes: the paper's example, constructed answers, an
+//! independent closed-form method, every outcome, walks toward singularities, validation.
+mod common;
+
+use common::*;
+use dual_euler::euler::{Combination, Frame};
+use dual_euler::{Davenport, DavenportSolver, Error, Tolerances};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+fn deg(x: f64) -> f64 {
+    x.to_radians()
+}
+
+fn paper_axes() -> [Vector3<f64>; 3] {
+    [
+        Vector3::new(
+            deg(80.).cos() * deg(45.).cos(),
+            deg(80.).cos() * deg(45.).sin(),
+            deg(80.).sin(),
+        ),
+        Vector3::new(deg(60.).sin(), deg(60.).cos(), 0.0),
+        Vector3::x(),
+    ]
+}
+
+fn paper_rotation() -> Rotation3<f64> {
+    let n = Vector3::new(
+        deg(50.).cos() * deg(25.).cos(),
+        deg(50.).cos() * deg(25.).sin(),
+        deg(50.).sin(),
+    );
+    rot(&n, deg(60.))
+}
+
+#[test]
+fn paper_section_2_example() {
+    let solver = DavenportSolver::new(paper_axes()).unwrap();
+    let r = paper_rotation();
+    let Davenport::Regular { sets } = solver.decompose(&r) else {
+        panic!("regular expected")
+    };
+    // PAPER-NOTES.md: the paper prints its sets in reverse order of equation (1).
+    let expected = [[48.64, -4.50, 33.73], [-12.21, 179.27, -139.79]];
+    for (set, want) in sets.iter().zip(expected) {
+        for k in 0..3 {
+            assert!(
+                (set[k].to_degrees() - want[k]).abs() < 0.01,
+                "{set:?} vs {want:?}"
+            );
+        }
+        assert!(residual(&solver.compose(*set), &r) < 1e-14);
+    }
+}
+
+/// Independent method, for the tests only (Shuster and Markley 2003): the middle angle from
+/// `n1.R n3 - (n1.n2)(n2.n3) = a cos a2 + b sin a2`, then the outer angles by rotating one vector
+/// onto another (subproblem 1). Returns the sets, or None when not well conditioned.
+fn closed_form(axes: &[Vector3<f64>; 3], r: &Rotation3<f64>) -> Option<Vec<[f64; 3]>> {
+    let [n1, n2, n3] = axes.map(|v| v.normalize());
+    let c = n1.dot(&(r * n3)) - n1.dot(&n2) * n2.dot(&n3);
+    let a = n1.dot(&n3) - n1.dot(&n2) * n2.dot(&n3);
+    let b = n1.dot(&n2.cross(&n3));
+    let h = a.hypot(b);
+    let ratio = c / h;
+    if ratio.abs() > 1.0 - 1e-6 || (r * n3).cross(&n1).norm() < 1e-3 {
+        return None;
+    }
+    let phi = b.atan2(a);
+    let sp1 = |k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>| {
+        (k.dot(&p.cross(q))).atan2(p.dot(q) - k.dot(p) * k.dot(q))
+    };
+    let mut out = vec![];
+    for sign in [1.0, -1.0] {
+        let a2 = phi + sign * ratio.acos();
+        let p = rot(&n2, a2) * n3;
+        let a1 = sp1(&n1, &p, &(r * n3));
+        let p3 = rot(&n2, -a2) * n1;
+        let a3 = -sp1(&n3, &p3, &(r.inverse() * n1));
+        out.push([a1, a2, a3]);
+    }
+    Some(out)
+}
+
+#[test]
+fn constructed_answers_and_independent_method_f64() {
+    let mut g = rng(21);
+    let mut worst = 0.0f64;
+    let mut compared = 0;
+    let cases = 100_000;
+    for case in 0..cases {
+        let axes = random_axes(&mut g, 0.05);
+        let frame = if case % 4 == 3 {
+            Frame::Extrinsic
+        } else {
+            Frame::Intrinsic
+        };
+        let solver = DavenportSolver::with_tolerances(axes, frame, &Tolerances::default()).unwrap();
+        let known = [
+            random_angle(&mut g),
+            random_angle(&mut g),
+            random_angle(&mut g),
+        ];
+        let r = solver.compose(known);
+        let d = solver.decompose(&r);
+        assert!(d.is_reachable(), "{d:?}");
+        let sets = d.sets();
+        assert!(!sets.is_empty());
+        for set in sets {
+            worst = worst.max(residual(&solver.compose(*set), &r));
+        }
+        if !matches!(d, Davenport::GimbalLock(_)) {
+            assert!(
+                sets.iter().any(|s| set_distance(s, &known) < 1e-6),
+                "known {known:?} not in {d:?}"
+            );
+        }
+        // The independent method (written for intrinsic order) agrees on both sets.
+        if frame == Frame::Intrinsic {
+            if let (Some(ind), Davenport::Regular { sets }) = (closed_form(&axes, &r), d) {
+                for s in &ind {
+                    let c = rot(&axes[0], s[0]) * rot(&axes[1], s[1]) * rot(&axes[2], s[2]);
+                    assert!(residual(&c, &r) < 1e-9);
+                    assert!(
+                        sets.iter().any(|t| set_distance(s, t) < 1e-7),
+                        "independent {ind:?} vs {sets:?}"
+                    );
+                }
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > cases / 2, "compared only {compared}");
+    assert!(worst < 1e-13, "worst residual {worst:e}");
+}
+
+#[test]
+fn random_rotations_reachability_and_nearest() {
+    // About 60% of random rotations are reachable about random axes (PAPER-NOTES.md).
+    let mut g = rng(22);
+    let (mut reachable, total) = (0, 20_000);
+    for _ in 0..total {
+        let axes = random_axes(&mut g, 0.05);
+        let solver = DavenportSolver::new(axes).unwrap();
+        let r = random_rotation(&mut g);
+        let [n1, n2, n3] = axes;
+        let w = n1.dot(&(r * n3)) - n1.dot(&n2) * n2.dot(&n3);
+        let lhs = w.abs();
+        let rhs = n1.cross(&n2).norm() * n2.cross(&n3).norm();
+        match solver.decompose(&r) {
+            Davenport::Unreachable {
+                nearest,
+                residual: res,
+            } => {
+                assert!(lhs > rhs);
+                // The reported residual is that of the returned set.
+                let composed = solver.compose(nearest);
+                assert!((residual(&composed, &r) - res).abs() < 1e-14);
+                // a2 attains the extreme of n1 . R_n2(a2) n3 nearest to n1 . R n3.
+                let reached = n1.dot(&(rot(&n2, nearest[1]) * n3)) - n1.dot(&n2) * n2.dot(&n3);
+                assert!((reached.abs() - rhs).abs() < 1e-12 && reached * w > 0.0);
+                // No small change of the angles does better (a local least-squares optimum
+                // in the Frobenius norm of the difference).
+                let frob = |s: [f64; 3]| (solver.compose(s).matrix() - r.matrix()).norm();
+                let base = frob(nearest);
+                for k in 0..3 {
+                    for h in [-1e-4, 1e-4] {
+                        let mut p = nearest;
+                        p[k] += h;
+                        assert!(frob(p) >= base - 1e-9, "not a local optimum");
+                    }
+                }
+                assert!(res > 0.0);
+            }
+            d => {
+                assert!(lhs <= rhs + 1e-12, "{d:?}");
+                if let Davenport::Regular { sets } = d {
+                    // The documented order: sin(a2 - phi) >= 0 first.
+                    let phi = n1
+                        .dot(&n2.cross(&n3))
+                        .atan2(n1.dot(&n3) - n1.dot(&n2) * n2.dot(&n3));
+                    assert!((sets[0][1] - phi).sin() >= 0.0 && (sets[1][1] - phi).sin() <= 0.0);
+                }
+                reachable += 1;
+                for set in d.sets() {
+                    assert!(residual(&solver.compose(*set), &r) < 1e-13);
+                }
+            }
+        }
+    }
+    let frac = reachable as f64 / total as f64;
+    assert!((0.5..0.7).contains(&frac), "reachable fraction {frac}");
+}
+
+#[test]
+fn constructed_answers_f32() {
+    let mut g = rng(23);
+    let mut worst = 0.0f32;
+    for _ in 0..20_000 {
+        let axes = random_axes(&mut g, 0.05).map(|v| v.cast::<f32>());
+        let solver = DavenportSolver::new(axes).unwrap();
+        let known = [
+            random_angle(&mut g),
+            random_angle(&mut g),
+            random_angle(&mut g),
+        ]
+        .map(|x| x as f32);
+        let r = solver.compose(known);
+        let d = solver.decompose(&r);
+        if d.is_reachable() {
+            for set in d.sets() {
+                worst = worst.max(residual(&solver.compose(*set), &r));
+            }
+        }
+    }
+    assert!(worst < 1e-5, "worst f32 residual {worst:e}");
+}
+
+#[test]
+fn standard_axes_reproduce_standard_euler() {
+    // ZXZ axes: the Davenport sets are the two Euler sets.
+    let conv: dual_euler::Convention = "ZXZ".parse().unwrap();
+    let solver = DavenportSolver::new([Vector3::z(), Vector3::x(), Vector3::z()]).unwrap();
+    let mut g = rng(24);
+    for _ in 0..1000 {
+        let r = random_rotation(&mut g);
+        let e = conv.decompose(&r);
+        let Davenport::Regular { sets } = solver.decompose(&r) else {
+            panic!()
+        };
+        for euler in [e.primary(), e.alternate().unwrap()] {
+            assert!(sets.iter().any(|s| set_distance(s, &euler) < 1e-12));
+        }
+    }
+}
+
+#[test]
+fn gimbal_lock_family() {
+    // n1 = n3 (proper), and a non-orthogonal triple with n1.n2 = n2.n3.
+    let tilted = [
+        Vector3::new(0.0, 0.3, 1.0),
+        Vector3::new(1.0, 0.2, 0.1),
+        Vector3::new(0.0, 0.3, 1.0),
+    ];
+    for axes in [tilted, [Vector3::z(), Vector3::x(), Vector3::z()]] {
+        for frame in [Frame::Intrinsic, Frame::Extrinsic] {
+            let solver =
+                DavenportSolver::with_tolerances(axes, frame, &Tolerances::default()).unwrap();
+            // R n3 = -n1 needs n1.n2 = -n2.n3: only for the orthogonal triple here.
+            let middles: &[f64] = if axes[0].dot(&axes[1]) == 0.0 {
+                &[0.0, std::f64::consts::PI]
+            } else {
+                &[0.0]
+            };
+            for (a1, a3) in [(0.4, 1.1), (-2.5, 0.3)] {
+                for &a2 in middles {
+                    let r = solver.compose([a1, a2, a3]);
+                    let Davenport::GimbalLock(lock) = solver.decompose(&r) else {
+                        panic!("lock expected: {:?}", solver.decompose(&r))
+                    };
+                    let expect = if a2 == 0.0 {
+                        Combination::Sum
+                    } else {
+                        Combination::Difference
+                    };
+                    assert_eq!(lock.combination, expect);
+                    let s: f64 = lock.combination.sign();
+                    assert!(angle_distance(lock.value, a1 + s * a3) < 1e-12, "{lock:?}");
+                    assert_eq!(lock.representative[2], 0.0);
+                    for t in [-1.0, 0.0, 2.0] {
+                        assert!(residual(&solver.compose(lock.member(t)), &r) < 1e-14);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn double_root_on_the_boundary() {
+    let solver = DavenportSolver::new(paper_axes()).unwrap();
+    let [n1, n2, n3] = solver.axes().map(|u| u.into_inner());
+    // t2 = 0 puts n1 . R_n2(a2) n3 at its extreme: a2 with X2 + iY on the real axis.
+    let mut found = 0;
+    for k in 0..20000 {
+        let a2 = -std::f64::consts::PI + k as f64 * std::f64::consts::TAU / 20000.0;
+        let w = n1.dot(&(rot(&n2, a2) * n3)) - n1.dot(&n2) * n2.dot(&n3);
+        let rhs = n1.cross(&n2).norm() * n2.cross(&n3).norm();
+        if (w.abs() - rhs).abs() < 1e-8 {
+            // Refine a2 to the extreme by the closed form of a cos a2 + b sin a2.
+            let a = n1.dot(&n3) - n1.dot(&n2) * n2.dot(&n3);
+            let b = n1.dot(&n2.cross(&n3));
+            let ext = if w > 0.0 {
+                b.atan2(a)
+            } else {
+                b.atan2(a) + std::f64::consts::PI
+            };
+            let r = solver.compose([0.3, ext, -1.2]);
+            let d = solver.decompose(&r);
+            let Davenport::DoubleRoot { set } = d else {
+                panic!("double root expected: {d:?}")
+            };
+            assert!(residual(&solver.compose(set), &r) < 1e-14);
+            assert!(set_distance(&set, &[0.3, ext, -1.2]) < 1e-6);
+            found += 1;
+            break;
+        }
+    }
+    assert_eq!(found, 1);
+}
+
+/// Rotations stepped toward the reachability boundary: the two sets merge, and every answer
+/// composes back within 1e-13 until the double root.
+#[test]
+fn walk_toward_the_boundary_and_toward_lock() {
+    let mut g = rng(25);
+    for _ in 0..200 {
+        let axes = random_axes(&mut g, 0.2);
+        let solver = DavenportSolver::new(axes).unwrap();
+        let [n1, n2, n3] = solver.axes().map(|u| u.into_inner());
+        let a = n1.dot(&n3) - n1.dot(&n2) * n2.dot(&n3);
+        let b = n1.dot(&n2.cross(&n3));
+        let ext = b.atan2(a);
+        let (a1, a3) = (random_angle(&mut g), random_angle(&mut g));
+        let mut step = 0.1;
+        while step > 1e-16 {
+            for a2 in [ext + step, ext - step, ext + std::f64::consts::PI + step] {
+                let r = solver.compose([a1, a2, a3]);
+                let d = solver.decompose(&r);
+                assert!(d.is_reachable(), "step {step:e}: {d:?}");
+                for set in d.sets() {
+                    let res = residual(&solver.compose(*set), &r);
+                    assert!(res < 1e-13, "step {step:e}: residual {res:e}");
+                }
+            }
+            step *= 0.5;
+        }
+    }
+    // Toward a lock: the proper axes n1 = n3 with the middle angle stepped toward 0.
+    let axes = [
+        Vector3::new(0.1, 0.3, 1.0),
+        Vector3::new(1.0, -0.2, 0.4),
+        Vector3::new(0.1, 0.3, 1.0),
+    ];
+    let solver = DavenportSolver::new(axes).unwrap();
+    let mut a2 = 0.1f64;
+    while a2 > 0.0 {
+        let r = solver.compose([0.9, a2, -2.0]);
+        let d = solver.decompose(&r);
+        for set in d.sets() {
+            let res = residual(&solver.compose(*set), &r);
+            assert!(res < 1e-14, "a2 {a2:e}: residual {res:e} {d:?}");
+        }
+        a2 = if a2 > 1e-300 { a2 * 0.5 } else { 0.0 };
+    }
+}
+
+#[test]
+fn invalid_axes_are_refused() {
+    let z = Vector3::z();
+    let x = Vector3::x();
+    assert_eq!(
+        DavenportSolver::new([z, Vector3::zeros(), x]).unwrap_err(),
+        Error::ZeroAxis {
+            axis: 1,
+            magnitude: 0.0
+        }
+    );
+    assert!(matches!(
+        DavenportSolver::new([z, x, Vector3::new(f64::NAN, 0.0, 1.0)]),
+        Err(Error::NonFinite {
+            what: "axis n3",
+            index: 0
+        })
+    ));
+    assert!(matches!(
+        DavenportSolver::new([z, z * -3.0, x]),
+        Err(Error::ParallelAxes { first: 0, .. })
+    ));
+    let err = DavenportSolver::new([z, x, Vector3::new(1.0, 1e-10, 0.0)]).unwrap_err();
+    assert!(
+        matches!(err, Error::ParallelAxes { first: 1, sine, .. } if (sine - 1e-10).abs() < 1e-15)
+    );
+    assert!(err.to_string().contains("n2 and n3"), "{err}");
+    // n1 = n3 is proper Euler and allowed; huge and tiny norms are normalized.
+    assert!(DavenportSolver::new([z, x, z]).is_ok());
+    let s =
+        DavenportSolver::new([z * 1e300, x * 1e-300, Vector3::new(0.0, 1e-310, 1e-310)]).unwrap();
+    assert!((s.axes()[2].into_inner() - Vector3::new(0.0, 1.0, 1.0).normalize()).norm() < 1e-15);
+    let bad = Tolerances {
+        parallel: -1.0,
+        ..Tolerances::default()
+    };
+    assert!(matches!(
+        DavenportSolver::with_tolerances([z, x, z], Frame::Intrinsic, &bad),
+        Err(Error::BadTolerance {
+            what: "parallel",
+            ..
+        })
+    ));
+    let solver = DavenportSolver::new([z, x, z]).unwrap();
+    let mut m = Matrix3::identity();
+    m[(1, 1)] = 1.01;
+    assert!(matches!(
+        solver.decompose_matrix(&m),
+        Err(Error::NotOrthonormal { .. })
+    ));
+    assert!(matches!(
+        solver.decompose_matrix(&-Matrix3::identity()),
+        Err(Error::NotProperRotation { .. })
+    ));
+}
+
+#[test]
+fn nearly_orthonormal_input_and_projection() {
+    let solver = DavenportSolver::new(paper_axes()).unwrap();
+    let r = paper_rotation();
+    let mut m = *r.matrix();
+    m[(0, 0)] += 1e-9;
+    let d = solver.decompose_matrix(&m).unwrap();
+    assert_eq!(d.sets().len(), 2);
+    m[(0, 0)] += 1e-4;
+    let err = solver.decompose_matrix(&m).unwrap_err();
+    assert!(matches!(err, Error::NotOrthonormal { deviation, .. } if deviation > 1e-4));
+    let p = dual_euler::rotation::nearest_rotation(&m).unwrap();
+    assert!(dual_euler::rotation::orthonormality_deviation(p.matrix()) < 1e-15);
+    assert!((p.matrix().determinant() - 1.0).abs() < 1e-15);
+    assert!(residual(&p, &r) < 1e-4);
+    // A reflection projects onto a rotation too; a rank-one matrix has no unique answer.
+    let refl = Matrix3::from_diagonal(&Vector3::new(1.0f64, 1.0, -1.0));
+    assert!(
+        (dual_euler::rotation::nearest_rotation(&refl)
+            .unwrap()
+            .matrix()
+            .determinant()
+            - 1.0)
+            .abs()
+            < 1e-15
+    );
+    let rank1 = Vector3::new(1.0, 2.0, 3.0) * Vector3::new(1.0, 0.0, 1.0).transpose();
+    assert!(matches!(
+        dual_euler::rotation::nearest_rotation(&rank1),
+        Err(Error::NoNearestRotation { .. })
+    ));
+}
