@@ -35,7 +35,7 @@
 //! use dual_euler::euler::Convention;
 //! use nalgebra::{Rotation3, Vector3};
 //! let zxz: Convention = "ZXZ".parse()?;
-//! let r = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.1)
+//! let r = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.1f64)
 //!     * Rotation3::from_axis_angle(&Vector3::x_axis(), 0.2)
 //!     * Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3);
 //! let [a, b, c] = zxz.decompose(&r).primary();
