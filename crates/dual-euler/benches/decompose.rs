@@ -32,7 +32,10 @@ fn inputs() -> Vec<Rotation3<f64>> {
 
 fn standard(c: &mut Criterion) {
     let rs = inputs();
-    let qs: Vec<_> = rs.iter().map(UnitQuaternion::from_rotation_matrix).collect();
+    let qs: Vec<_> = rs
+        .iter()
+        .map(UnitQuaternion::from_rotation_matrix)
+        .collect();
     let mut group = c.benchmark_group("standard");
     group.throughput(Throughput::Elements(N as u64));
     for name in ["ZXZ", "xyz"] {
