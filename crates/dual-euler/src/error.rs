@@ -86,6 +86,16 @@ pub enum Error {
         /// The smallest singular value found (NaN when the SVD did not converge).
         smallest_singular_value: f64,
     },
+    /// A 4x4 matrix is not a homogeneous rigid motion: its last row differs from `0 0 0 1`.
+    #[error(
+        "{what} is not a homogeneous transform: last row differs from (0, 0, 0, 1) by {deviation:e}"
+    )]
+    NotHomogeneous {
+        /// The argument.
+        what: &'static str,
+        /// `max_j |row3_j - (0, 0, 0, 1)_j|`.
+        deviation: f64,
+    },
     /// A convention name is not one of the 24 (`"ZXZ"`, `"xyz"`, ...).
     #[error(
         "convention {name:?} is not one of the 24: give three of X, Y, Z (upper case: intrinsic, lower case: extrinsic) with no axis repeated twice in a row"

@@ -7,6 +7,7 @@ pub mod davenport;
 pub mod error;
 pub mod euler;
 pub mod rotation;
+pub mod screw;
 pub mod tolerance;
 
 pub use davenport::{Davenport, DavenportSolver};

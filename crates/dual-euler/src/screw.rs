@@ -1,0 +1,255 @@
+//! Lines, screws and the dual ZXZ Euler angles of a rigid motion (paper, Section 3).
+//!
+//! A screw about a line `L` is the rotation by `angle` about `L` together with the translation by
+//! `slide` along it (the two commute). About the z and x axes:
+//! `Z(theta, s) = R_z(theta) T_z(s)`, `X(gamma, a) = R_x(gamma) T_x(a)`.
+//!
+//! # Dual ZXZ Euler angles
+//! [`dual_zxz`] solves `T = Z(b, sb) X(g, sg) Z(d, sd)` for a rigid motion `T = (R, t)`. The
+//! angles are the ZXZ Euler angles of `R` (both sets, see [`crate::euler`]); the translation is
+//! `t = sb z + sg u + sd R z` with `u = R_z(b) x = (z x R z) / sin g`, the common normal of the z
+//! axis and its image `R z`, so `sg = u . t`, and projecting `t - sg u` on `z + R z` and `z - R z`
+//! gives `(sb + sd)(1 + cos g)` and `(sb - sd)(1 - cos g)`. Next to parallel axes one of the two
+//! combinations is ill-conditioned (error about `eps |t| / sin g`), but the motion depends on it
+//! only through `sin g`, so the result still composes back to rounding.
+//! When the z axis and its image are parallel (`sin g = 0`, gimbal lock of `R`) the common normal
+//! is not unique: the result is then [`DualZxz::Parallel`], which names the determined
+//! combinations (`b +- d` and `sb +- sd`) and gives a representative that composes back.
+
+use crate::error::{Error, Result};
+use crate::euler::{Combination, Convention, EulerAngles, wrap};
+use crate::rotation::{check_finite, check_rotation_named, unit_axis};
+use crate::to_f64;
+use crate::tolerance::Tolerances;
+use nalgebra::{
+    Isometry3, Matrix4, RealField, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+};
+
+/// A line in space: a unit direction and the point of the line nearest the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Line<T: RealField + Copy> {
+    direction: Unit<Vector3<T>>,
+    point: Vector3<T>,
+}
+
+impl<T: RealField + Copy> Line<T> {
+    /// The line through `point` along `direction` (any non-zero length). Fails on non-finite
+    /// entries and a zero direction.
+    pub fn new(direction: Vector3<T>, point: Vector3<T>) -> Result<Self> {
+        let direction = unit_axis(&direction, 0)?;
+        check_finite(point.as_slice(), "line point")?;
+        let d = direction.into_inner();
+        Ok(Self {
+            direction,
+            point: point - d * d.dot(&point),
+        })
+    }
+
+    /// The z axis.
+    pub fn z_axis() -> Self {
+        Self {
+            direction: Vector3::z_axis(),
+            point: Vector3::zeros(),
+        }
+    }
+
+    /// The unit direction.
+    pub fn direction(&self) -> Unit<Vector3<T>> {
+        self.direction
+    }
+
+    /// The point of the line nearest the origin.
+    pub fn point(&self) -> Vector3<T> {
+        self.point
+    }
+
+    /// Plucker coordinates `(d, m)`: the unit direction and the moment `m = p x d`.
+    pub fn plucker(&self) -> (Vector3<T>, Vector3<T>) {
+        let d = self.direction.into_inner();
+        (d, self.point.cross(&d))
+    }
+
+    /// The screw motion about this line: rotation by `s.angle`, translation by `s.slide`.
+    pub fn motion(&self, s: Screw<T>) -> Isometry3<T> {
+        let d = self.direction.into_inner();
+        let rot = UnitQuaternion::from_axis_angle(&self.direction, s.angle);
+        // Rotation about the line through `point`: x -> R (x - p) + p, then slide along d.
+        let t = self.point - rot * self.point + d * s.slide;
+        Isometry3::from_parts(Translation3::from(t), rot)
+    }
+}
+
+/// A screw displacement (dual angle `angle + eps slide`): rotation angle and slide along a line.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Screw<T> {
+    /// Rotation angle (radians).
+    pub angle: T,
+    /// Translation along the line.
+    pub slide: T,
+}
+
+impl<T> Screw<T> {
+    /// A screw from its angle and slide.
+    pub const fn new(angle: T, slide: T) -> Self {
+        Self { angle, slide }
+    }
+}
+
+/// Checks a 4x4 homogeneous matrix: finite, last row `0 0 0 1` (within `tol.orthonormality`),
+/// and a rotation block (see [`crate::rotation::check_rotation`]).
+pub fn check_rigid<T: RealField + Copy>(
+    m: &Matrix4<T>,
+    tol: &Tolerances<T>,
+) -> Result<Isometry3<T>> {
+    let what = "transform";
+    check_finite(m.transpose().as_slice(), what)?;
+    let expected = [T::zero(), T::zero(), T::zero(), T::one()];
+    let deviation = (0..4).fold(T::zero(), |acc, j| acc.max((m[(3, j)] - expected[j]).abs()));
+    if deviation > tol.orthonormality {
+        return Err(Error::NotHomogeneous {
+            what,
+            deviation: to_f64(deviation),
+        });
+    }
+    let r = check_rotation_named(
+        &m.fixed_view::<3, 3>(0, 0).into_owned(),
+        "rotation part of transform",
+        tol,
+    )?;
+    let t = Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
+    Ok(Isometry3::from_parts(
+        Translation3::from(t),
+        UnitQuaternion::from_rotation_matrix(&r),
+    ))
+}
+
+/// `Z(b, sb) X(g, sg) Z(d, sd)`.
+pub fn compose_dual_zxz<T: RealField + Copy>(s: [Screw<T>; 3]) -> Isometry3<T> {
+    let z = |sc: Screw<T>| {
+        Isometry3::from_parts(
+            Translation3::new(T::zero(), T::zero(), sc.slide),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), sc.angle),
+        )
+    };
+    let x = Isometry3::from_parts(
+        Translation3::new(s[1].slide, T::zero(), T::zero()),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), s[1].angle),
+    );
+    z(s[0]) * x * z(s[2])
+}
+
+/// The family of dual ZXZ angles when the z axis and its image are parallel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ParallelFamily<T> {
+    /// A member that composes back: `d = 0`, `sd = 0`.
+    pub representative: [Screw<T>; 3],
+    /// `Sum` when `R z = z` (`b + d` and `sb + sd` determined), `Difference` when `R z = -z`.
+    pub combination: Combination,
+    /// The value of `b +- d`.
+    pub angle_value: T,
+    /// The value of `sb +- sd`.
+    pub slide_value: T,
+    /// `true` when the two axes coincide (the lines are the same): then the common normal, and
+    /// so `b` itself, is free too (`sg = 0`); otherwise `b` is fixed by the direction from the
+    /// z axis to its image (up to `b + pi` with `sg -> -sg`, `g -> -g`).
+    pub coaxial: bool,
+}
+
+/// Dual ZXZ Euler angles of a rigid motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum DualZxz<T> {
+    /// Two sets `[Z(b, sb), X(g, sg), Z(d, sd)]`: the first with `g` in `[0, pi]`.
+    Regular {
+        /// The two sets.
+        sets: [[Screw<T>; 3]; 2],
+    },
+    /// The z axis and its image are parallel; see [`ParallelFamily`].
+    Parallel(ParallelFamily<T>),
+}
+
+/// Dual ZXZ Euler angles of `t` (see the module docs), with the default tolerances.
+pub fn dual_zxz<T: RealField + Copy>(t: &Isometry3<T>) -> DualZxz<T> {
+    dual_zxz_with(t, &Tolerances::default())
+}
+
+/// Dual ZXZ Euler angles with explicit tolerances (`gimbal_lock` decides parallel axes).
+pub fn dual_zxz_with<T: RealField + Copy>(t: &Isometry3<T>, tol: &Tolerances<T>) -> DualZxz<T> {
+    let zxz = Convention::parse("ZXZ").unwrap_or_else(|_| unreachable_zxz());
+    let r: Rotation3<T> = t.rotation.to_rotation_matrix();
+    let tr = t.translation.vector;
+    let z = Vector3::z();
+    let rz = r * z;
+    match zxz.decompose_with(&r, tol) {
+        EulerAngles::Regular { primary, alternate } => {
+            let [b, g, d] = primary;
+            // u = R_z(b) x = (z x w) / sin g is the unit common normal (w = R z), the same
+            // entries the Euler angle b was read from.
+            let s_sq = rz.x * rz.x + rz.y * rz.y;
+            let sin_g = s_sq.sqrt();
+            let u = Vector3::new(-rz.y / sin_g, rz.x / sin_g, T::zero());
+            let sg = u.dot(&tr);
+            let rest = tr - u * sg; // = sb z + sd w
+            // Project on z + w and z - w (orthogonal): (sb + sd)(1 + cos g) and
+            // (sb - sd)(1 - cos g). The small one of 1 -+ cos g is formed as sin^2 g / (1 +- cos g),
+            // so the ill-conditioned combination carries the error, which the motion barely feels.
+            let wz = rz.z;
+            let (minus, plus) = if wz >= T::zero() {
+                (s_sq / (T::one() + wz), T::one() + wz)
+            } else {
+                (T::one() - wz, s_sq / (T::one() - wz))
+            };
+            let sum = (rz.x * rest.x + rz.y * rest.y + plus * rest.z) / plus;
+            let diff = (-rz.x * rest.x - rz.y * rest.y + minus * rest.z) / minus;
+            let half: T = nalgebra::convert(0.5);
+            let sb = (sum + diff) * half;
+            let sd = (sum - diff) * half;
+            let [b2, g2, d2] = alternate;
+            DualZxz::Regular {
+                sets: [
+                    [Screw::new(b, sb), Screw::new(g, sg), Screw::new(d, sd)],
+                    [Screw::new(b2, sb), Screw::new(g2, -sg), Screw::new(d2, sd)],
+                ],
+            }
+        }
+        EulerAngles::GimbalLock(lock) => {
+            let sign: T = lock.combination.sign();
+            let g = lock.representative[1];
+            // The image of the z axis is parallel to it at distance |t_perp|; the common normal
+            // points along t_perp.
+            let perp = Vector3::new(tr.x, tr.y, T::zero());
+            let dist = perp.norm();
+            let coaxial = dist <= tol.gimbal_lock * (T::one() + tr.norm());
+            let b = if coaxial {
+                lock.value
+            } else {
+                perp.y.atan2(perp.x)
+            };
+            let sg = if coaxial { T::zero() } else { dist };
+            let d = wrap(sign * (lock.value - b));
+            // Z(b, sb) X(g, sg) Z(d, 0): the z slide of the product is sb (+z) and t . z.
+            let slide_value = tr.z;
+            let representative = [
+                Screw::new(b, slide_value),
+                Screw::new(g, sg),
+                Screw::new(d, T::zero()),
+            ];
+            DualZxz::Parallel(ParallelFamily {
+                representative,
+                combination: lock.combination,
+                angle_value: lock.value,
+                slide_value,
+                coaxial,
+            })
+        }
+    }
+}
+
+#[cold]
+fn unreachable_zxz() -> Convention {
+    // "ZXZ" always parses; this keeps the function total without a panic path.
+    Convention::all()[9]
+}
