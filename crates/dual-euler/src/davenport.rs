@@ -503,10 +503,9 @@ impl<T: RealField + Copy> DavenportSolver<T> {
 
     fn unreachable(&self, m: &Matrix3<T>, w: T) -> Davenport<T> {
         let angles = self.nearest(m, w);
-        let composed = compose_product([self.n1, self.n2, self.n3], angles);
         Davenport::Unreachable {
             nearest: self.order(angles),
-            residual: residual(&composed, m),
+            residual: residual(self.compose_p(angles).matrix(), m),
         }
     }
 
@@ -537,9 +536,4 @@ pub fn compose<T: RealField + Copy>(
         Frame::Intrinsic => r(0) * r(1) * r(2),
         Frame::Extrinsic => r(2) * r(1) * r(0),
     }
-}
-
-fn compose_product<T: RealField + Copy>(axes: [Vector3<T>; 3], angles: [T; 3]) -> Matrix3<T> {
-    let r = |k: usize| Rotation3::from_axis_angle(&Unit::new_unchecked(axes[k]), angles[k]);
-    *(r(0) * r(1) * r(2)).matrix()
 }
