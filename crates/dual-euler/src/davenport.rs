@@ -177,6 +177,18 @@ fn rotate<T: RealField + Copy>(n: &Vector3<T>, cs: (T, T), v: &Vector3<T>) -> Ve
     v * cs.0 + n.cross(v) * cs.1 + n * (n.dot(v) * (T::one() - cs.0))
 }
 
+/// The rotation about `n = x x y` closest to a matrix `M` in the Frobenius norm, as the
+/// unnormalized `e^{i a}`, from `M x` and `M y`: `(x.Mx + y.My) + i (y.Mx - x.My)`.
+#[inline(always)]
+fn trace_fit<T: RealField + Copy>(
+    x: &Vector3<T>,
+    y: &Vector3<T>,
+    mx: &Vector3<T>,
+    my: &Vector3<T>,
+) -> (T, T) {
+    (x.dot(mx) + y.dot(my), y.dot(mx) - x.dot(my))
+}
+
 /// `(cos, sin)` of the argument of `z`.
 #[inline(always)]
 fn unit<T: RealField + Copy>(z: (T, T)) -> (T, T) {
@@ -402,12 +414,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             let v = rotate(&self.n1, (a1.0, -a1.1), &v);
             rotate(&self.n2, (a2.0, -a2.1), &v)
         };
-        let mx = back(m * self.x3);
-        let my = back(m * self.y3);
-        (
-            self.x3.dot(&mx) + self.y3.dot(&my),
-            self.y3.dot(&mx) - self.x3.dot(&my),
-        )
+        trace_fit(&self.x3, &self.y3, &back(m * self.x3), &back(m * self.y3))
     }
 
     /// Gauss-Newton steps on all three angles: with the space-frame rates
@@ -461,11 +468,11 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         // a1 is the rotation about n1 closest to M = R R_n2(-a2) (a3 = 0).
         let a2 = unit(z2);
         let fwd = |v: &Vector3<T>| m * rotate(&self.n2, (a2.0, -a2.1), v);
-        let mx = fwd(&self.x1);
-        let my = fwd(&self.y1);
-        let a1 = arg((
-            self.x1.dot(&mx) + self.y1.dot(&my),
-            self.y1.dot(&mx) - self.x1.dot(&my),
+        let a1 = arg(trace_fit(
+            &self.x1,
+            &self.y1,
+            &fwd(&self.x1),
+            &fwd(&self.y1),
         ));
         let combination = if c1 > T::zero() {
             Combination::Sum

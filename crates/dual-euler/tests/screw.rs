@@ -30,13 +30,6 @@ fn rz(a: f64) -> Isometry3<f64> {
     )
 }
 
-fn rx(a: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a),
-    )
-}
-
 #[test]
 fn paper_dual_zxz_identity() {
     // E of equation (8); E T_x(-30) T_z(-50) = R_z(-90) T_z(55) R_x(90) T_x(-25) R_z(90) T_z(65).
@@ -198,7 +191,6 @@ fn lines_validate_and_move_points_correctly() {
     // The z axis screw is Z(theta, s).
     let zs = Line::z_axis().motion(Screw::new(0.3, 0.2));
     assert!(iso_residual(&zs, &(rz(0.3) * tz(0.2))) < 1e-15);
-    let _ = rx(0.0);
 }
 
 #[test]
