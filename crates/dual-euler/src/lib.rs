@@ -6,6 +6,7 @@
 pub mod davenport;
 pub mod error;
 pub mod euler;
+pub mod generalized_dual;
 pub mod rotation;
 pub mod screw;
 pub mod tolerance;
@@ -13,6 +14,7 @@ pub mod tolerance;
 pub use davenport::{Davenport, DavenportSolver};
 pub use error::{Error, Result};
 pub use euler::{Combination, Convention, EulerAngles};
+pub use generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
 pub use tolerance::Tolerances;
 
 /// A scalar as `f64`, for error messages (NaN if it has no `f64` value).

@@ -178,12 +178,20 @@ pub fn dual_zxz<T: RealField + Copy>(t: &Isometry3<T>) -> DualZxz<T> {
 
 /// Dual ZXZ Euler angles with explicit tolerances (`gimbal_lock` decides parallel axes).
 pub fn dual_zxz_with<T: RealField + Copy>(t: &Isometry3<T>, tol: &Tolerances<T>) -> DualZxz<T> {
+    dual_zxz_parts(&t.rotation.to_rotation_matrix(), &t.translation.vector, tol)
+}
+
+/// [`dual_zxz_with`] of the motion `x -> r x + tr`.
+pub(crate) fn dual_zxz_parts<T: RealField + Copy>(
+    r: &Rotation3<T>,
+    tr: &Vector3<T>,
+    tol: &Tolerances<T>,
+) -> DualZxz<T> {
     let zxz = Convention::parse("ZXZ").unwrap_or_else(|_| unreachable_zxz());
-    let r: Rotation3<T> = t.rotation.to_rotation_matrix();
-    let tr = t.translation.vector;
+    let tr = *tr;
     let z = Vector3::z();
     let rz = r * z;
-    match zxz.decompose_with(&r, tol) {
+    match zxz.decompose_with(r, tol) {
         EulerAngles::Regular { primary, alternate } => {
             let [b, g, d] = primary;
             // u = R_z(b) x = (z x w) / sin g is the unit common normal (w = R z), the same
@@ -252,4 +260,10 @@ pub fn dual_zxz_with<T: RealField + Copy>(t: &Isometry3<T>, tol: &Tolerances<T>)
 fn unreachable_zxz() -> Convention {
     // "ZXZ" always parses; this keeps the function total without a panic path.
     Convention::all()[9]
+}
+
+/// The largest absolute entry of the difference of the two motions' 3x4 matrices `[R | t]`.
+pub fn motion_residual<T: RealField + Copy>(a: &Isometry3<T>, b: &Isometry3<T>) -> T {
+    let d = a.to_homogeneous() - b.to_homogeneous();
+    d.iter().fold(T::zero(), |acc, x| acc.max(x.abs()))
 }

@@ -1,0 +1,568 @@
+//! Generalized dual Euler angles: a rigid motion as three screws about three arbitrary lines
+//! (paper, Sections 2 and 3).
+//!
+//! # The equation
+//! Given lines `L1, L2, L3` (unit directions `n_i` through points `p_i`) and a rigid motion
+//! `T = (R, t)`, find screws `(a_i, d_i)` with
+//!
+//! ```text
+//! T = S_L1(a1, d1) S_L2(a2, d2) S_L3(a3, d3),   S_L(a, d): x -> R_n(a) (x - p) + p + d n.
+//! ```
+//!
+//! The rotation part is the generalized Euler problem `R = R_n1(a1) R_n2(a2) R_n3(a3)`, solved
+//! by [`DavenportSolver`]. A motion about lines fixed in space in the other order is this
+//! problem with the lines reversed.
+//!
+//! # The method (paper, Section 3: the principle of transference without dual numbers)
+//! Rigid motions `C_i` take the z axis to `L_i` (rotation part: the orthonormal basis completing
+//! `n_i`, translation `p_i`). With `A_1 = C_3^-1 T^-1 C_1`, `A_2 = C_1^-1 C_2`,
+//! `A_3 = C_2^-1 C_3` and their dual ZXZ angles
+//! `A_i = Z(beta_i, s_beta_i) X(gamma_i, s_gamma_i) Z(delta_i, s_delta_i)`
+//! ([`crate::screw::dual_zxz`]), the equation becomes the dual spherical triangle
+//! `X(g1) Z(t1) X(g2) Z(t2) X(g3) Z(t3) = I` with
+//! `t1 = delta_1 + a1 + beta_2`, `t2 = delta_2 + a2 + beta_3`, `t3 = delta_3 + a3 + beta_1`,
+//! all dual. The real parts are Section 2 ([`DavenportSolver`]). The dual parts obey the linear
+//! system (6), `A d_gamma + B d_theta = 0`, whose entries are the partial derivatives of the laws
+//! of cosines (3)-(5) (corrected as in the project's PAPER-NOTES):
+//!
+//! ```text
+//!       [ -s1 c2 - c1 s2 cos t1   -c1 s2 - s1 c2 cos t1    s3                    ]
+//!   A = [  s1                     -c3 s2 - s3 c2 cos t2   -s3 c2 - c3 s2 cos t2  ]
+//!       [ -c3 s1 - s3 c1 cos t3    s2                     -s3 c1 - c3 s1 cos t3  ]
+//!   B = diag(s1 s2 sin t1, s3 s2 sin t2, s3 s1 sin t3)     (s_i = sin g_i, c_i = cos g_i)
+//! ```
+//!
+//! so `d_theta_i = -(A d_gamma)_i / B_ii` and `d1 = d_theta_1 - s_delta_1 - s_beta_2`,
+//! `d2 = d_theta_2 - s_delta_2 - s_beta_3`, `d3 = d_theta_3 - s_delta_3 - s_beta_1`.
+//!
+//! # When `B` is (nearly) singular
+//! By the law of sines the three diagonal entries of `B` are equal, `b = s1 s2 sin t1`, and `b`
+//! vanishes exactly at a gimbal lock (`s1 = 0`) or a double root (`sin t1 = 0`); `s2` and `s3`
+//! are non-zero because consecutive lines are not parallel. The solver never divides by a small
+//! `b`: when `|b| < 1/8` the slides come instead from the equivalent 3x3 system of the product of
+//! exponentials in the space frame,
+//!
+//! ```text
+//! [n1, R1 n2, R1 R2 n3] d = t - c(a),    c(a) = translation of S_L1(a1, 0) S_L2(a2, 0) S_L3(a3, 0),
+//! ```
+//!
+//! whose columns are the joint axes in the current configuration. It is singular exactly when
+//! those axes are coplanar. Then:
+//! - [`GeneralizedDual::DoubleRoot`]: on the orientation's reachability boundary the axes are
+//!   coplanar; the slides are determined up to `free_slides` (a unit vector `v` of slide space,
+//!   `d + lambda v` compose to the same motion), provided `t - c` lies in the plane. If it does
+//!   not, no exact solution exists and the result is [`GeneralizedDual::Unreachable`].
+//! - [`GeneralizedDual::GimbalLock`]: `R n3 = s n1` (`s = +-1`), so joint axes 1 and 3 are
+//!   parallel and only `d1 + s d3` is determined. The angles are no longer a free family as in
+//!   the rotation case: the translation fixes where along it the motion sits, through the scalar
+//!   equation `(R_n1(a1) m) . k = m . w` with `m = n1 x n2`, `k = t - p1 + R p3` and
+//!   `w = R_n2(a2) (p3 - p2) + p2 - p1`, that is `P cos a1 + Q sin a1 = C`: zero, one or two
+//!   solutions, or every `a1` when `P = Q = C = 0` (joint lines 1 and 3 coincide).
+//!
+//! # Example: screws about three lines, composed and decomposed
+//! ```
+//! use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+//! use dual_euler::screw::{Line, Screw, motion_residual};
+//! use nalgebra::Vector3;
+//! let lines = [
+//!     Line::new(Vector3::new(0.0, 0.3, 1.0), Vector3::new(1.0, 0.0, 0.0))?,
+//!     Line::new(Vector3::new(1.0, 0.0, 0.2), Vector3::new(0.0, 2.0, 0.0))?,
+//!     Line::new(Vector3::new(0.1, 1.0, 0.0), Vector3::new(0.0, 0.0, -1.0))?,
+//! ];
+//! let solver = GeneralizedDualSolver::new(lines)?;
+//! let known = [Screw::new(0.4, 1.5), Screw::new(-1.1, 0.3), Screw::new(2.0, -0.7)];
+//! let t = solver.compose(known);
+//! let GeneralizedDual::Regular { sets } = solver.decompose(&t) else { panic!("regular") };
+//! for set in sets {
+//!     assert!(motion_residual(&solver.compose(set), &t) < 1e-12);
+//! }
+//! assert!(sets.iter().any(|s| (0..3).all(|i| (s[i].angle - known[i].angle).abs() < 1e-10
+//!     && (s[i].slide - known[i].slide).abs() < 1e-10)));
+//! # Ok::<(), dual_euler::Error>(())
+//! ```
+
+use crate::davenport::{Davenport, DavenportSolver};
+use crate::error::Result;
+use crate::euler::{Frame, GimbalLock, wrap};
+use crate::rotation::complete_basis;
+use crate::screw::{DualZxz, Line, Screw, check_rigid, dual_zxz_parts, motion_residual};
+use crate::tolerance::Tolerances;
+use nalgebra::{Isometry3, Matrix3, Matrix4, Matrix6, RealField, Rotation3, Vector3, Vector6};
+
+/// The outcome of a generalized dual Euler decomposition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum GeneralizedDual<T> {
+    /// Two exact solutions `[(a1, d1), (a2, d2), (a3, d3)]`, in the order of
+    /// [`Davenport::Regular`] for the angles.
+    Regular {
+        /// The two solutions.
+        sets: [[Screw<T>; 3]; 2],
+    },
+    /// The orientation is a double root: one set of angles, and the joint axes are coplanar, so
+    /// the slides are determined only up to `free_slides`.
+    DoubleRoot {
+        /// The solution with the smallest slides (`|d|` minimal).
+        set: [Screw<T>; 3],
+        /// Unit vector `v` in `(d1, d2, d3)`, the right singular vector of the smallest singular
+        /// value of `[n1, R1 n2, R1 R2 n3]`: `set` with slides `d + lambda v` is exact too (to
+        /// `lambda` times that singular value, zero at the exact double root).
+        free_slides: Vector3<T>,
+    },
+    /// `R n3 = +-n1`; see [`DualGimbalLock`].
+    GimbalLock(DualGimbalLock<T>),
+    /// No exact solution; the nearest one: the angles of [`Davenport::Unreachable`] (or of the
+    /// double root or lock) with least-squares slides.
+    Unreachable {
+        /// The nearest solution.
+        nearest: [Screw<T>; 3],
+        /// [`motion_residual`] of `nearest` against the input.
+        residual: T,
+    },
+}
+
+/// Gimbal lock of a generalized dual decomposition: joint axes 1 and 3 are parallel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DualGimbalLock<T> {
+    /// The rotation family: `a1 + a3` (`Sum`) or `a1 - a3` (`Difference`) is fixed.
+    pub rotation: GimbalLock<T>,
+    /// The members of the family that also match the translation: two roots of
+    /// `P cos a1 + Q sin a1 = C` (equal when it has a double root), each with `d3 = 0`.
+    pub sets: [[Screw<T>; 3]; 2],
+    /// Unit vector in `(d1, d2, d3)`, `(1, 0, -s) / sqrt 2`: only `d1 + s d3` is determined.
+    pub free_slides: Vector3<T>,
+    /// `true` when joint lines 1 and 3 coincide: then every member of the rotation family (with
+    /// `d2` and `d1 + s d3` as in `sets`) is a solution, and `sets` holds the one with `a3 = 0`.
+    pub angle_free: bool,
+}
+
+impl<T: RealField + Copy> GeneralizedDual<T> {
+    /// The exact solutions: two, one (double root) or the two lock members; none when
+    /// unreachable.
+    pub fn sets(&self) -> &[[Screw<T>; 3]] {
+        match self {
+            GeneralizedDual::Regular { sets } => sets,
+            GeneralizedDual::DoubleRoot { set, .. } => core::slice::from_ref(set),
+            GeneralizedDual::GimbalLock(lock) => &lock.sets,
+            GeneralizedDual::Unreachable { .. } => &[],
+        }
+    }
+
+    /// Whether an exact solution exists.
+    pub fn is_reachable(&self) -> bool {
+        !matches!(self, GeneralizedDual::Unreachable { .. })
+    }
+}
+
+/// A solver for one line triple: what depends only on the lines is computed once here.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GeneralizedDualSolver<T: RealField + Copy> {
+    lines: [Line<T>; 3],
+    rot: DavenportSolver<T>,
+    tol: Tolerances<T>,
+    /// Rotation parts of `C_1` and `C_3` (columns `x, y, n`).
+    q1: Matrix3<T>,
+    q3: Matrix3<T>,
+    /// Dual ZXZ angles of `A_2 = C_1^-1 C_2` and `A_3 = C_2^-1 C_3`, and sin/cos of their gammas.
+    z2: [Screw<T>; 3],
+    z3: [Screw<T>; 3],
+    g2: (T, T),
+    g3: (T, T),
+}
+
+/// Below this `|b| = |sin g1 sin g2 sin t1|` the slides come from the space-frame system.
+const B_SWITCH: f64 = 0.125;
+
+fn basis<T: RealField + Copy>(n: &Vector3<T>) -> Matrix3<T> {
+    let (x, y) = complete_basis(n);
+    Matrix3::from_columns(&[x, y, *n])
+}
+
+fn first_set<T: RealField + Copy>(z: DualZxz<T>) -> [Screw<T>; 3] {
+    match z {
+        DualZxz::Regular { sets } => sets[0],
+        DualZxz::Parallel(family) => family.representative,
+    }
+}
+
+/// The space-frame slide system of one angle set: `M = [n1, R1 n2, R1 R2 n3]`, `r = t - c(a)`.
+struct SlideSystem<T: RealField + Copy> {
+    m: Matrix3<T>,
+    r: Vector3<T>,
+}
+
+impl<T: RealField + Copy> GeneralizedDualSolver<T> {
+    /// A solver with the default tolerances. Fails when consecutive lines are parallel
+    /// ([`crate::Error::ParallelAxes`], judged on the directions as in [`DavenportSolver`]).
+    pub fn new(lines: [Line<T>; 3]) -> Result<Self> {
+        Self::with_tolerances(lines, &Tolerances::default())
+    }
+
+    /// A solver with explicit tolerances.
+    pub fn with_tolerances(lines: [Line<T>; 3], tol: &Tolerances<T>) -> Result<Self> {
+        let dirs = lines.map(|l| l.direction().into_inner());
+        let rot = DavenportSolver::with_tolerances(dirs, Frame::Intrinsic, tol)?;
+        let tol = *rot.tolerances();
+        let q = dirs.map(|n| basis(&n));
+        let p = lines.map(|l| l.point());
+        // C_a^-1 C_b: rotation Q_a^T Q_b, translation Q_a^T (p_b - p_a).
+        let rel = |a: usize, b: usize| {
+            let r = Rotation3::from_matrix_unchecked(q[a].tr_mul(&q[b]));
+            first_set(dual_zxz_parts(&r, &q[a].tr_mul(&(p[b] - p[a])), &tol))
+        };
+        let z2 = rel(0, 1);
+        let z3 = rel(1, 2);
+        Ok(Self {
+            lines,
+            rot,
+            tol,
+            q1: q[0],
+            q3: q[2],
+            z2,
+            z3,
+            g2: z2[1].angle.sin_cos(),
+            g3: z3[1].angle.sin_cos(),
+        })
+    }
+
+    /// The lines.
+    pub fn lines(&self) -> [Line<T>; 3] {
+        self.lines
+    }
+
+    /// The tolerances in use.
+    pub fn tolerances(&self) -> &Tolerances<T> {
+        &self.tol
+    }
+
+    /// `S_L1(a1, d1) S_L2(a2, d2) S_L3(a3, d3)`.
+    pub fn compose(&self, screws: [Screw<T>; 3]) -> Isometry3<T> {
+        let [l1, l2, l3] = &self.lines;
+        l1.motion(screws[0]) * l2.motion(screws[1]) * l3.motion(screws[2])
+    }
+
+    /// Decomposes a 4x4 homogeneous matrix after checking it ([`check_rigid`]).
+    pub fn decompose_matrix(&self, m: &Matrix4<T>) -> Result<GeneralizedDual<T>> {
+        Ok(self.decompose(&check_rigid(m, &self.tol)?))
+    }
+
+    /// Decomposes a rigid motion; see the module docs for the method and the cases.
+    pub fn decompose(&self, t: &Isometry3<T>) -> GeneralizedDual<T> {
+        let r = t.rotation.to_rotation_matrix();
+        match self.rot.decompose(&r) {
+            Davenport::Regular { sets } => self.regular(t, &r, sets),
+            Davenport::DoubleRoot { set } => self.singular(t, set),
+            Davenport::GimbalLock(lock) => self.gimbal_lock(t, &r, lock),
+            Davenport::Unreachable { nearest, .. } => self.unreachable(t, nearest),
+        }
+    }
+
+    fn regular(&self, t: &Isometry3<T>, r: &Rotation3<T>, sets: [[T; 3]; 2]) -> GeneralizedDual<T> {
+        // A_1 = C_3^-1 T^-1 C_1: rotation Q3^T R^T Q1, translation Q3^T (R^T (p1 - t) - p3).
+        let p1 = self.lines[0].point();
+        let p3 = self.lines[2].point();
+        let rt = r.matrix().transpose();
+        let a1_rot = Rotation3::from_matrix_unchecked(self.q3.tr_mul(&(rt * self.q1)));
+        let a1_tr = self.q3.tr_mul(&(rt * (p1 - t.translation.vector) - p3));
+        let z1 = first_set(dual_zxz_parts(&a1_rot, &a1_tr, &self.tol));
+        let g1 = z1[1].angle.sin_cos();
+        let mut out = [[Screw::new(T::zero(), T::zero()); 3]; 2];
+        for (k, a) in sets.iter().enumerate() {
+            match self.transference(&z1, g1, a) {
+                Some(d) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
+                None => {
+                    let sys = self.slide_system(t, a);
+                    match min_norm(&sys.m, &sys.r, self.tol.parallel) {
+                        (d, _, false) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
+                        // Coplanar joint axes: the two roots are about to merge.
+                        (_, _, true) => return self.singular(t, sets[k]),
+                    }
+                }
+            }
+        }
+        GeneralizedDual::Regular { sets: out }
+    }
+
+    /// Equation (6), or `None` when `|b|` is too small to divide by.
+    fn transference(&self, z1: &[Screw<T>; 3], g1: (T, T), a: &[T; 3]) -> Option<[T; 3]> {
+        let (z2, z3) = (&self.z2, &self.z3);
+        let (s1, c1) = g1;
+        let (s2, c2) = self.g2;
+        let (s3, c3) = self.g3;
+        let (st1, ct1) = (z1[2].angle + a[0] + z2[0].angle).sin_cos();
+        let (st2, ct2) = (z2[2].angle + a[1] + z3[0].angle).sin_cos();
+        let (st3, ct3) = (z3[2].angle + a[2] + z1[0].angle).sin_cos();
+        let b = [s1 * s2 * st1, s3 * s2 * st2, s3 * s1 * st3];
+        let switch: T = nalgebra::convert(B_SWITCH);
+        if b.iter().any(|x| x.abs() < switch) {
+            return None;
+        }
+        let dg = [z1[1].slide, z2[1].slide, z3[1].slide];
+        let row = [
+            [-s1 * c2 - c1 * s2 * ct1, -c1 * s2 - s1 * c2 * ct1, s3],
+            [s1, -c3 * s2 - s3 * c2 * ct2, -s3 * c2 - c3 * s2 * ct2],
+            [-c3 * s1 - s3 * c1 * ct3, s2, -s3 * c1 - c3 * s1 * ct3],
+        ];
+        let dt: [T; 3] = core::array::from_fn(|i| {
+            -(row[i][0] * dg[0] + row[i][1] * dg[1] + row[i][2] * dg[2]) / b[i]
+        });
+        Some([
+            dt[0] - z1[2].slide - z2[0].slide,
+            dt[1] - z2[2].slide - z3[0].slide,
+            dt[2] - z3[2].slide - z1[0].slide,
+        ])
+    }
+
+    fn slide_system(&self, t: &Isometry3<T>, a: &[T; 3]) -> SlideSystem<T> {
+        let [l1, l2, l3] = &self.lines;
+        let r1 = Rotation3::from_axis_angle(&l1.direction(), a[0]);
+        let r12 = r1 * Rotation3::from_axis_angle(&l2.direction(), a[1]);
+        let m = Matrix3::from_columns(&[
+            l1.direction().into_inner(),
+            r1 * l2.direction().into_inner(),
+            r12 * l3.direction().into_inner(),
+        ]);
+        let zero = self.compose(core::array::from_fn(|i| Screw::new(a[i], T::zero())));
+        SlideSystem {
+            m,
+            r: t.translation.vector - zero.translation.vector,
+        }
+    }
+
+    /// The length scale that translation residuals are judged against.
+    fn scale(&self, t: &Isometry3<T>) -> T {
+        self.lines
+            .iter()
+            .fold(T::one() + t.translation.vector.norm(), |acc, l| {
+                acc + l.point().norm()
+            })
+    }
+
+    /// Coplanar joint axes at the angles `a` (a double root).
+    fn singular(&self, t: &Isometry3<T>, a: [T; 3]) -> GeneralizedDual<T> {
+        let sys = self.slide_system(t, &a);
+        let (d, _, _) = min_norm(&sys.m, &sys.r, self.tol.parallel);
+        // At a double root the angles along the null direction of the rotation are known only to
+        // about sqrt(eps) from the orientation, but the translation pins them: refine all six
+        // variables together, then take the minimum-norm slides again.
+        let set = self.polish(t, core::array::from_fn(|i| Screw::new(a[i], d[i])));
+        let a = set.map(|s| s.angle);
+        let sys = self.slide_system(t, &a);
+        let (d, free, _) = min_norm(&sys.m, &sys.r, self.tol.parallel);
+        let set = core::array::from_fn(|i| Screw::new(a[i], d[i]));
+        let res = motion_residual(&self.compose(set), t);
+        // The translation must be met to rounding: a looser test would accept the polish's
+        // trade of a little rotation error for an off-plane translation.
+        let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
+        if res <= exact * self.scale(t) {
+            GeneralizedDual::DoubleRoot {
+                set,
+                free_slides: free,
+            }
+        } else {
+            GeneralizedDual::Unreachable {
+                nearest: set,
+                residual: res,
+            }
+        }
+    }
+
+    /// Gauss-Newton on all six variables with minimum-norm steps, while the residual falls.
+    fn polish(&self, t: &Isometry3<T>, set: [Screw<T>; 3]) -> [Screw<T>; 3] {
+        let (mut best, mut best_res) = (set, motion_residual(&self.compose(set), t));
+        for _ in 0..6 {
+            let next = self.gauss_newton(t, &best);
+            let res = motion_residual(&self.compose(next), t);
+            if res < best_res {
+                (best, best_res) = (next, res);
+            } else {
+                break;
+            }
+        }
+        best
+    }
+
+    /// One step: with the space-frame joint axes `w_i` through points `q_i` at the current
+    /// configuration, a change `da_i` moves the pose by the twist `(w_i, w_i x (t - q_i)) da_i`
+    /// and `dd_i` by `(0, w_i) dd_i`.
+    fn gauss_newton(&self, t: &Isometry3<T>, set: &[Screw<T>; 3]) -> [Screw<T>; 3] {
+        let [l1, l2, l3] = &self.lines;
+        let s1 = l1.motion(set[0]);
+        let s12 = s1 * l2.motion(set[1]);
+        let now = s12 * l3.motion(set[2]);
+        let w = [
+            l1.direction().into_inner(),
+            s1.rotation * l2.direction().into_inner(),
+            s12.rotation * l3.direction().into_inner(),
+        ];
+        let q = [
+            l1.point(),
+            s1.transform_point(&l2.point().into()).coords,
+            s12.transform_point(&l3.point().into()).coords,
+        ];
+        let tx = now.translation.vector;
+        let mut jac = Matrix6::zeros();
+        for i in 0..3 {
+            let v = w[i].cross(&(tx - q[i]));
+            for k in 0..3 {
+                jac[(k, i)] = w[i][k];
+                jac[(k + 3, i)] = v[k];
+                jac[(k + 3, i + 3)] = w[i][k];
+            }
+        }
+        let e = t.rotation.to_rotation_matrix().matrix()
+            * now.rotation.to_rotation_matrix().matrix().transpose();
+        let half: T = nalgebra::convert(0.5);
+        let dt = t.translation.vector - tx;
+        let err = Vector6::new(
+            (e[(2, 1)] - e[(1, 2)]) * half,
+            (e[(0, 2)] - e[(2, 0)]) * half,
+            (e[(1, 0)] - e[(0, 1)]) * half,
+            dt.x,
+            dt.y,
+            dt.z,
+        );
+        let eps = T::default_epsilon() * nalgebra::convert(64.0);
+        match jac.svd(true, true).solve(&err, eps) {
+            Ok(d) => core::array::from_fn(|i| {
+                Screw::new(wrap(set[i].angle + d[i]), set[i].slide + d[i + 3])
+            }),
+            Err(_) => *set,
+        }
+    }
+
+    fn unreachable(&self, t: &Isometry3<T>, a: [T; 3]) -> GeneralizedDual<T> {
+        let sys = self.slide_system(t, &a);
+        let (d, _, _) = min_norm(&sys.m, &sys.r, self.tol.parallel);
+        let nearest = core::array::from_fn(|i| Screw::new(a[i], d[i]));
+        GeneralizedDual::Unreachable {
+            nearest,
+            residual: motion_residual(&self.compose(nearest), t),
+        }
+    }
+
+    fn gimbal_lock(
+        &self,
+        t: &Isometry3<T>,
+        r: &Rotation3<T>,
+        lock: GimbalLock<T>,
+    ) -> GeneralizedDual<T> {
+        let [l1, l2, l3] = &self.lines;
+        let (n1, n2) = (l1.direction(), l2.direction());
+        let (p1, p2, p3) = (l1.point(), l2.point(), l3.point());
+        let s: T = lock.combination.sign();
+        let a2 = lock.representative[1];
+        let m = n1.cross(&n2);
+        let k = t.translation.vector - p1 + r * p3;
+        let w = Rotation3::from_axis_angle(&n2, a2) * (p3 - p2) + p2 - p1;
+        // (R_n1(a1) m) . k = cos a1 (m . k) + sin a1 ((n1 x m) . k), as n1 . m = 0.
+        let pc = m.dot(&k);
+        let qs = n1.cross(&m).dot(&k);
+        let c = m.dot(&w);
+        let rho = pc.hypot(qs);
+        let scale = self.scale(t);
+        let tiny = self.tol.parallel * scale;
+        let member = |a1: T| {
+            let a3 = wrap(s * (lock.value - a1));
+            [wrap(a1), a2, a3]
+        };
+        let (roots, angle_free) = if rho <= tiny {
+            (None, c.abs() <= tiny)
+        } else {
+            let phi = qs.atan2(pc);
+            let ratio = c / rho;
+            if ratio.abs() <= T::one() {
+                let half = ratio.acos();
+                (Some([phi - half, phi + half]), false)
+            } else if ratio.abs() <= T::one() + self.tol.parallel {
+                // Tangent within rounding: one double root.
+                let x = if ratio > T::zero() {
+                    phi
+                } else {
+                    phi + T::pi()
+                };
+                (Some([x, x]), false)
+            } else {
+                let best = if ratio > T::zero() {
+                    phi
+                } else {
+                    phi + T::pi()
+                };
+                return self.lock_unreachable(t, member(best));
+            }
+        };
+        let angles = match roots {
+            Some(r) => r.map(member),
+            None if angle_free => [lock.representative; 2],
+            None => return self.lock_unreachable(t, lock.representative),
+        };
+        let mut sets = [[Screw::new(T::zero(), T::zero()); 3]; 2];
+        for (k, a) in angles.iter().enumerate() {
+            let (set, res) = self.lock_slides(t, a);
+            if res > tiny {
+                return GeneralizedDual::Unreachable {
+                    nearest: set,
+                    residual: res,
+                };
+            }
+            sets[k] = set;
+        }
+        let half: T = nalgebra::convert(core::f64::consts::FRAC_1_SQRT_2);
+        GeneralizedDual::GimbalLock(DualGimbalLock {
+            rotation: lock,
+            sets,
+            free_slides: Vector3::new(half, T::zero(), -s * half),
+            angle_free,
+        })
+    }
+
+    /// Slides at a lock: least squares in `(d1 + s d3, d2)` over the columns `n1`, `R1 n2`,
+    /// with `d3 = 0`; returns the set and its residual.
+    fn lock_slides(&self, t: &Isometry3<T>, a: &[T; 3]) -> ([Screw<T>; 3], T) {
+        let sys = self.slide_system(t, a);
+        let u = sys.m.column(0).into_owned();
+        let v = sys.m.column(1).into_owned();
+        let cuv = u.dot(&v);
+        let det = T::one() - cuv * cuv; // >= sin^2 of the n1, n2 angle, bounded below
+        let (ur, vr) = (u.dot(&sys.r), v.dot(&sys.r));
+        let e = (ur - cuv * vr) / det;
+        let d2 = (vr - cuv * ur) / det;
+        let set = [
+            Screw::new(a[0], e),
+            Screw::new(a[1], d2),
+            Screw::new(a[2], T::zero()),
+        ];
+        let res = motion_residual(&self.compose(set), t);
+        (set, res)
+    }
+
+    fn lock_unreachable(&self, t: &Isometry3<T>, a: [T; 3]) -> GeneralizedDual<T> {
+        let (nearest, residual) = self.lock_slides(t, &a);
+        GeneralizedDual::Unreachable { nearest, residual }
+    }
+}
+
+/// Minimum-norm least-squares solution of `M d = r` by SVD, treating singular values below
+/// `tol` (relative to the largest) as zero, and the right singular vector of the smallest
+/// singular value (the null direction when `M` is singular).
+fn min_norm<T: RealField + Copy>(
+    m: &Matrix3<T>,
+    r: &Vector3<T>,
+    tol: T,
+) -> (Vector3<T>, Vector3<T>, bool) {
+    let svd = m.svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return (Vector3::zeros(), Vector3::z(), true);
+    };
+    // Sorted in decreasing order.
+    let s = svd.singular_values;
+    let cut = tol * s[0];
+    let mut d = Vector3::zeros();
+    for i in 0..3 {
+        if s[i] > cut {
+            d += v_t.row(i).transpose() * (u.column(i).dot(r) / s[i]);
+        }
+    }
+    (d, v_t.row(2).transpose(), s[2] <= cut)
+}

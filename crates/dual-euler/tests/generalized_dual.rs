@@ -1,0 +1,438 @@
+//! Generalized dual Euler angles about three lines: constructed answers composed back, the
+//! paper's route against an independent space-frame solve, and the singular cases.
+mod common;
+
+use common::*;
+use dual_euler::Error;
+use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use dual_euler::screw::{Line, Screw, motion_residual};
+use dual_euler::{Davenport, DavenportSolver};
+use nalgebra::{Isometry3, Matrix3, Matrix4, Vector3};
+use rand::Rng;
+use rand::rngs::StdRng;
+
+fn random_point(rng: &mut StdRng, radius: f64) -> Vector3<f64> {
+    random_unit(rng) * rng.random_range(0.0..radius)
+}
+
+fn random_lines(rng: &mut StdRng) -> [Line<f64>; 3] {
+    let axes = random_axes(rng, 0.05);
+    axes.map(|n| Line::new(n, random_point(rng, 10.0)).unwrap())
+}
+
+fn random_screw(rng: &mut StdRng) -> Screw<f64> {
+    Screw::new(random_angle(rng), rng.random_range(-10.0..10.0))
+}
+
+/// The screw motion as a 4x4 matrix, written out independently of `Line::motion`.
+fn screw_matrix(n: &Vector3<f64>, p: &Vector3<f64>, s: Screw<f64>) -> Matrix4<f64> {
+    let r = rot(n, s.angle);
+    let t = p - r * p + n * s.slide;
+    let mut m = Matrix4::identity();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(r.matrix());
+    m.fixed_view_mut::<3, 1>(0, 3).copy_from(&t);
+    m
+}
+
+fn product(lines: &[Line<f64>; 3], s: [Screw<f64>; 3]) -> Matrix4<f64> {
+    (0..3).fold(Matrix4::identity(), |acc, i| {
+        acc * screw_matrix(&lines[i].direction(), &lines[i].point(), s[i])
+    })
+}
+
+fn residual4(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
+    (a - b).iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// The independent method: angles by generalized Euler angles, slides from the product of
+/// exponentials, `[n1, R1 n2, R1 R2 n3] d = t - c`, solved by LU.
+fn independent(lines: &[Line<f64>; 3], t: &Matrix4<f64>) -> Vec<[Screw<f64>; 3]> {
+    let n = lines.map(|l| l.direction().into_inner());
+    let r = Matrix3::from(t.fixed_view::<3, 3>(0, 0));
+    let solver = DavenportSolver::new(n).unwrap();
+    let rot3 = nalgebra::Rotation3::from_matrix_unchecked(r);
+    let Davenport::Regular { sets } = solver.decompose(&rot3) else {
+        return vec![];
+    };
+    sets.iter()
+        .map(|a| {
+            let r1 = rot(&n[0], a[0]);
+            let r12 = r1 * rot(&n[1], a[1]);
+            let m = Matrix3::from_columns(&[n[0], r1 * n[1], r12 * n[2]]);
+            let c = product(lines, [0, 1, 2].map(|i| Screw::new(a[i], 0.0)));
+            let rhs = t.fixed_view::<3, 1>(0, 3) - c.fixed_view::<3, 1>(0, 3);
+            let d = m.lu().solve(&rhs).unwrap();
+            [0, 1, 2].map(|i| Screw::new(a[i], d[i]))
+        })
+        .collect()
+}
+
+fn same(a: &[Screw<f64>; 3], b: &[Screw<f64>; 3], tol: f64) -> bool {
+    (0..3).all(|i| {
+        angle_distance(a[i].angle, b[i].angle) < tol
+            && (a[i].slide - b[i].slide).abs() < tol * (1.0 + b[i].slide.abs())
+    })
+}
+
+fn iso(m: &Matrix4<f64>) -> Isometry3<f64> {
+    dual_euler::screw::check_rigid(m, &Default::default()).unwrap()
+}
+
+#[test]
+fn constructed_answers_are_found_and_compose_back() {
+    let mut rng = rng(31);
+    let mut worst: f64 = 0.0;
+    for case in 0..20_000 {
+        let lines = random_lines(&mut rng);
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let known = [0; 3].map(|_| random_screw(&mut rng));
+        let m = product(&lines, known);
+        let t = iso(&m);
+        let out = solver.decompose(&t);
+        let GeneralizedDual::Regular { sets } = out else {
+            panic!("case {case}: {out:?}");
+        };
+        for set in &sets {
+            let res = residual4(&product(&lines, *set), &m);
+            worst = worst.max(res);
+            assert!(res < 1e-10, "case {case}: residual {res:e}, {set:?}");
+            assert!(motion_residual(&solver.compose(*set), &t) < 1e-10);
+        }
+        // Next to a double root the slides are ill-conditioned (about eps / separation^2).
+        let separation = (0..3)
+            .map(|i| angle_distance(sets[0][i].angle, sets[1][i].angle))
+            .fold(1.0, f64::min);
+        let tol = (1e-11 / (separation * separation)).max(1e-7);
+        assert!(
+            sets.iter().any(|s| same(s, &known, tol)),
+            "case {case}: {known:?} not in {sets:?}"
+        );
+    }
+    println!("largest residual {worst:e}");
+}
+
+#[test]
+fn paper_route_agrees_with_the_independent_method() {
+    let mut rng = rng(32);
+    let mut compared = 0;
+    for case in 0..100_000 {
+        let lines = random_lines(&mut rng);
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        // Any rigid motion (reachable or not), not only constructed ones.
+        let rot3 = random_rotation(&mut rng);
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(rot3.matrix());
+        m.fixed_view_mut::<3, 1>(0, 3)
+            .copy_from(&random_point(&mut rng, 20.0));
+        let ours = solver.decompose(&iso(&m));
+        let theirs = independent(&lines, &m);
+        match ours {
+            GeneralizedDual::Regular { sets } => {
+                assert_eq!(theirs.len(), 2, "case {case}");
+                for (a, b) in sets.iter().zip(&theirs) {
+                    assert!(same(a, b, 1e-8), "case {case}: {a:?} vs {b:?}");
+                }
+                compared += 1;
+            }
+            GeneralizedDual::Unreachable { residual, .. } => {
+                assert!(theirs.is_empty(), "case {case}");
+                assert!(residual > 0.0);
+            }
+            other => panic!("case {case}: {other:?}"),
+        }
+    }
+    // About 60% of random orientations are reachable.
+    assert!(compared > 50_000, "{compared}");
+}
+
+/// `a2` at which `R_n2(a2) n3` lies in the plane of `n1` and `n2`: the joint axes are coplanar.
+fn coplanar_a2(n: &[Vector3<f64>; 3]) -> f64 {
+    let m = n[0].cross(&n[1]);
+    (-m.dot(&n[2])).atan2(m.dot(&n[1].cross(&n[2])))
+}
+
+#[test]
+fn double_root_has_free_slides_and_composes_back() {
+    let mut rng = rng(33);
+    let mut seen = 0;
+    for case in 0..2_000 {
+        let lines = random_lines(&mut rng);
+        let n = lines.map(|l| l.direction().into_inner());
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let mut known = [0; 3].map(|_| random_screw(&mut rng));
+        known[1].angle = coplanar_a2(&n);
+        let m = product(&lines, known);
+        let t = iso(&m);
+        match solver.decompose(&t) {
+            GeneralizedDual::DoubleRoot { set, free_slides } => {
+                seen += 1;
+                assert!((free_slides.norm() - 1.0).abs() < 1e-12);
+                for lambda in [0.0, 1.0, -7.5] {
+                    let moved = [0, 1, 2]
+                        .map(|i| Screw::new(set[i].angle, set[i].slide + lambda * free_slides[i]));
+                    let res = residual4(&product(&lines, moved), &m);
+                    assert!(res < 1e-9, "case {case}: lambda {lambda}: {res:e}");
+                }
+                // A translation off the plane of the joint axes cannot be reached.
+                let r1 = rot(&n[0], set[0].angle);
+                let normal = n[0].cross(&(r1 * n[1])).normalize();
+                let mut off = m;
+                for k in 0..3 {
+                    off[(k, 3)] += 1e-3 * normal[k];
+                }
+                match solver.decompose(&iso(&off)) {
+                    // The nearest trades a little rotation for the translation: at most the
+                    // offset.
+                    GeneralizedDual::Unreachable { residual, .. } => {
+                        assert!(residual > 0.0 && residual < 1e-3 * 1.01, "{residual:e}")
+                    }
+                    // Rounding may put the orientation a hair inside, where every translation
+                    // is reached with very long slides.
+                    other => {
+                        for set in other.sets() {
+                            let size = set.iter().fold(1.0f64, |a, s| a.max(s.slide.abs()));
+                            let res = residual4(&product(&lines, *set), &off);
+                            assert!(res < 1e-13 * size.max(1e3), "case {case}: {res:e}");
+                        }
+                    }
+                }
+            }
+            // Rounding may leave the orientation a hair inside: two sets that compose back.
+            GeneralizedDual::Regular { sets } => {
+                for set in sets {
+                    let res = residual4(&product(&lines, set), &m);
+                    assert!(res < 1e-9, "case {case}: {res:e}");
+                }
+            }
+            other => panic!("case {case}: {other:?}"),
+        }
+    }
+    assert!(seen > 1_000, "{seen}");
+}
+
+#[test]
+fn b_stepped_toward_zero() {
+    // The diagonal entry b = sin g1 sin g2 sin t1 of equation (6) goes to zero as the middle
+    // angle approaches the coplanar configuration; slides grow like 1 / b and still compose back.
+    let mut rng = rng(34);
+    for case in 0..200 {
+        let lines = random_lines(&mut rng);
+        let n = lines.map(|l| l.direction().into_inner());
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let base = [0; 3].map(|_| random_screw(&mut rng));
+        for k in 1..=12 {
+            let mut known = base;
+            known[1].angle = coplanar_a2(&n) + 10f64.powi(-k);
+            let m = product(&lines, known);
+            let out = solver.decompose(&iso(&m));
+            assert!(out.is_reachable(), "case {case}, step {k}: {out:?}");
+            for set in out.sets() {
+                let res = residual4(&product(&lines, *set), &m);
+                let size = set.iter().fold(1.0f64, |a, s| a.max(s.slide.abs()));
+                assert!(
+                    res < 1e-12 * size.max(1e3),
+                    "case {case}, step {k}: {res:e} {set:?}"
+                );
+            }
+            if let GeneralizedDual::Regular { sets } = out {
+                // The known answer, up to the conditioning of the inverse problem: the pose
+                // Jacobian's determinant is det[n1, R1 n2, R1 R2 n3]^2, so about eps / sep^2.
+                let sep = (0..3)
+                    .map(|i| angle_distance(sets[0][i].angle, sets[1][i].angle))
+                    .fold(1.0, f64::min);
+                let tol = 1e-11 / (sep * sep);
+                assert!(
+                    sets.iter().any(|s| same(s, &known, tol.max(1e-8))),
+                    "case {case}, {k}: {known:?} not in {sets:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn gimbal_lock_fixes_the_angle_split_by_the_translation() {
+    let mut rng = rng(35);
+    for case in 0..2_000 {
+        // n3 = n1 and a2 = 0 put joint axes 1 and 3 parallel (R n3 = n1); distinct points.
+        let n1 = random_unit(&mut rng);
+        let n2 = random_axes(&mut rng, 0.05)[1];
+        if n1.cross(&n2).norm() < 0.05 {
+            continue;
+        }
+        let lines = [
+            Line::new(n1, random_point(&mut rng, 10.0)).unwrap(),
+            Line::new(n2, random_point(&mut rng, 10.0)).unwrap(),
+            Line::new(n1, random_point(&mut rng, 10.0)).unwrap(),
+        ];
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let mut known = [0; 3].map(|_| random_screw(&mut rng));
+        known[1].angle = 0.0;
+        let m = product(&lines, known);
+        let out = solver.decompose(&iso(&m));
+        let GeneralizedDual::GimbalLock(lock) = out else {
+            panic!("case {case}: {out:?}");
+        };
+        assert!(!lock.angle_free);
+        let s: f64 = lock.rotation.combination.sign();
+        for set in &lock.sets {
+            for lambda in [0.0, 3.0] {
+                let moved = [0, 1, 2]
+                    .map(|i| Screw::new(set[i].angle, set[i].slide + lambda * lock.free_slides[i]));
+                let res = residual4(&product(&lines, moved), &m);
+                assert!(res < 1e-10, "case {case}: {res:e}");
+            }
+        }
+        // The known split of the angles is one of the two roots, with d1 + s d3 and d2.
+        assert!(
+            lock.sets.iter().any(|set| {
+                angle_distance(set[0].angle, known[0].angle) < 1e-7
+                    && angle_distance(set[2].angle, known[2].angle) < 1e-7
+                    && (set[0].slide + s * set[2].slide - known[0].slide - s * known[2].slide).abs()
+                        < 1e-7
+                    && (set[1].slide - known[1].slide).abs() < 1e-7
+            }),
+            "case {case}: {known:?} not in {:?}",
+            lock.sets
+        );
+    }
+}
+
+#[test]
+fn gimbal_lock_with_coincident_joint_lines_frees_the_angles() {
+    let mut rng = rng(36);
+    for case in 0..500 {
+        let n1 = random_unit(&mut rng);
+        let n2 = random_axes(&mut rng, 0.05)[1];
+        if n1.cross(&n2).norm() < 0.05 {
+            continue;
+        }
+        let p1 = random_point(&mut rng, 10.0);
+        let lines = [
+            Line::new(n1, p1).unwrap(),
+            Line::new(n2, random_point(&mut rng, 10.0)).unwrap(),
+            Line::new(-n1, p1 + n1 * 3.0).unwrap(),
+        ];
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let known = [
+            random_screw(&mut rng),
+            Screw::new(0.0, 0.0),
+            random_screw(&mut rng),
+        ];
+        let m = product(&lines, known);
+        let out = solver.decompose(&iso(&m));
+        let GeneralizedDual::GimbalLock(lock) = out else {
+            panic!("case {case}: {out:?}");
+        };
+        assert!(lock.angle_free, "case {case}");
+        let s: f64 = lock.rotation.combination.sign();
+        assert_eq!(s, -1.0, "n3 = -n1 locks the difference");
+        let set = lock.sets[0];
+        for third in [0.0, 1.0, -2.5] {
+            let angles = lock.rotation.member(third);
+            let member = [0, 1, 2].map(|i| Screw::new(angles[i], set[i].slide));
+            let res = residual4(&product(&lines, member), &m);
+            assert!(res < 1e-10, "case {case}: third {third}: {res:e}");
+        }
+    }
+}
+
+#[test]
+fn gimbal_lock_off_the_reachable_translations_is_unreachable() {
+    let mut rng = rng(37);
+    let n1 = Vector3::new(0.2, -0.3, 1.0).normalize();
+    let n2 = Vector3::new(1.0, 0.4, 0.1);
+    let lines = [
+        Line::new(n1, Vector3::new(1.0, 0.0, 0.0)).unwrap(),
+        Line::new(n2, Vector3::new(0.0, 2.0, 0.0)).unwrap(),
+        Line::new(n1, Vector3::new(0.0, -1.0, 3.0)).unwrap(),
+    ];
+    let solver = GeneralizedDualSolver::new(lines).unwrap();
+    let known = [
+        random_screw(&mut rng),
+        Screw::new(0.0, 1.0),
+        random_screw(&mut rng),
+    ];
+    let m = product(&lines, known);
+    // With k = t - p1 + R p3 along n1, P = Q = 0 in P cos a1 + Q sin a1 = C, and C != 0 here.
+    let r = nalgebra::Rotation3::from_matrix_unchecked(Matrix3::from(m.fixed_view::<3, 3>(0, 0)));
+    let target = lines[0].point() - r * lines[2].point() + n1 * 5.0;
+    let mut off = m;
+    for k in 0..3 {
+        off[(k, 3)] = target[k];
+    }
+    let out = solver.decompose(&iso(&off));
+    let GeneralizedDual::Unreachable { nearest, residual } = out else {
+        panic!("{out:?}");
+    };
+    assert!(residual > 1e-3, "{residual:e}");
+    assert!((residual4(&product(&lines, nearest), &off) - residual).abs() < 1e-9);
+}
+
+#[test]
+fn intersecting_lines_are_a_wrist_with_slides() {
+    // All three lines through one point (zero link lengths).
+    let mut rng = rng(38);
+    for case in 0..2_000 {
+        let c = random_point(&mut rng, 10.0);
+        let lines = random_axes(&mut rng, 0.05).map(|n| Line::new(n, c).unwrap());
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let known = [0; 3].map(|_| random_screw(&mut rng));
+        let m = product(&lines, known);
+        let out = solver.decompose(&iso(&m));
+        let GeneralizedDual::Regular { sets } = out else {
+            panic!("case {case}: {out:?}");
+        };
+        for set in &sets {
+            assert!(residual4(&product(&lines, *set), &m) < 1e-10, "case {case}");
+        }
+        assert!(sets.iter().any(|s| same(s, &known, 1e-7)), "case {case}");
+    }
+}
+
+#[test]
+fn parallel_consecutive_lines_are_rejected() {
+    let p = Vector3::new(0.0, 1.0, 0.0);
+    let lines = [
+        Line::new(Vector3::z(), Vector3::zeros()).unwrap(),
+        Line::new(Vector3::new(0.0, 0.0, -2.0), p).unwrap(),
+        Line::new(Vector3::x(), p).unwrap(),
+    ];
+    let err = GeneralizedDualSolver::new(lines).unwrap_err();
+    assert!(matches!(err, Error::ParallelAxes { first: 0, .. }), "{err}");
+    let lines = [
+        lines[2],
+        lines[0],
+        Line::new(Vector3::z() * 1e-3, p).unwrap(),
+    ];
+    let err = GeneralizedDualSolver::new(lines).unwrap_err();
+    assert!(matches!(err, Error::ParallelAxes { first: 1, .. }), "{err}");
+}
+
+#[test]
+fn bad_transforms_are_refused() {
+    let lines = [
+        Line::new(Vector3::z(), Vector3::zeros()).unwrap(),
+        Line::new(Vector3::x(), Vector3::y()).unwrap(),
+        Line::new(Vector3::z(), Vector3::x()).unwrap(),
+    ];
+    let solver = GeneralizedDualSolver::new(lines).unwrap();
+    let mut m = Matrix4::<f64>::identity();
+    m[(3, 0)] = 0.5;
+    assert!(matches!(
+        solver.decompose_matrix(&m),
+        Err(Error::NotHomogeneous { .. })
+    ));
+    let mut m = Matrix4::<f64>::identity();
+    m[(1, 3)] = f64::NAN;
+    assert!(matches!(
+        solver.decompose_matrix(&m),
+        Err(Error::NonFinite { .. })
+    ));
+    let mut m = Matrix4::<f64>::identity();
+    m[(0, 0)] = 2.0;
+    assert!(matches!(
+        solver.decompose_matrix(&m),
+        Err(Error::NotOrthonormal { .. })
+    ));
+}
