@@ -104,6 +104,14 @@ pub enum Error {
         /// The name as given (up to 8 bytes kept).
         name: ConventionName,
     },
+    /// A joint limit `[min, max]` with `min > max`.
+    #[error("joint limit [{min}, {max}] is empty: min > max")]
+    BadLimit {
+        /// The lower bound.
+        min: f64,
+        /// The upper bound.
+        max: f64,
+    },
     /// A tolerance is negative or not finite.
     #[error("tolerance {what} = {value} must be finite and non-negative")]
     BadTolerance {

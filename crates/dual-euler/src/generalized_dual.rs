@@ -70,7 +70,7 @@
 //!     Line::new(Vector3::new(0.1, 1.0, 0.0), Vector3::new(0.0, 0.0, -1.0))?,
 //! ];
 //! let solver = GeneralizedDualSolver::new(lines)?;
-//! let known = [Screw::new(0.4, 1.5), Screw::new(-1.1, 0.3), Screw::new(2.0, -0.7)];
+//! let known = [Screw::new(0.4f64, 1.5), Screw::new(-1.1, 0.3), Screw::new(2.0, -0.7)];
 //! let t = solver.compose(known);
 //! let GeneralizedDual::Regular { sets } = solver.decompose(&t) else { panic!("regular") };
 //! for set in sets {
@@ -107,7 +107,7 @@ pub enum GeneralizedDual<T> {
         /// Unit vector `v` in `(d1, d2, d3)`, the right singular vector of the smallest singular
         /// value of `[n1, R1 n2, R1 R2 n3]`: `set` with slides `d + lambda v` is exact too (to
         /// `lambda` times that singular value, zero at the exact double root).
-        free_slides: Vector3<T>,
+        free_slides: [T; 3],
     },
     /// `R n3 = +-n1`; see [`DualGimbalLock`].
     GimbalLock(DualGimbalLock<T>),
@@ -131,7 +131,7 @@ pub struct DualGimbalLock<T> {
     /// `P cos a1 + Q sin a1 = C` (equal when it has a double root), each with `d3 = 0`.
     pub sets: [[Screw<T>; 3]; 2],
     /// Unit vector in `(d1, d2, d3)`, `(1, 0, -s) / sqrt 2`: only `d1 + s d3` is determined.
-    pub free_slides: Vector3<T>,
+    pub free_slides: [T; 3],
     /// `true` when joint lines 1 and 3 coincide: then every member of the rotation family (with
     /// `d2` and `d1 + s d3` as in `sets`) is a solution, and `sets` holds the one with `a3 = 0`.
     pub angle_free: bool,
@@ -358,7 +358,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         if res <= exact * self.scale(t) {
             GeneralizedDual::DoubleRoot {
                 set,
-                free_slides: free,
+                free_slides: [free.x, free.y, free.z],
             }
         } else {
             GeneralizedDual::Unreachable {
@@ -512,7 +512,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         GeneralizedDual::GimbalLock(DualGimbalLock {
             rotation: lock,
             sets,
-            free_slides: Vector3::new(half, T::zero(), -s * half),
+            free_slides: [half, T::zero(), -s * half],
             angle_free,
         })
     }

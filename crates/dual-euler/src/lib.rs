@@ -9,12 +9,14 @@ pub mod euler;
 pub mod generalized_dual;
 pub mod rotation;
 pub mod screw;
+pub mod three_c;
 pub mod tolerance;
 
 pub use davenport::{Davenport, DavenportSolver};
 pub use error::{Error, Result};
 pub use euler::{Combination, Convention, EulerAngles};
 pub use generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+pub use three_c::ThreeC;
 pub use tolerance::Tolerances;
 
 /// A scalar as `f64`, for error messages (NaN if it has no `f64` value).

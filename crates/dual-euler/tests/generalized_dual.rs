@@ -166,7 +166,7 @@ fn double_root_has_free_slides_and_composes_back() {
         match solver.decompose(&t) {
             GeneralizedDual::DoubleRoot { set, free_slides } => {
                 seen += 1;
-                assert!((free_slides.norm() - 1.0).abs() < 1e-12);
+                assert!((Vector3::from(free_slides).norm() - 1.0).abs() < 1e-12);
                 for lambda in [0.0, 1.0, -7.5] {
                     let moved = [0, 1, 2]
                         .map(|i| Screw::new(set[i].angle, set[i].slide + lambda * free_slides[i]));

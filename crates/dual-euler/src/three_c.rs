@@ -1,0 +1,535 @@
+//! The 3C manipulator: three cylindrical joints (paper, Section 4; Pennock and Vierstra 1990,
+//! "The inverse kinematics of a three-cylindric robot", Int. J. Robotics Research 9(4)).
+//!
+//! # The chain
+//! Standard Denavit-Hartenberg links `(alpha_i, a_i)` and joint variables `(theta_i, d_i)`:
+//!
+//! ```text
+//! E = base * prod_i [ R_z(theta_i) T_z(d_i) R_x(alpha_i) T_x(a_i) ] * tool
+//! ```
+//!
+//! with `theta_i = q_i + offset_i` and `d_i = s_i + slide_offset_i` for the user's joint values
+//! `q_i`, `s_i` ([`Joints`]).
+//!
+//! # Inverse kinematics (paper, Section 4)
+//! Write `Z_i = R_z(theta_i) T_z(d_i)` and `X_i = R_x(alpha_i) T_x(a_i)`. Then
+//! `Z_1 X_1 Z_2 X_2 Z_3 = base^-1 E tool^-1 X_3^-1 = F`, and since
+//! `Z_1 X_1 Z_2 X_2 Z_3 = S_L1(theta_1, d_1) S_L2(theta_2, d_2) S_L3(theta_3, d_3) X_1 X_2` with
+//! the joint lines at the zero configuration `L1 = z`, `L2 = X_1(z)`, `L3 = X_1 X_2(z)`, the
+//! joint variables are the generalized dual Euler angles of `F (X_1 X_2)^-1` about those lines
+//! ([`crate::generalized_dual`]). Its loop, `X(-gamma) Z(theta_1 - beta) X(alpha_1) Z(theta_2)
+//! X(alpha_2) Z(theta_3 - delta) = I` with `F = Z(beta) X(gamma) Z(delta)`, is the paper's
+//! equation (10): the revolute angles come from Section 2, the slides from equation (6). Every
+//! solution is returned (two in general); the degenerate cases are those of
+//! [`GeneralizedDual`].
+//!
+//! Adjacent joint axes must not be parallel (`alpha_1`, `alpha_2` away from `0` and `pi`);
+//! such robots are refused with [`Error::ParallelAxes`].
+//!
+//! # Example: the paper's robot
+//! ```
+//! use dual_euler::three_c::{Joints, Link, ThreeC};
+//! use nalgebra::{Isometry3, Matrix4, Vector3};
+//! let d = f64::to_radians;
+//! let links = [Link::new(d(-30.0), 35.0), Link::new(d(70.0), 0.0), Link::new(0.0, 30.0)];
+//! let tool = Isometry3::translation(0.0, 0.0, 50.0);
+//! let robot = ThreeC::new(links)?.with_tool(tool);
+//! #[rustfmt::skip]
+//! let e = Matrix4::new(0.0, 0.0, -1.0, -115.0,
+//!                      0.0, 1.0,  0.0,   25.0,
+//!                      1.0, 0.0,  0.0,   85.0,
+//!                      0.0, 0.0,  0.0,    1.0);
+//! let ik = robot.inverse_matrix(&e)?;
+//! let mut found = ik.accepted().map(|j| j.angles[0].to_degrees()).collect::<Vec<_>>();
+//! found.sort_by(f64::total_cmp);
+//! assert!((found[0] - 43.16).abs() < 0.01 && (found[1] - 136.84).abs() < 0.01);
+//! for joints in ik.accepted() {
+//!     let pose = robot.forward(joints).to_homogeneous();
+//!     assert!((pose - e).abs().max() < 1e-12);
+//! }
+//! # Ok::<(), dual_euler::Error>(())
+//! ```
+
+use crate::error::{Error, Result};
+use crate::euler::wrap;
+use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use crate::screw::{Line, Screw, check_rigid};
+use crate::to_f64;
+use crate::tolerance::Tolerances;
+use nalgebra::{Isometry3, Matrix4, RealField, Translation3, UnitQuaternion, Vector3};
+
+/// One Denavit-Hartenberg link: the twist `alpha` about x and the length `a` along x.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Link<T> {
+    /// Twist about x (radians, or degrees in a [`RobotDescription`] with `degrees = true`).
+    pub alpha: T,
+    /// Length along x.
+    pub a: T,
+}
+
+impl<T> Link<T> {
+    /// A link from its twist and length.
+    pub const fn new(alpha: T, a: T) -> Self {
+        Self { alpha, a }
+    }
+}
+
+/// Joint values: the revolute angles `theta_i` and the prismatic slides `d_i`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Joints<T> {
+    /// `theta_1..3` (radians).
+    pub angles: [T; 3],
+    /// `d_1..3`.
+    pub slides: [T; 3],
+}
+
+impl<T: RealField + Copy> Joints<T> {
+    /// All zero.
+    pub fn zero() -> Self {
+        Self {
+            angles: [T::zero(); 3],
+            slides: [T::zero(); 3],
+        }
+    }
+
+    fn from_screws(s: &[Screw<T>; 3]) -> Self {
+        Self {
+            angles: s.map(|x| x.angle),
+            slides: s.map(|x| x.slide),
+        }
+    }
+}
+
+/// The range allowed for one joint's angle and slide (`[min, max]`, inclusive); `None` is
+/// unlimited. An angle is accepted when some `theta + 2 pi k` lies in its range, and that value
+/// is reported.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct JointLimit<T> {
+    /// Range of `theta_i`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub angle: Option<[T; 2]>,
+    /// Range of `d_i`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub slide: Option<[T; 2]>,
+}
+
+impl<T> Default for JointLimit<T> {
+    fn default() -> Self {
+        Self {
+            angle: None,
+            slide: None,
+        }
+    }
+}
+
+/// Which joint variable broke its limit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Variable {
+    /// The revolute angle `theta_i`.
+    Angle,
+    /// The prismatic slide `d_i`.
+    Slide,
+}
+
+/// Why a solution was dropped: the first variable outside its range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LimitViolation {
+    /// Joint index, `0` for the first joint.
+    pub joint: usize,
+    /// Angle or slide.
+    pub variable: Variable,
+    /// The value (for an angle, the one in `(-pi, pi]`).
+    pub value: f64,
+    /// The range it is outside.
+    pub range: [f64; 2],
+}
+
+impl core::fmt::Display for LimitViolation {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let name = match self.variable {
+            Variable::Angle => "theta",
+            Variable::Slide => "d",
+        };
+        write!(
+            f,
+            "{name}{} = {} is outside [{}, {}]",
+            self.joint + 1,
+            self.value,
+            self.range[0],
+            self.range[1]
+        )
+    }
+}
+
+/// One exact inverse-kinematics solution, kept or dropped by the joint limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Checked<T> {
+    /// Within every limit.
+    Accepted(Joints<T>),
+    /// Outside a limit.
+    Dropped {
+        /// The solution.
+        joints: Joints<T>,
+        /// The first limit it breaks.
+        violation: LimitViolation,
+    },
+}
+
+/// The result of [`ThreeC::inverse`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Inverse<T> {
+    /// The decomposition, in joint variables (offsets removed), before limits: its kind says
+    /// whether the pose is regular, a double root, a gimbal lock or unreachable.
+    pub outcome: GeneralizedDual<T>,
+    /// Each exact solution of `outcome`, accepted or dropped with the reason.
+    pub checked: [Option<Checked<T>>; 2],
+}
+
+impl<T: RealField + Copy> Inverse<T> {
+    /// The solutions within the limits.
+    pub fn accepted(&self) -> impl Iterator<Item = &Joints<T>> {
+        self.checked.iter().filter_map(|c| match c {
+            Some(Checked::Accepted(j)) => Some(j),
+            _ => None,
+        })
+    }
+}
+
+/// A 3C manipulator; see the module docs for the chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThreeC<T: RealField + Copy> {
+    links: [Link<T>; 3],
+    base: Isometry3<T>,
+    tool: Isometry3<T>,
+    offsets: Joints<T>,
+    limits: [JointLimit<T>; 3],
+    solver: GeneralizedDualSolver<T>,
+    /// `(X_1 X_2)^-1` and `X_3^-1`.
+    x12_inv: Isometry3<T>,
+    x3_inv: Isometry3<T>,
+}
+
+fn link_motion<T: RealField + Copy>(l: &Link<T>) -> Isometry3<T> {
+    Isometry3::from_parts(
+        Translation3::new(l.a, T::zero(), T::zero()),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), l.alpha),
+    )
+}
+
+impl<T: RealField + Copy> ThreeC<T> {
+    /// A robot from its three links, with identity base and tool, zero offsets, no limits and
+    /// the default tolerances. Fails on non-finite values and parallel adjacent joint axes.
+    pub fn new(links: [Link<T>; 3]) -> Result<Self> {
+        Self::with_tolerances(links, &Tolerances::default())
+    }
+
+    /// [`ThreeC::new`] with explicit tolerances.
+    pub fn with_tolerances(links: [Link<T>; 3], tol: &Tolerances<T>) -> Result<Self> {
+        for (i, l) in links.iter().enumerate() {
+            if !(l.alpha.is_finite() && l.a.is_finite()) {
+                return Err(Error::NonFinite {
+                    what: "link (alpha, a)",
+                    index: i,
+                });
+            }
+        }
+        let x1 = link_motion(&links[0]);
+        let x12 = x1 * link_motion(&links[1]);
+        let z = Vector3::z();
+        let line = |m: &Isometry3<T>| Line::new(m.rotation * z, m.translation.vector);
+        let lines = [Line::z_axis(), line(&x1)?, line(&x12)?];
+        let solver = GeneralizedDualSolver::with_tolerances(lines, tol)?;
+        Ok(Self {
+            links,
+            base: Isometry3::identity(),
+            tool: Isometry3::identity(),
+            offsets: Joints::zero(),
+            limits: [JointLimit::default(); 3],
+            solver,
+            x12_inv: x12.inverse(),
+            x3_inv: link_motion(&links[2]).inverse(),
+        })
+    }
+
+    /// With a base transform.
+    pub fn with_base(mut self, base: Isometry3<T>) -> Self {
+        self.base = base;
+        self
+    }
+
+    /// With a tool transform.
+    pub fn with_tool(mut self, tool: Isometry3<T>) -> Self {
+        self.tool = tool;
+        self
+    }
+
+    /// With joint offsets: `theta_i = q_i + offsets.angles[i]`, `d_i = s_i + offsets.slides[i]`.
+    /// Fails on non-finite offsets.
+    pub fn with_offsets(mut self, offsets: Joints<T>) -> Result<Self> {
+        crate::rotation::check_finite(&offsets.angles, "joint angle offsets")?;
+        crate::rotation::check_finite(&offsets.slides, "joint slide offsets")?;
+        self.offsets = offsets;
+        Ok(self)
+    }
+
+    /// With joint limits (on the user's joint values). Fails on non-finite bounds and
+    /// `min > max`.
+    pub fn with_limits(mut self, limits: [JointLimit<T>; 3]) -> Result<Self> {
+        for l in &limits {
+            for r in [l.angle, l.slide].into_iter().flatten() {
+                crate::rotation::check_finite(&r, "joint limit")?;
+                if r[0] > r[1] {
+                    return Err(Error::BadLimit {
+                        min: to_f64(r[0]),
+                        max: to_f64(r[1]),
+                    });
+                }
+            }
+        }
+        self.limits = limits;
+        Ok(self)
+    }
+
+    /// The links.
+    pub fn links(&self) -> [Link<T>; 3] {
+        self.links
+    }
+
+    /// The base transform.
+    pub fn base(&self) -> Isometry3<T> {
+        self.base
+    }
+
+    /// The tool transform.
+    pub fn tool(&self) -> Isometry3<T> {
+        self.tool
+    }
+
+    /// The joint offsets.
+    pub fn offsets(&self) -> Joints<T> {
+        self.offsets
+    }
+
+    /// The joint limits.
+    pub fn limits(&self) -> [JointLimit<T>; 3] {
+        self.limits
+    }
+
+    /// The joint lines at the zero configuration, in the base frame (without `base`).
+    pub fn joint_lines(&self) -> [Line<T>; 3] {
+        self.solver.lines()
+    }
+
+    /// Forward kinematics: the pose `E` of the chain for joint values `j`.
+    pub fn forward(&self, j: &Joints<T>) -> Isometry3<T> {
+        let mut e = self.base;
+        for i in 0..3 {
+            let theta = j.angles[i] + self.offsets.angles[i];
+            let d = j.slides[i] + self.offsets.slides[i];
+            let z = Isometry3::from_parts(
+                Translation3::new(T::zero(), T::zero(), d),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta),
+            );
+            e = e * z * link_motion(&self.links[i]);
+        }
+        e * self.tool
+    }
+
+    /// Inverse kinematics of a 4x4 homogeneous pose, after checking it ([`check_rigid`]).
+    pub fn inverse_matrix(&self, pose: &Matrix4<T>) -> Result<Inverse<T>> {
+        Ok(self.inverse(&check_rigid(pose, self.solver.tolerances())?))
+    }
+
+    /// Inverse kinematics: every solution, checked against the limits (module docs).
+    pub fn inverse(&self, pose: &Isometry3<T>) -> Inverse<T> {
+        let f = self.base.inverse() * pose * self.tool.inverse() * self.x3_inv;
+        let outcome = self.remove_offsets(self.solver.decompose(&(f * self.x12_inv)));
+        let mut checked = [None, None];
+        for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
+            *slot = Some(self.check(&Joints::from_screws(set)));
+        }
+        Inverse { outcome, checked }
+    }
+
+    /// Checks joint values against the limits; an accepted angle is moved into its range.
+    pub fn check(&self, j: &Joints<T>) -> Checked<T> {
+        let mut out = *j;
+        for i in 0..3 {
+            let lim = &self.limits[i];
+            if let Some(r) = lim.angle {
+                match angle_in_range(j.angles[i], r) {
+                    Some(a) => out.angles[i] = a,
+                    None => {
+                        return Checked::Dropped {
+                            joints: *j,
+                            violation: violation(i, Variable::Angle, j.angles[i], r),
+                        };
+                    }
+                }
+            }
+            if let Some(r) = lim.slide
+                && !(r[0] <= j.slides[i] && j.slides[i] <= r[1])
+            {
+                return Checked::Dropped {
+                    joints: *j,
+                    violation: violation(i, Variable::Slide, j.slides[i], r),
+                };
+            }
+        }
+        Checked::Accepted(out)
+    }
+
+    /// Removes the offsets from every screw of a decomposition.
+    fn remove_offsets(&self, g: GeneralizedDual<T>) -> GeneralizedDual<T> {
+        let off = |s: [Screw<T>; 3]| {
+            core::array::from_fn(|i| {
+                Screw::new(
+                    wrap(s[i].angle - self.offsets.angles[i]),
+                    s[i].slide - self.offsets.slides[i],
+                )
+            })
+        };
+        match g {
+            GeneralizedDual::Regular { sets } => GeneralizedDual::Regular {
+                sets: sets.map(off),
+            },
+            GeneralizedDual::DoubleRoot { set, free_slides } => GeneralizedDual::DoubleRoot {
+                set: off(set),
+                free_slides,
+            },
+            GeneralizedDual::GimbalLock(mut lock) => {
+                lock.sets = lock.sets.map(off);
+                // a1 + s a3 = v in DH angles becomes q1 + s q3 = v - o1 - s o3.
+                let s: T = lock.rotation.combination.sign();
+                let o = self.offsets.angles;
+                lock.rotation.value = wrap(lock.rotation.value - o[0] - s * o[2]);
+                lock.rotation.representative = off(lock
+                    .rotation
+                    .representative
+                    .map(|a| Screw::new(a, T::zero())))
+                .map(|x| x.angle);
+                GeneralizedDual::GimbalLock(lock)
+            }
+            GeneralizedDual::Unreachable { nearest, residual } => GeneralizedDual::Unreachable {
+                nearest: off(nearest),
+                residual,
+            },
+        }
+    }
+}
+
+fn violation<T: RealField + Copy>(
+    joint: usize,
+    variable: Variable,
+    v: T,
+    r: [T; 2],
+) -> LimitViolation {
+    LimitViolation {
+        joint,
+        variable,
+        value: to_f64(v),
+        range: r.map(to_f64),
+    }
+}
+
+/// `a + 2 pi k` in `[r0, r1]` for the smallest such value, if any.
+fn angle_in_range<T: RealField + Copy>(a: T, r: [T; 2]) -> Option<T> {
+    let tau = T::two_pi();
+    // The smallest a + 2 pi k >= r0.
+    let k = ((r[0] - a) / tau).ceil();
+    let v = a + k * tau;
+    (v <= r[1]).then_some(v)
+}
+
+/// The serializable description of a 3C robot (TOML or JSON), for files and the batch protocol.
+///
+/// ```toml
+/// degrees = true                 # alpha, angle offsets and angle limits in degrees
+/// links = [{ alpha = -30, a = 35 }, { alpha = 70, a = 0 }, { alpha = 0, a = 30 }]
+/// tool = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 50], [0, 0, 0, 1]]   # row-major 4x4
+/// ```
+///
+/// `base` and `tool` are optional row-major 4x4 matrices, `offsets` optional [`Joints`],
+/// `limits` an optional list of three [`JointLimit`].
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct RobotDescription {
+    /// Angles in the description are in degrees (default: radians).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub degrees: bool,
+    /// The three links.
+    pub links: [Link<f64>; 3],
+    /// Base transform, row-major 4x4.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub base: Option<[[f64; 4]; 4]>,
+    /// Tool transform, row-major 4x4.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub tool: Option<[[f64; 4]; 4]>,
+    /// Joint offsets.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub offsets: Option<Joints<f64>>,
+    /// Joint limits.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub limits: Option<[JointLimit<f64>; 3]>,
+}
+
+fn matrix(rows: &[[f64; 4]; 4]) -> Matrix4<f64> {
+    Matrix4::from_fn(|r, c| rows[r][c])
+}
+
+impl RobotDescription {
+    /// Builds the robot, checking every part (angles converted to radians).
+    pub fn build(&self) -> Result<ThreeC<f64>> {
+        let k = if self.degrees {
+            core::f64::consts::PI / 180.0
+        } else {
+            1.0
+        };
+        let links = self.links.map(|l| Link::new(l.alpha * k, l.a));
+        let tol = Tolerances::default();
+        let mut robot = ThreeC::new(links)?;
+        if let Some(b) = &self.base {
+            robot = robot.with_base(check_rigid(&matrix(b), &tol)?);
+        }
+        if let Some(t) = &self.tool {
+            robot = robot.with_tool(check_rigid(&matrix(t), &tol)?);
+        }
+        if let Some(o) = &self.offsets {
+            robot = robot.with_offsets(Joints {
+                angles: o.angles.map(|a| a * k),
+                slides: o.slides,
+            })?;
+        }
+        if let Some(l) = &self.limits {
+            robot = robot.with_limits(l.map(|j| JointLimit {
+                angle: j.angle.map(|r| r.map(|a| a * k)),
+                slide: j.slide,
+            }))?;
+        }
+        Ok(robot)
+    }
+
+    /// The description of a robot (radians).
+    pub fn of(robot: &ThreeC<f64>) -> Self {
+        let rows = |m: &Isometry3<f64>| {
+            let h = m.to_homogeneous();
+            core::array::from_fn(|r| core::array::from_fn(|c| h[(r, c)]))
+        };
+        Self {
+            degrees: false,
+            links: robot.links,
+            base: Some(rows(&robot.base)),
+            tool: Some(rows(&robot.tool)),
+            offsets: Some(robot.offsets),
+            limits: Some(robot.limits),
+        }
+    }
+}

@@ -1,0 +1,323 @@
+//! The 3C manipulator: the paper's Section 4 example, constructed answers through forward
+//! kinematics, limits, and the degenerate cases.
+mod common;
+
+use common::*;
+use dual_euler::Error;
+use dual_euler::generalized_dual::GeneralizedDual;
+use dual_euler::three_c::{Checked, JointLimit, Joints, Link, ThreeC, Variable};
+use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
+use rand::Rng;
+use rand::rngs::StdRng;
+
+#[rustfmt::skip]
+fn paper_pose() -> Matrix4<f64> {
+    Matrix4::new(
+        0.0, 0.0, -1.0, -115.0,
+        0.0, 1.0, 0.0, 25.0,
+        1.0, 0.0, 0.0, 85.0,
+        0.0, 0.0, 0.0, 1.0,
+    )
+}
+
+fn paper_robot() -> ThreeC<f64> {
+    let d = f64::to_radians;
+    let links = [
+        Link::new(d(-30.0), 35.0),
+        Link::new(d(70.0), 0.0),
+        Link::new(0.0, 30.0),
+    ];
+    ThreeC::new(links)
+        .unwrap()
+        .with_tool(Isometry3::translation(0.0, 0.0, 50.0))
+}
+
+/// Equation (7) written out factor by factor, independent of `ThreeC::forward`.
+fn paper_chain(j: &Joints<f64>) -> Matrix4<f64> {
+    let d = f64::to_radians;
+    let rz = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a).to_homogeneous();
+    let rx = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a).to_homogeneous();
+    let tz = |s: f64| Translation3::new(0.0, 0.0, s).to_homogeneous();
+    let tx = |s: f64| Translation3::new(s, 0.0, 0.0).to_homogeneous();
+    let (t, s) = (j.angles, j.slides);
+    tz(s[0])
+        * rz(t[0])
+        * rx(d(-30.0))
+        * tx(35.0)
+        * tz(s[1])
+        * rz(t[1])
+        * rx(d(70.0))
+        * tz(s[2])
+        * rz(t[2])
+        * tz(50.0)
+        * tx(30.0)
+}
+
+fn max_abs(m: &Matrix4<f64>) -> f64 {
+    m.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+#[test]
+fn paper_section_4() {
+    let robot = paper_robot();
+    let e = paper_pose();
+    let ik = robot.inverse_matrix(&e).unwrap();
+    assert!(matches!(ik.outcome, GeneralizedDual::Regular { .. }));
+    let sols: Vec<Joints<f64>> = ik.accepted().copied().collect();
+    assert_eq!(sols.len(), 2);
+    // PAPER-NOTES: {43.16, -129.08, 67.16}, {52.49, 2.90, 89.54} and
+    // {-223.16 = 136.84, 129.08, 112.84}, {57.51, -2.90, 40.46}.
+    let expected = [
+        ([43.16f64, -129.08, 67.16], [52.49, 2.90, 89.54]),
+        ([136.84, 129.08, 112.84], [57.51, -2.90, 40.46]),
+    ];
+    for (angles, slides) in expected {
+        let hit = sols.iter().any(|j| {
+            (0..3).all(|i| {
+                angle_distance(j.angles[i], angles[i].to_radians()) < 0.01f64.to_radians()
+                    && (j.slides[i] - slides[i]).abs() < 0.01
+            })
+        });
+        assert!(hit, "{angles:?} {slides:?} not in {sols:?}");
+        // The rounded values reproduce E to about 3e-3 (PAPER-NOTES).
+        let rounded = Joints {
+            angles: angles.map(f64::to_radians),
+            slides,
+        };
+        assert!(max_abs(&(paper_chain(&rounded) - e)) < 5e-3);
+    }
+    for j in &sols {
+        assert!(max_abs(&(paper_chain(j) - e)) < 1e-12, "{j:?}");
+        assert!(max_abs(&(robot.forward(j).to_homogeneous() - e)) < 1e-12);
+    }
+}
+
+fn random_pose(rng: &mut StdRng, radius: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(random_unit(rng) * rng.random_range(0.0..radius)),
+        random_quaternion(rng),
+    )
+}
+
+/// A random link with `|sin alpha| > 0.1`.
+fn random_link(rng: &mut StdRng) -> Link<f64> {
+    loop {
+        let alpha = random_angle(rng);
+        if alpha.sin().abs() > 0.1 {
+            return Link::new(alpha, rng.random_range(-10.0..10.0));
+        }
+    }
+}
+
+fn random_joints(rng: &mut StdRng) -> Joints<f64> {
+    Joints {
+        angles: [0; 3].map(|_| random_angle(rng)),
+        slides: [0; 3].map(|_| rng.random_range(-10.0..10.0)),
+    }
+}
+
+fn pose_residual(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+    max_abs(&(a.to_homogeneous() - b.to_homogeneous()))
+}
+
+#[test]
+fn constructed_robots_and_joints() {
+    let mut rng = rng(41);
+    let mut worst: f64 = 0.0;
+    for case in 0..20_000 {
+        let links = [0; 3].map(|_| random_link(&mut rng));
+        let robot = ThreeC::new(links)
+            .unwrap()
+            .with_base(random_pose(&mut rng, 10.0))
+            .with_tool(random_pose(&mut rng, 10.0))
+            .with_offsets(random_joints(&mut rng))
+            .unwrap();
+        let known = random_joints(&mut rng);
+        let pose = robot.forward(&known);
+        let ik = robot.inverse(&pose);
+        let GeneralizedDual::Regular { .. } = ik.outcome else {
+            panic!("case {case}: {:?}", ik.outcome);
+        };
+        let sols: Vec<_> = ik.accepted().copied().collect();
+        assert_eq!(sols.len(), 2);
+        for j in &sols {
+            let res = pose_residual(&robot.forward(j), &pose);
+            worst = worst.max(res);
+            assert!(res < 1e-10, "case {case}: {res:e}");
+        }
+        let sep = (0..3)
+            .map(|i| angle_distance(sols[0].angles[i], sols[1].angles[i]))
+            .fold(1.0, f64::min);
+        let tol = (1e-11 / (sep * sep)).max(1e-7);
+        assert!(
+            sols.iter().any(
+                |j| (0..3).all(|i| angle_distance(j.angles[i], known.angles[i]) < tol
+                    && (j.slides[i] - known.slides[i]).abs() < tol * (1.0 + known.slides[i].abs()))
+            ),
+            "case {case}: {known:?} not in {sols:?}"
+        );
+    }
+    println!("largest residual {worst:e}");
+}
+
+#[test]
+fn limits_drop_solutions_and_say_why() {
+    let d = f64::to_radians;
+    let limits = [
+        // theta_1 of the two solutions: 43.16 and 136.84 degrees.
+        JointLimit {
+            angle: Some([d(0.0), d(90.0)]),
+            slide: None,
+        },
+        JointLimit::default(),
+        JointLimit {
+            angle: None,
+            slide: Some([0.0, 100.0]),
+        },
+    ];
+    let robot = paper_robot().with_limits(limits).unwrap();
+    let ik = robot.inverse_matrix(&paper_pose()).unwrap();
+    let accepted: Vec<_> = ik.accepted().collect();
+    assert_eq!(accepted.len(), 1);
+    assert!((accepted[0].angles[0].to_degrees() - 43.16).abs() < 0.01);
+    let dropped: Vec<_> = ik
+        .checked
+        .iter()
+        .filter_map(|c| match c {
+            Some(Checked::Dropped { violation, .. }) => Some(*violation),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(dropped.len(), 1);
+    assert_eq!(dropped[0].joint, 0);
+    assert_eq!(dropped[0].variable, Variable::Angle);
+    assert!((dropped[0].value.to_degrees() - 136.84).abs() < 0.01);
+    assert!(dropped[0].to_string().starts_with("theta1 = "));
+
+    // A slide limit, and an angle range beyond pi that takes theta + 2 pi.
+    let limits = [
+        JointLimit {
+            angle: Some([d(130.0), d(410.0)]),
+            slide: None,
+        },
+        JointLimit::default(),
+        JointLimit {
+            angle: None,
+            slide: Some([50.0, 100.0]),
+        },
+    ];
+    let robot = paper_robot().with_limits(limits).unwrap();
+    let ik = robot.inverse_matrix(&paper_pose()).unwrap();
+    let accepted: Vec<_> = ik.accepted().collect();
+    assert_eq!(accepted.len(), 1);
+    assert!((accepted[0].angles[0].to_degrees() - (43.16 + 360.0)).abs() < 0.01);
+    let reason = ik.checked.iter().find_map(|c| match c {
+        Some(Checked::Dropped { violation, .. }) => Some(*violation),
+        _ => None,
+    });
+    let reason = reason.unwrap();
+    assert_eq!((reason.joint, reason.variable), (2, Variable::Slide));
+    assert!((reason.value - 40.46).abs() < 0.01);
+
+    let bad = [
+        JointLimit {
+            angle: None,
+            slide: Some([1.0, 0.0]),
+        },
+        JointLimit::default(),
+        JointLimit::default(),
+    ];
+    assert!(matches!(
+        paper_robot().with_limits(bad),
+        Err(Error::BadLimit { .. })
+    ));
+}
+
+#[test]
+fn gimbal_lock_of_the_orientation() {
+    // alpha_2 = -alpha_1 and theta_2 = 0 make joint axes 1 and 3 parallel.
+    let mut rng = rng(42);
+    for case in 0..500 {
+        let l1 = random_link(&mut rng);
+        let l2 = Link::new(-l1.alpha, rng.random_range(-10.0..10.0));
+        let robot = ThreeC::new([l1, l2, random_link(&mut rng)])
+            .unwrap()
+            .with_tool(random_pose(&mut rng, 5.0));
+        let mut known = random_joints(&mut rng);
+        known.angles[1] = 0.0;
+        let pose = robot.forward(&known);
+        let ik = robot.inverse(&pose);
+        let GeneralizedDual::GimbalLock(lock) = ik.outcome else {
+            panic!("case {case}: {:?}", ik.outcome);
+        };
+        for set in &lock.sets {
+            let j = Joints {
+                angles: set.map(|s| s.angle),
+                slides: set.map(|s| s.slide),
+            };
+            assert!(
+                pose_residual(&robot.forward(&j), &pose) < 1e-10,
+                "case {case}"
+            );
+        }
+        assert_eq!(ik.accepted().count(), 2);
+    }
+}
+
+#[test]
+fn unreachable_orientation_returns_the_nearest() {
+    // Twists of 20 and 30 degrees reach only orientations with n1 . R n3 near 1.
+    let d = f64::to_radians;
+    let robot = ThreeC::new([
+        Link::new(d(20.0), 5.0),
+        Link::new(d(30.0), 3.0),
+        Link::new(d(90.0), 1.0),
+    ])
+    .unwrap();
+    let pose = Isometry3::from_parts(
+        Translation3::new(1.0, 2.0, 3.0),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), d(150.0)),
+    );
+    let ik = robot.inverse(&pose);
+    let GeneralizedDual::Unreachable { nearest, residual } = ik.outcome else {
+        panic!("{:?}", ik.outcome);
+    };
+    assert!(residual > 0.1);
+    let j = Joints {
+        angles: nearest.map(|s| s.angle),
+        slides: nearest.map(|s| s.slide),
+    };
+    assert!((pose_residual(&robot.forward(&j), &pose) - residual).abs() < 1e-9);
+    assert_eq!(ik.accepted().count(), 0);
+}
+
+#[test]
+fn bad_robots_are_refused() {
+    let err = ThreeC::new([
+        Link::new(0.0, 1.0),
+        Link::new(1.0, 1.0),
+        Link::new(1.0, 1.0),
+    ])
+    .unwrap_err();
+    assert!(matches!(err, Error::ParallelAxes { first: 0, .. }), "{err}");
+    let err = ThreeC::new([
+        Link::new(1.0, 1.0),
+        Link::new(std::f64::consts::PI, 1.0),
+        Link::new(1.0, 1.0),
+    ])
+    .unwrap_err();
+    assert!(matches!(err, Error::ParallelAxes { first: 1, .. }), "{err}");
+    let err = ThreeC::new([
+        Link::new(1.0, 1.0),
+        Link::new(1.0, f64::NAN),
+        Link::new(1.0, 1.0),
+    ])
+    .unwrap_err();
+    assert!(matches!(err, Error::NonFinite { index: 1, .. }), "{err}");
+    let mut m = paper_pose();
+    m[(3, 3)] = 2.0;
+    assert!(matches!(
+        paper_robot().inverse_matrix(&m),
+        Err(Error::NotHomogeneous { .. })
+    ));
+}
