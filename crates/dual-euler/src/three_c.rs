@@ -211,9 +211,12 @@ pub struct ThreeC<T: RealField + Copy> {
     offsets: Joints<T>,
     limits: [JointLimit<T>; 3],
     solver: GeneralizedDualSolver<T>,
-    /// `(X_1 X_2)^-1` and `X_3^-1`.
+    /// `(X_1 X_2)^-1` and `X_3^-1`, and the factors of the solver's target
+    /// `base^-1 E (tool^-1 X_3^-1 (X_1 X_2)^-1)`, kept up to date by the builders.
     x12_inv: Isometry3<T>,
     x3_inv: Isometry3<T>,
+    base_inv: Isometry3<T>,
+    right: Isometry3<T>,
 }
 
 fn link_motion<T: RealField + Copy>(l: &Link<T>) -> Isometry3<T> {
@@ -255,18 +258,22 @@ impl<T: RealField + Copy> ThreeC<T> {
             solver,
             x12_inv: x12.inverse(),
             x3_inv: link_motion(&links[2]).inverse(),
+            base_inv: Isometry3::identity(),
+            right: link_motion(&links[2]).inverse() * x12.inverse(),
         })
     }
 
     /// With a base transform.
     pub fn with_base(mut self, base: Isometry3<T>) -> Self {
         self.base = base;
+        self.base_inv = base.inverse();
         self
     }
 
     /// With a tool transform.
     pub fn with_tool(mut self, tool: Isometry3<T>) -> Self {
         self.tool = tool;
+        self.right = tool.inverse() * self.x3_inv * self.x12_inv;
         self
     }
 
@@ -349,8 +356,8 @@ impl<T: RealField + Copy> ThreeC<T> {
 
     /// Inverse kinematics: every solution, checked against the limits (module docs).
     pub fn inverse(&self, pose: &Isometry3<T>) -> Inverse<T> {
-        let f = self.base.inverse() * pose * self.tool.inverse() * self.x3_inv;
-        let outcome = self.remove_offsets(self.solver.decompose(&(f * self.x12_inv)));
+        let target = self.base_inv * pose * self.right;
+        let outcome = self.remove_offsets(self.solver.decompose(&target));
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
             *slot = Some(self.check(&Joints::from_screws(set)));
