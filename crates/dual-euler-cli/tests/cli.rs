@@ -360,3 +360,57 @@ fn batch_reports_unreachable_and_takes_empty_input() {
     assert!(ans[0]["residual"].as_f64().unwrap() > 0.1);
     assert!(batch("").is_empty());
 }
+
+#[test]
+fn batch_streams_many_lines_with_bad_ones_in_order() {
+    let good = r#"{"op": "davenport", "axes": [[0,0,1],[1,0,0],[0,1,1]], "rotation": [[0,-1,0],[1,0,0],[0,0,1]], "id": "#;
+    let mut input = String::new();
+    let n = 100_000;
+    for i in 0..n {
+        if i % 7 == 3 {
+            input.push_str(&format!("{{\"id\": {i}, \"op\": 5}}\n"));
+        } else {
+            input.push_str(&format!("{good}{i}}}\n"));
+        }
+    }
+    let answers = batch(&input);
+    assert_eq!(answers.len(), n);
+    for (i, a) in answers.iter().enumerate() {
+        assert_eq!(a["id"], i, "answers out of order");
+        let expected = if i % 7 == 3 { "error" } else { "ok" };
+        assert_eq!(a["status"], expected);
+    }
+}
+
+#[test]
+fn batch_into_a_closed_pipe_ends_quietly() {
+    use std::io::{BufRead, BufReader, Write};
+    use std::process::{Command as Std, Stdio};
+    let mut child = Std::new(assert_cmd::cargo::cargo_bin("dual-euler"))
+        .arg("batch")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let line =
+        r#"{"id": 1, "op": "euler", "convention": "ZXZ", "quaternion": [0.5, 0.5, 0.5, 0.5]}"#;
+    let writer = std::thread::spawn(move || {
+        for _ in 0..200_000 {
+            if writeln!(stdin, "{line}").is_err() {
+                break;
+            }
+        }
+    });
+    // Read one answer, then close the pipe, as `| head -1` does.
+    let mut first = String::new();
+    BufReader::new(stdout).read_line(&mut first).unwrap();
+    assert!(first.contains("\"ok\""));
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.status.success(), "{:?} {err}", out.status);
+}
