@@ -104,6 +104,16 @@ pub enum Error {
         /// The name as given (up to 8 bytes kept).
         name: ConventionName,
     },
+    /// An output slice of a batch call does not have the input's length.
+    #[error("batch output {what} has length {got}, expected {expected}")]
+    LengthMismatch {
+        /// Which output.
+        what: &'static str,
+        /// The input's length.
+        expected: usize,
+        /// The output's length.
+        got: usize,
+    },
     /// A joint limit `[min, max]` with `min > max`.
     #[error("joint limit [{min}, {max}] is empty: min > max")]
     BadLimit {

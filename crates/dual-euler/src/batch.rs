@@ -1,0 +1,249 @@
+//! Slice-in, slice-out entry points for many inputs at once, with no allocation per item (the
+//! Python package and the CLI's batch use them).
+//!
+//! Matrices are flat and row-major (`[T; 9]` for 3x3, `[T; 16]` for 4x4), as numpy and JSON
+//! hold them. Every output slice must have the input's length. Each input is checked as the
+//! single-item entry points check it; the first failing item stops the call with its index.
+//!
+//! Each item has a [`Kind`]. For two-set outputs, a kind with a single solution (a double root,
+//! the representative of a gimbal-lock family, the nearest solution of an unreachable input)
+//! stores it in both slots. `residual` outputs hold the residual of unreachable inputs and `0`
+//! for exact ones.
+
+use crate::davenport::{Davenport, DavenportSolver};
+use crate::error::{Error, Result};
+use crate::euler::{Convention, EulerAngles};
+use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use crate::rotation::check_rotation_named;
+use crate::screw::{Screw, check_rigid};
+use crate::three_c::{Joints, ThreeC};
+use crate::tolerance::Tolerances;
+use nalgebra::{Matrix3, Matrix4, RealField};
+
+/// The kind of one answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[repr(u8)]
+pub enum Kind {
+    /// Two exact solutions.
+    #[default]
+    Regular = 0,
+    /// The two solutions coincide.
+    DoubleRoot = 1,
+    /// A one-parameter family; the representative is stored.
+    GimbalLock = 2,
+    /// No exact solution; the nearest is stored.
+    Unreachable = 3,
+    /// Screws: the joint axes are coplanar (a double root of the orientation); the slides are
+    /// free along one direction.
+    SingularSlides = 4,
+}
+
+impl Kind {
+    /// The name used by the CLI and the Python package.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Regular => "regular",
+            Kind::DoubleRoot => "double_root",
+            Kind::GimbalLock => "gimbal_lock",
+            Kind::Unreachable => "unreachable",
+            Kind::SingularSlides => "singular_slides",
+        }
+    }
+}
+
+/// A batch failure: the index of the first failing item and what was wrong with it.
+pub type BatchResult = core::result::Result<(), (usize, Error)>;
+
+fn check_len(what: &'static str, expected: usize, got: usize) -> Result<()> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(Error::LengthMismatch {
+            what,
+            expected,
+            got,
+        })
+    }
+}
+
+fn lengths(what: &[(&'static str, usize)], n: usize) -> BatchResult {
+    for (w, len) in what {
+        check_len(w, n, *len).map_err(|e| (0, e))?;
+    }
+    Ok(())
+}
+
+fn matrix3<T: RealField + Copy>(m: &[T; 9]) -> Matrix3<T> {
+    Matrix3::from_row_slice(m)
+}
+
+fn matrix4<T: RealField + Copy>(m: &[T; 16]) -> Matrix4<T> {
+    Matrix4::from_row_slice(m)
+}
+
+/// Euler angles of row-major rotation matrices in one convention: `out[i] = [primary,
+/// alternate]` (see [`Convention::decompose`]).
+pub fn euler<T: RealField + Copy>(
+    conv: Convention,
+    rotations: &[[T; 9]],
+    tol: &Tolerances<T>,
+    out: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+) -> BatchResult {
+    lengths(
+        &[("out", out.len()), ("kinds", kinds.len())],
+        rotations.len(),
+    )?;
+    for (i, m) in rotations.iter().enumerate() {
+        let r = check_rotation_named(&matrix3(m), "rotation matrix", tol).map_err(|e| (i, e))?;
+        (out[i], kinds[i]) = match conv.decompose_with(&r, tol) {
+            EulerAngles::Regular { primary, alternate } => ([primary, alternate], Kind::Regular),
+            EulerAngles::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock),
+        };
+    }
+    Ok(())
+}
+
+/// Row-major rotation matrices of Euler angles (see [`Convention::compose`]).
+pub fn compose_euler<T: RealField + Copy>(
+    conv: Convention,
+    angles: &[[T; 3]],
+    out: &mut [[T; 9]],
+) -> BatchResult {
+    lengths(&[("out", out.len())], angles.len())?;
+    for (i, a) in angles.iter().enumerate() {
+        crate::rotation::check_finite(a, "angles").map_err(|e| (i, e))?;
+        let r = conv.compose(*a);
+        out[i] = core::array::from_fn(|k| r[(k / 3, k % 3)]);
+    }
+    Ok(())
+}
+
+/// Generalized Euler angles of row-major rotation matrices (see [`DavenportSolver::decompose`]).
+pub fn davenport<T: RealField + Copy>(
+    solver: &DavenportSolver<T>,
+    rotations: &[[T; 9]],
+    out: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+    residuals: &mut [T],
+) -> BatchResult {
+    let n = rotations.len();
+    lengths(
+        &[
+            ("out", out.len()),
+            ("kinds", kinds.len()),
+            ("residuals", residuals.len()),
+        ],
+        n,
+    )?;
+    for (i, m) in rotations.iter().enumerate() {
+        let d = solver.decompose_matrix(&matrix3(m)).map_err(|e| (i, e))?;
+        residuals[i] = T::zero();
+        (out[i], kinds[i]) = match d {
+            Davenport::Regular { sets } => (sets, Kind::Regular),
+            Davenport::DoubleRoot { set } => ([set; 2], Kind::DoubleRoot),
+            Davenport::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock),
+            Davenport::Unreachable { nearest, residual } => {
+                residuals[i] = residual;
+                ([nearest; 2], Kind::Unreachable)
+            }
+        };
+    }
+    Ok(())
+}
+
+fn dual_parts<T: RealField + Copy>(g: &GeneralizedDual<T>) -> ([[Screw<T>; 3]; 2], Kind, T) {
+    match g {
+        GeneralizedDual::Regular { sets } => (*sets, Kind::Regular, T::zero()),
+        GeneralizedDual::DoubleRoot { set, .. } => ([*set; 2], Kind::SingularSlides, T::zero()),
+        GeneralizedDual::GimbalLock(l) => (l.sets, Kind::GimbalLock, T::zero()),
+        GeneralizedDual::Unreachable { nearest, residual } => {
+            ([*nearest; 2], Kind::Unreachable, *residual)
+        }
+    }
+}
+
+/// Generalized dual Euler angles of row-major 4x4 rigid motions (see
+/// [`GeneralizedDualSolver::decompose`]): angles and slides of both solutions.
+pub fn screw<T: RealField + Copy>(
+    solver: &GeneralizedDualSolver<T>,
+    transforms: &[[T; 16]],
+    angles: &mut [[[T; 3]; 2]],
+    slides: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+    residuals: &mut [T],
+) -> BatchResult {
+    lengths(
+        &[
+            ("angles", angles.len()),
+            ("slides", slides.len()),
+            ("kinds", kinds.len()),
+            ("residuals", residuals.len()),
+        ],
+        transforms.len(),
+    )?;
+    for (i, m) in transforms.iter().enumerate() {
+        let g = solver.decompose_matrix(&matrix4(m)).map_err(|e| (i, e))?;
+        let (sets, kind, res) = dual_parts(&g);
+        angles[i] = sets.map(|s| s.map(|x| x.angle));
+        slides[i] = sets.map(|s| s.map(|x| x.slide));
+        (kinds[i], residuals[i]) = (kind, res);
+    }
+    Ok(())
+}
+
+/// 3C inverse kinematics of row-major 4x4 poses (see [`ThreeC::inverse`]); the joint limits are
+/// not applied here (see [`ThreeC::check`]).
+pub fn three_c_inverse<T: RealField + Copy>(
+    robot: &ThreeC<T>,
+    poses: &[[T; 16]],
+    angles: &mut [[[T; 3]; 2]],
+    slides: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+    residuals: &mut [T],
+) -> BatchResult {
+    lengths(
+        &[
+            ("angles", angles.len()),
+            ("slides", slides.len()),
+            ("kinds", kinds.len()),
+            ("residuals", residuals.len()),
+        ],
+        poses.len(),
+    )?;
+    let tol = Tolerances::default();
+    for (i, m) in poses.iter().enumerate() {
+        let pose = check_rigid(&matrix4(m), &tol).map_err(|e| (i, e))?;
+        let (sets, kind, res) = dual_parts(&robot.inverse(&pose).outcome);
+        angles[i] = sets.map(|s| s.map(|x| x.angle));
+        slides[i] = sets.map(|s| s.map(|x| x.slide));
+        (kinds[i], residuals[i]) = (kind, res);
+    }
+    Ok(())
+}
+
+/// 3C forward kinematics: row-major 4x4 poses (see [`ThreeC::forward`]).
+pub fn three_c_forward<T: RealField + Copy>(
+    robot: &ThreeC<T>,
+    angles: &[[T; 3]],
+    slides: &[[T; 3]],
+    out: &mut [[T; 16]],
+) -> BatchResult {
+    lengths(
+        &[("slides", slides.len()), ("out", out.len())],
+        angles.len(),
+    )?;
+    for i in 0..angles.len() {
+        crate::rotation::check_finite(&angles[i], "joint angles").map_err(|e| (i, e))?;
+        crate::rotation::check_finite(&slides[i], "joint slides").map_err(|e| (i, e))?;
+        let h = robot
+            .forward(&Joints {
+                angles: angles[i],
+                slides: slides[i],
+            })
+            .to_homogeneous();
+        out[i] = core::array::from_fn(|k| h[(k / 4, k % 4)]);
+    }
+    Ok(())
+}

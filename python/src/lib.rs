@@ -1,0 +1,282 @@
+//! The native half of the Python package `dual_euler`: flat, contiguous float64 arrays in, numpy
+//! arrays out, through the core library's batch entry points with the GIL released. Shapes,
+//! dtypes and SciPy objects are handled by the Python half (`dual_euler/__init__.py`).
+
+use dual_euler::batch::{self, Kind};
+use dual_euler::screw::Line;
+use dual_euler::three_c::{Link, ThreeC as Robot};
+use dual_euler::{Convention, DavenportSolver, Error, GeneralizedDualSolver, Tolerances};
+use nalgebra::{Isometry3, Matrix4, Vector3};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
+};
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+create_exception!(
+    _native,
+    ItemError,
+    PyValueError,
+    "An item of an array argument is invalid: args are (flat index, message)."
+);
+
+fn value_error(what: &str, e: Error) -> PyErr {
+    PyValueError::new_err(format!("{what}: {e}"))
+}
+
+fn item_error((index, e): (usize, Error)) -> PyErr {
+    ItemError::new_err((index, e.to_string()))
+}
+
+/// A contiguous (N, K) float64 array as N items of K values.
+fn rows<'a, const K: usize>(
+    a: &'a PyReadonlyArray2<'_, f64>,
+    what: &str,
+) -> PyResult<&'a [[f64; K]]> {
+    if a.shape()[1] != K {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected {K} values per item"
+        )));
+    }
+    let flat = a
+        .as_slice()
+        .map_err(|_| PyValueError::new_err(format!("{what}: array is not contiguous")))?;
+    Ok(bytemuck::cast_slice(flat))
+}
+
+fn kinds_array<'py>(py: Python<'py>, kinds: Vec<Kind>) -> Bound<'py, PyArray1<u8>> {
+    PyArray1::from_vec(py, kinds.into_iter().map(|k| k as u8).collect())
+}
+
+fn pairs<'py>(py: Python<'py>, v: Vec<[[f64; 3]; 2]>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let n = v.len();
+    let flat: Vec<f64> = bytemuck::cast_slice(&v).to_vec();
+    PyArray1::from_vec(py, flat).reshape([n, 2, 3])
+}
+
+fn flat_rows<'py, const K: usize>(
+    py: Python<'py>,
+    v: Vec<[f64; K]>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let n = v.len();
+    let flat: Vec<f64> = bytemuck::cast_slice(&v).to_vec();
+    PyArray1::from_vec(py, flat).reshape([n, K])
+}
+
+type Pairs<'py> = Bound<'py, PyArray3<f64>>;
+type Kinds<'py> = Bound<'py, PyArray1<u8>>;
+type Residuals<'py> = Bound<'py, PyArray1<f64>>;
+
+/// Euler angles: `(angles (N, 2, 3), kinds (N,))`.
+#[pyfunction]
+fn euler_angles<'py>(
+    py: Python<'py>,
+    rotations: PyReadonlyArray2<'py, f64>,
+    convention: &str,
+) -> PyResult<(Pairs<'py>, Bound<'py, PyArray1<u8>>)> {
+    let conv = Convention::parse(convention).map_err(|e| value_error("convention", e))?;
+    let input = rows::<9>(&rotations, "rotations")?;
+    let n = input.len();
+    let (mut out, mut kinds) = (vec![[[0.0; 3]; 2]; n], vec![Kind::Regular; n]);
+    let tol = Tolerances::default();
+    py.detach(|| batch::euler(conv, input, &tol, &mut out, &mut kinds))
+        .map_err(item_error)?;
+    Ok((pairs(py, out)?, kinds_array(py, kinds)))
+}
+
+/// Rotation matrices of Euler angles: `(N, 9)`.
+#[pyfunction]
+fn from_euler_angles<'py>(
+    py: Python<'py>,
+    angles: PyReadonlyArray2<'py, f64>,
+    convention: &str,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let conv = Convention::parse(convention).map_err(|e| value_error("convention", e))?;
+    let input = rows::<3>(&angles, "angles")?;
+    let mut out = vec![[0.0; 9]; input.len()];
+    py.detach(|| batch::compose_euler(conv, input, &mut out))
+        .map_err(item_error)?;
+    flat_rows(py, out)
+}
+
+fn three_vectors(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<[Vector3<f64>; 3]> {
+    let r = rows::<3>(a, what)?;
+    if r.len() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected 3 vectors, got {}",
+            r.len()
+        )));
+    }
+    Ok([0, 1, 2].map(|i| Vector3::from(r[i])))
+}
+
+/// Generalized Euler angles: `(angles (N, 2, 3), kinds (N,), residuals (N,))`.
+#[pyfunction]
+fn davenport_angles<'py>(
+    py: Python<'py>,
+    rotations: PyReadonlyArray2<'py, f64>,
+    axes: PyReadonlyArray2<'py, f64>,
+    extrinsic: bool,
+) -> PyResult<(Pairs<'py>, Kinds<'py>, Residuals<'py>)> {
+    let axes = three_vectors(&axes, "axes")?;
+    let solver = if extrinsic {
+        DavenportSolver::extrinsic(axes)
+    } else {
+        DavenportSolver::new(axes)
+    }
+    .map_err(|e| value_error("axes", e))?;
+    let input = rows::<9>(&rotations, "rotations")?;
+    let n = input.len();
+    let (mut out, mut kinds, mut res) =
+        (vec![[[0.0; 3]; 2]; n], vec![Kind::Regular; n], vec![0.0; n]);
+    py.detach(|| batch::davenport(&solver, input, &mut out, &mut kinds, &mut res))
+        .map_err(item_error)?;
+    Ok((
+        pairs(py, out)?,
+        kinds_array(py, kinds),
+        PyArray1::from_vec(py, res),
+    ))
+}
+
+type Dual<'py> = (
+    Pairs<'py>,
+    Pairs<'py>,
+    Bound<'py, PyArray1<u8>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
+/// Generalized dual Euler angles: `(angles, slides (N, 2, 3), kinds, residuals)`.
+#[pyfunction]
+fn screw_angles<'py>(
+    py: Python<'py>,
+    transforms: PyReadonlyArray2<'py, f64>,
+    directions: PyReadonlyArray2<'py, f64>,
+    points: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Dual<'py>> {
+    let d = three_vectors(&directions, "lines")?;
+    let p = three_vectors(&points, "lines")?;
+    let mut lines = [Line::z_axis(); 3];
+    for i in 0..3 {
+        lines[i] = Line::new(d[i], p[i]).map_err(|e| value_error(&format!("lines[{i}]"), e))?;
+    }
+    let solver = GeneralizedDualSolver::new(lines).map_err(|e| value_error("lines", e))?;
+    let input = rows::<16>(&transforms, "transforms")?;
+    let n = input.len();
+    let (mut a, mut s) = (vec![[[0.0; 3]; 2]; n], vec![[[0.0; 3]; 2]; n]);
+    let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
+    py.detach(|| batch::screw(&solver, input, &mut a, &mut s, &mut kinds, &mut res))
+        .map_err(item_error)?;
+    Ok((
+        pairs(py, a)?,
+        pairs(py, s)?,
+        kinds_array(py, kinds),
+        PyArray1::from_vec(py, res),
+    ))
+}
+
+/// A 3C robot (the Python class `ThreeC` wraps it).
+#[pyclass(name = "NativeThreeC", module = "dual_euler._native", frozen)]
+struct NativeThreeC {
+    robot: Robot<f64>,
+}
+
+fn isometry(m: Option<PyReadonlyArray2<'_, f64>>, what: &str) -> PyResult<Option<Isometry3<f64>>> {
+    let Some(m) = m else { return Ok(None) };
+    let r = rows::<4>(&m, what)?;
+    if r.len() != 4 {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected a 4x4 matrix"
+        )));
+    }
+    let h = Matrix4::from_fn(|i, j| r[i][j]);
+    dual_euler::screw::check_rigid(&h, &Tolerances::default())
+        .map(Some)
+        .map_err(|e| value_error(what, e))
+}
+
+#[pymethods]
+impl NativeThreeC {
+    #[new]
+    #[pyo3(signature = (links, base=None, tool=None))]
+    fn new(
+        links: PyReadonlyArray2<'_, f64>,
+        base: Option<PyReadonlyArray2<'_, f64>>,
+        tool: Option<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<Self> {
+        let l = rows::<2>(&links, "links")?;
+        if l.len() != 3 {
+            return Err(PyValueError::new_err(format!(
+                "links: expected 3 links (alpha, a), got {}",
+                l.len()
+            )));
+        }
+        let mut robot = Robot::new([0, 1, 2].map(|i| Link::new(l[i][0], l[i][1])))
+            .map_err(|e| value_error("links", e))?;
+        if let Some(b) = isometry(base, "base")? {
+            robot = robot.with_base(b);
+        }
+        if let Some(t) = isometry(tool, "tool")? {
+            robot = robot.with_tool(t);
+        }
+        Ok(Self { robot })
+    }
+
+    /// Forward kinematics: `(N, 16)` row-major poses.
+    fn forward<'py>(
+        &self,
+        py: Python<'py>,
+        angles: PyReadonlyArray2<'py, f64>,
+        slides: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let a = rows::<3>(&angles, "angles")?;
+        let s = rows::<3>(&slides, "slides")?;
+        let mut out = vec![[0.0; 16]; a.len()];
+        py.detach(|| batch::three_c_forward(&self.robot, a, s, &mut out))
+            .map_err(item_error)?;
+        flat_rows(py, out)
+    }
+
+    /// Inverse kinematics: `(angles, slides (N, 2, 3), kinds, residuals)`.
+    fn inverse<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Dual<'py>> {
+        let input = rows::<16>(&poses, "poses")?;
+        let n = input.len();
+        let (mut a, mut s) = (vec![[[0.0; 3]; 2]; n], vec![[[0.0; 3]; 2]; n]);
+        let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
+        py.detach(|| {
+            batch::three_c_inverse(&self.robot, input, &mut a, &mut s, &mut kinds, &mut res)
+        })
+        .map_err(item_error)?;
+        Ok((
+            pairs(py, a)?,
+            pairs(py, s)?,
+            kinds_array(py, kinds),
+            PyArray1::from_vec(py, res),
+        ))
+    }
+}
+
+/// The kind names, indexed by the kind codes the functions return.
+const KINDS: [Kind; 5] = [
+    Kind::Regular,
+    Kind::DoubleRoot,
+    Kind::GimbalLock,
+    Kind::Unreachable,
+    Kind::SingularSlides,
+];
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(euler_angles, m)?)?;
+    m.add_function(wrap_pyfunction!(from_euler_angles, m)?)?;
+    m.add_function(wrap_pyfunction!(davenport_angles, m)?)?;
+    m.add_function(wrap_pyfunction!(screw_angles, m)?)?;
+    m.add_class::<NativeThreeC>()?;
+    m.add("ItemError", m.py().get_type::<ItemError>())?;
+    m.add("KIND_NAMES", KINDS.map(Kind::name).to_vec())?;
+    Ok(())
+}
