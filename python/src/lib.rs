@@ -49,19 +49,25 @@ fn kinds_array<'py>(py: Python<'py>, kinds: Vec<Kind>) -> Bound<'py, PyArray1<u8
     PyArray1::from_vec(py, kinds.into_iter().map(|k| k as u8).collect())
 }
 
-fn pairs<'py>(py: Python<'py>, v: Vec<[[f64; 3]; 2]>) -> PyResult<Bound<'py, PyArray3<f64>>> {
-    let n = v.len();
-    let flat: Vec<f64> = bytemuck::cast_slice(&v).to_vec();
-    PyArray1::from_vec(py, flat).reshape([n, 2, 3])
+/// Runs `f` on the items of a fresh zeroed numpy array (no copy afterwards): `K`-value items
+/// of a contiguous float64 array.
+fn fill<'py, D, T, R>(
+    arr: &Bound<'py, numpy::PyArray<f64, D>>,
+    f: impl FnOnce(&mut [T]) -> R,
+) -> PyResult<R>
+where
+    D: numpy::ndarray::Dimension,
+    T: bytemuck::Pod,
+{
+    let mut rw = arr.readwrite();
+    let flat = rw
+        .as_slice_mut()
+        .map_err(|_| PyValueError::new_err("internal: output array is not contiguous"))?;
+    Ok(f(bytemuck::cast_slice_mut(flat)))
 }
 
-fn flat_rows<'py, const K: usize>(
-    py: Python<'py>,
-    v: Vec<[f64; K]>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let n = v.len();
-    let flat: Vec<f64> = bytemuck::cast_slice(&v).to_vec();
-    PyArray1::from_vec(py, flat).reshape([n, K])
+fn pairs_out(py: Python<'_>, n: usize) -> Bound<'_, PyArray3<f64>> {
+    PyArray3::zeros(py, [n, 2, 3], false)
 }
 
 type Pairs<'py> = Bound<'py, PyArray3<f64>>;
@@ -78,11 +84,14 @@ fn euler_angles<'py>(
     let conv = Convention::parse(convention).map_err(|e| value_error("convention", e))?;
     let input = rows::<9>(&rotations, "rotations")?;
     let n = input.len();
-    let (mut out, mut kinds) = (vec![[[0.0; 3]; 2]; n], vec![Kind::Regular; n]);
+    let out = pairs_out(py, n);
+    let mut kinds = vec![Kind::Regular; n];
     let tol = Tolerances::default();
-    py.detach(|| batch::euler(conv, input, &tol, &mut out, &mut kinds))
-        .map_err(item_error)?;
-    Ok((pairs(py, out)?, kinds_array(py, kinds)))
+    fill(&out, |o| {
+        py.detach(|| batch::euler(conv, input, &tol, o, &mut kinds))
+    })?
+    .map_err(item_error)?;
+    Ok((out, kinds_array(py, kinds)))
 }
 
 /// Rotation matrices of Euler angles: `(N, 9)`.
@@ -94,10 +103,9 @@ fn from_euler_angles<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let conv = Convention::parse(convention).map_err(|e| value_error("convention", e))?;
     let input = rows::<3>(&angles, "angles")?;
-    let mut out = vec![[0.0; 9]; input.len()];
-    py.detach(|| batch::compose_euler(conv, input, &mut out))
-        .map_err(item_error)?;
-    flat_rows(py, out)
+    let out = PyArray2::zeros(py, [input.len(), 9], false);
+    fill(&out, |o| py.detach(|| batch::compose_euler(conv, input, o)))?.map_err(item_error)?;
+    Ok(out)
 }
 
 fn three_vectors(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<[Vector3<f64>; 3]> {
@@ -128,15 +136,13 @@ fn davenport_angles<'py>(
     .map_err(|e| value_error("axes", e))?;
     let input = rows::<9>(&rotations, "rotations")?;
     let n = input.len();
-    let (mut out, mut kinds, mut res) =
-        (vec![[[0.0; 3]; 2]; n], vec![Kind::Regular; n], vec![0.0; n]);
-    py.detach(|| batch::davenport(&solver, input, &mut out, &mut kinds, &mut res))
-        .map_err(item_error)?;
-    Ok((
-        pairs(py, out)?,
-        kinds_array(py, kinds),
-        PyArray1::from_vec(py, res),
-    ))
+    let out = pairs_out(py, n);
+    let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
+    fill(&out, |o| {
+        py.detach(|| batch::davenport(&solver, input, o, &mut kinds, &mut res))
+    })?
+    .map_err(item_error)?;
+    Ok((out, kinds_array(py, kinds), PyArray1::from_vec(py, res)))
 }
 
 type Dual<'py> = (
@@ -163,16 +169,15 @@ fn screw_angles<'py>(
     let solver = GeneralizedDualSolver::new(lines).map_err(|e| value_error("lines", e))?;
     let input = rows::<16>(&transforms, "transforms")?;
     let n = input.len();
-    let (mut a, mut s) = (vec![[[0.0; 3]; 2]; n], vec![[[0.0; 3]; 2]; n]);
+    let (a, s) = (pairs_out(py, n), pairs_out(py, n));
     let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
-    py.detach(|| batch::screw(&solver, input, &mut a, &mut s, &mut kinds, &mut res))
-        .map_err(item_error)?;
-    Ok((
-        pairs(py, a)?,
-        pairs(py, s)?,
-        kinds_array(py, kinds),
-        PyArray1::from_vec(py, res),
-    ))
+    fill(&a, |ao| {
+        fill(&s, |so| {
+            py.detach(|| batch::screw(&solver, input, ao, so, &mut kinds, &mut res))
+        })
+    })??
+    .map_err(item_error)?;
+    Ok((a, s, kinds_array(py, kinds), PyArray1::from_vec(py, res)))
 }
 
 /// A 3C robot (the Python class `ThreeC` wraps it).
@@ -231,10 +236,13 @@ impl NativeThreeC {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let a = rows::<3>(&angles, "angles")?;
         let s = rows::<3>(&slides, "slides")?;
-        let mut out = vec![[0.0; 16]; a.len()];
-        py.detach(|| batch::three_c_forward(&self.robot, a, s, &mut out))
-            .map_err(item_error)?;
-        flat_rows(py, out)
+        let out = PyArray2::zeros(py, [a.len(), 16], false);
+        let robot = &self.robot;
+        fill(&out, |o| {
+            py.detach(|| batch::three_c_forward(robot, a, s, o))
+        })?
+        .map_err(item_error)?;
+        Ok(out)
     }
 
     /// Inverse kinematics: `(angles, slides (N, 2, 3), kinds, residuals)`.
@@ -245,18 +253,16 @@ impl NativeThreeC {
     ) -> PyResult<Dual<'py>> {
         let input = rows::<16>(&poses, "poses")?;
         let n = input.len();
-        let (mut a, mut s) = (vec![[[0.0; 3]; 2]; n], vec![[[0.0; 3]; 2]; n]);
+        let (a, s) = (pairs_out(py, n), pairs_out(py, n));
         let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
-        py.detach(|| {
-            batch::three_c_inverse(&self.robot, input, &mut a, &mut s, &mut kinds, &mut res)
-        })
+        let robot = &self.robot;
+        fill(&a, |ao| {
+            fill(&s, |so| {
+                py.detach(|| batch::three_c_inverse(robot, input, ao, so, &mut kinds, &mut res))
+            })
+        })??
         .map_err(item_error)?;
-        Ok((
-            pairs(py, a)?,
-            pairs(py, s)?,
-            kinds_array(py, kinds),
-            PyArray1::from_vec(py, res),
-        ))
+        Ok((a, s, kinds_array(py, kinds), PyArray1::from_vec(py, res)))
     }
 }
 

@@ -8,8 +8,18 @@ use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, Unit, UnitQuaternion, 
 
 /// `max_ij |(M^T M - I)_ij|`, the orthonormality deviation that [`check_rotation`] measures.
 pub fn orthonormality_deviation<T: RealField + Copy>(m: &Matrix3<T>) -> T {
-    let g = m.transpose() * m - Matrix3::identity();
-    g.iter().fold(T::zero(), |acc, x| acc.max(x.abs()))
+    // M^T M is symmetric: its six distinct entries are the dot products of the columns.
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    let one = T::one();
+    let d = [
+        c0.dot(&c0) - one,
+        c1.dot(&c1) - one,
+        c2.dot(&c2) - one,
+        c0.dot(&c1),
+        c0.dot(&c2),
+        c1.dot(&c2),
+    ];
+    d.iter().fold(T::zero(), |acc, x| acc.max(x.abs()))
 }
 
 /// Checks that `m` is a rotation matrix and returns it as a [`Rotation3`].
@@ -29,7 +39,12 @@ pub(crate) fn check_rotation_named<T: RealField + Copy>(
     what: &'static str,
     tol: &Tolerances<T>,
 ) -> Result<Rotation3<T>> {
-    check_finite(m.transpose().as_slice(), what)?;
+    // One product per entry decides finiteness (inf * 0 and NaN * 0 are NaN); the index of the
+    // offending entry is looked up only on failure.
+    let zero = m.iter().fold(T::zero(), |acc, x| acc + *x * T::zero());
+    if zero != T::zero() {
+        check_finite(m.transpose().as_slice(), what)?;
+    }
     let deviation = orthonormality_deviation(m);
     if deviation > tol.orthonormality {
         return Err(Error::NotOrthonormal {

@@ -1,0 +1,59 @@
+"""Time per rotation of dual_euler against SciPy on the same 1e6 random rotations, single
+threaded, in one run (medians of 5 repetitions).
+
+    .venv/bin/python scripts/python_bench.py 1000000
+"""
+import sys
+import time
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+import dual_euler
+
+
+def median_time(f, repeat=5):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
+    r = Rotation.random(n, random_state=1)
+    m = r.as_matrix()
+    axes = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]])  # n2 _|_ n1, n3 for SciPy
+    rows = [
+        ("euler_angles ZXZ", lambda: dual_euler.euler_angles(m, "ZXZ"),
+         "from_matrix(...).as_euler ZXZ", lambda: Rotation.from_matrix(m).as_euler("ZXZ")),
+        ("euler_angles xyz", lambda: dual_euler.euler_angles(m, "xyz"),
+         "from_matrix(...).as_euler xyz", lambda: Rotation.from_matrix(m).as_euler("xyz")),
+        ("davenport_angles (both sets)", lambda: dual_euler.davenport_angles(m, axes),
+         "from_matrix(...).as_davenport (one set)",
+         lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
+    ]
+    one = m[0]
+    singles = [
+        ("euler_angles, one (3, 3)", lambda: dual_euler.euler_angles(one, "ZXZ"),
+         "from_matrix(one).as_euler", lambda: Rotation.from_matrix(one).as_euler("ZXZ")),
+        ("davenport_angles, one (3, 3)", lambda: dual_euler.davenport_angles(one, axes),
+         "from_matrix(one).as_davenport", lambda: Rotation.from_matrix(one).as_davenport(axes, "intrinsic")),
+    ]
+    print(f"{n} rotations; numpy {np.__version__}, scipy {__import__('scipy').__version__}")
+    for ours_name, ours, ref_name, ref in rows:
+        t_ours, t_ref = median_time(ours), median_time(ref)
+        print(f"{ours_name:32s} {1e9 * t_ours / n:8.1f} ns/rotation | {ref_name:40s} "
+              f"{1e9 * t_ref / n:8.1f} ns/rotation | ratio {t_ref / t_ours:5.1f}x")
+    k = 20000
+    for ours_name, ours, ref_name, ref in singles:
+        t_ours = median_time(lambda: [ours() for _ in range(k)]) / k
+        t_ref = median_time(lambda: [ref() for _ in range(k)]) / k
+        print(f"{ours_name:32s} {1e6 * t_ours:8.2f} us/call     | {ref_name:40s} "
+              f"{1e6 * t_ref:8.2f} us/call     | ratio {t_ref / t_ours:5.1f}x")
+
+
+if __name__ == "__main__":
+    main()
