@@ -275,3 +275,14 @@ def test_three_c_round_trip_and_errors():
         robot.inverse(bad)
     with pytest.raises(ValueError, match="differ in shape"):
         robot.forward(angles, slides[:3])
+
+
+def test_readme_python_example_runs():
+    import pathlib
+    import re
+
+    readme = pathlib.Path(__file__).resolve().parent.parent / "README.md"
+    blocks = re.findall(r"```python\n(.*?)```", readme.read_text(), re.S)
+    assert blocks
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), {})
