@@ -60,6 +60,32 @@ fn standard(c: &mut Criterion) {
             })
         });
     }
+    // glam on the same inputs: `ZXZ` is ours `ZXZ`; glam's intrinsic `ZYX` is ours extrinsic
+    // `xyz` (both R = R_z R_y R_x).
+    let gm: Vec<glam::DMat3> = rs
+        .iter()
+        .map(|r| glam::DMat3::from_cols_slice(r.matrix().as_slice()))
+        .collect();
+    let gq: Vec<glam::DQuat> = qs
+        .iter()
+        .map(|q| glam::DQuat::from_xyzw(q.i, q.j, q.k, q.w))
+        .collect();
+    for (name, rot) in [("ZXZ", glam::EulerRot::ZXZ), ("xyz", glam::EulerRot::ZYX)] {
+        group.bench_function(BenchmarkId::new("glam_matrix", name), |b| {
+            b.iter(|| {
+                for m in &gm {
+                    black_box(black_box(m).to_euler(rot));
+                }
+            })
+        });
+        group.bench_function(BenchmarkId::new("glam_quaternion", name), |b| {
+            b.iter(|| {
+                for q in &gq {
+                    black_box(black_box(*q).to_euler(rot));
+                }
+            })
+        });
+    }
     // nalgebra's roll-pitch-yaw is extrinsic xyz.
     group.bench_function(BenchmarkId::new("nalgebra_euler_angles", "xyz"), |b| {
         b.iter(|| {

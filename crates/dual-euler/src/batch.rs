@@ -247,3 +247,108 @@ pub fn three_c_forward<T: RealField + Copy>(
     }
     Ok(())
 }
+
+/// Multi-threaded versions of the batch entry points (feature `rayon`): the input is cut into
+/// chunks of [`par::CHUNK`] items, each solved by the sequential function on rayon's pool. On
+/// failure the error of the failing item with the smallest index is returned.
+#[cfg(feature = "rayon")]
+pub mod par {
+    use super::*;
+    use rayon::prelude::*;
+
+    /// Items per task.
+    pub const CHUNK: usize = 4096;
+
+    fn first(results: impl ParallelIterator<Item = BatchResult>) -> BatchResult {
+        match results.filter_map(|r| r.err()).min_by_key(|(i, _)| *i) {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    fn offset(chunk: usize, r: BatchResult) -> BatchResult {
+        r.map_err(|(i, e)| (chunk * CHUNK + i, e))
+    }
+
+    /// [`super::euler`] on all cores.
+    pub fn euler<T: RealField + Copy>(
+        conv: Convention,
+        rotations: &[[T; 9]],
+        tol: &Tolerances<T>,
+        out: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+    ) -> BatchResult {
+        lengths(
+            &[("out", out.len()), ("kinds", kinds.len())],
+            rotations.len(),
+        )?;
+        first(
+            rotations
+                .par_chunks(CHUNK)
+                .zip(out.par_chunks_mut(CHUNK))
+                .zip(kinds.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(c, ((r, o), k))| offset(c, super::euler(conv, r, tol, o, k))),
+        )
+    }
+
+    /// [`super::davenport`] on all cores.
+    pub fn davenport<T: RealField + Copy>(
+        solver: &DavenportSolver<T>,
+        rotations: &[[T; 9]],
+        out: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+        residuals: &mut [T],
+    ) -> BatchResult {
+        let n = rotations.len();
+        lengths(
+            &[
+                ("out", out.len()),
+                ("kinds", kinds.len()),
+                ("residuals", residuals.len()),
+            ],
+            n,
+        )?;
+        first(
+            rotations
+                .par_chunks(CHUNK)
+                .zip(out.par_chunks_mut(CHUNK))
+                .zip(kinds.par_chunks_mut(CHUNK))
+                .zip(residuals.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(c, (((r, o), k), res))| offset(c, super::davenport(solver, r, o, k, res))),
+        )
+    }
+
+    /// [`super::screw`] on all cores.
+    pub fn screw<T: RealField + Copy>(
+        solver: &GeneralizedDualSolver<T>,
+        transforms: &[[T; 16]],
+        angles: &mut [[[T; 3]; 2]],
+        slides: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+        residuals: &mut [T],
+    ) -> BatchResult {
+        lengths(
+            &[
+                ("angles", angles.len()),
+                ("slides", slides.len()),
+                ("kinds", kinds.len()),
+                ("residuals", residuals.len()),
+            ],
+            transforms.len(),
+        )?;
+        first(
+            transforms
+                .par_chunks(CHUNK)
+                .zip(angles.par_chunks_mut(CHUNK))
+                .zip(slides.par_chunks_mut(CHUNK))
+                .zip(kinds.par_chunks_mut(CHUNK))
+                .zip(residuals.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(c, ((((t, a), s), k), res))| {
+                    offset(c, super::screw(solver, t, a, s, k, res))
+                }),
+        )
+    }
+}

@@ -322,3 +322,23 @@ fn matrices_that_are_not_rotations_are_refused() {
         })
     ));
 }
+
+/// The benchmark compares us with glam convention by convention: check that the pairs it
+/// uses (`ZXZ` = glam `ZXZ`, `xyz` = glam `ZYX`) describe the same rotations.
+#[test]
+fn glam_conventions_used_by_the_benchmark_match() {
+    let mut g = common::rng(99);
+    for _ in 0..1000 {
+        let r = common::random_rotation(&mut g);
+        let m = glam::DMat3::from_cols_slice(r.matrix().as_slice());
+        for (name, rot) in [("ZXZ", glam::EulerRot::ZXZ), ("xyz", glam::EulerRot::ZYX)] {
+            let conv = Convention::parse(name).unwrap();
+            let (a, b, c) = m.to_euler(rot);
+            // glam lists the angles in the order of its rotation axes: for `ZYX` that is z, y,
+            // x, while our extrinsic `xyz` lists x, y, z.
+            let angles = if name == "xyz" { [c, b, a] } else { [a, b, c] };
+            let ours = conv.compose(angles);
+            assert!(common::residual(&ours, &r) < 1e-12, "{name}");
+        }
+    }
+}
