@@ -273,7 +273,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                 Some(d) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
                 None => {
                     let sys = self.slide_system(t, a);
-                    match min_norm(&sys.m, &sys.r, self.tol.parallel) {
+                    match solve_slides(&sys.m, &sys.r, self.tol.parallel) {
                         (d, _, false) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
                         // Coplanar joint axes: the two roots are about to merge.
                         (_, _, true) => return self.singular(t, sets[k]),
@@ -541,6 +541,31 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let (nearest, residual) = self.lock_slides(t, &a);
         GeneralizedDual::Unreachable { nearest, residual }
     }
+}
+
+/// `M d = r` by LU with partial pivoting (backward stable) when `M` is clearly regular, judged by
+/// the cheap estimate `|det M| / max |column cross product|` of its smallest singular value
+/// (unit columns); otherwise [`min_norm`]. The second value is the null direction only when the
+/// third is `true` (singular).
+fn solve_slides<T: RealField + Copy>(
+    m: &Matrix3<T>,
+    r: &Vector3<T>,
+    tol: T,
+) -> (Vector3<T>, Vector3<T>, bool) {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    let x0 = c1.cross(&c2);
+    let big = x0
+        .norm()
+        .max(c2.cross(&c0).norm())
+        .max(c0.cross(&c1).norm());
+    let det = c0.dot(&x0);
+    let margin: T = nalgebra::convert(64.0);
+    if det.abs() > margin * tol * big
+        && let Some(d) = m.lu().solve(r)
+    {
+        return (d, Vector3::zeros(), false);
+    }
+    min_norm(m, r, tol)
 }
 
 /// Minimum-norm least-squares solution of `M d = r` by SVD, treating singular values below

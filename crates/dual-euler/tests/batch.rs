@@ -109,7 +109,10 @@ fn davenport_kinds_and_residuals() {
         unreachable += (kinds[i] == Kind::Unreachable) as usize;
     }
     // For these axes about 3.5% of random rotations are out of reach.
-    assert!(unreachable > n / 100 && unreachable < n / 10, "{unreachable}");
+    assert!(
+        unreachable > n / 100 && unreachable < n / 10,
+        "{unreachable}"
+    );
 }
 
 #[test]
