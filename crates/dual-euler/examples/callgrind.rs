@@ -87,7 +87,9 @@ fn main() {
                 let m = black_box(r).matrix();
                 black_box((
                     m[(0, 2)].atan2(-m[(1, 2)]),
-                    m[(2, 0)].hypot(m[(2, 1)]).atan2(m[(2, 2)]),
+                    (m[(2, 0)] * m[(2, 0)] + m[(2, 1)] * m[(2, 1)])
+                        .sqrt()
+                        .atan2(m[(2, 2)]),
                     m[(2, 0)].atan2(m[(2, 1)]),
                 ));
             }),

@@ -531,7 +531,10 @@ fn from_matrix_ij<T: RealField + Copy, const I: usize, const J: usize>(
     } else {
         *r
     };
-    let sb = m[(I, J)].hypot(m[(I, l)]);
+    // Entries of a rotation are at most 1 in size: no overflow, and a sum of squares that
+    // underflows is far inside the lock tolerance, so `sqrt` does what `hypot` would, cheaper.
+    let (p, q) = (m[(I, J)], m[(I, l)]);
+    let sb = (p * p + q * q).sqrt();
     let cb = m[(I, I)];
     let b = sb.atan2(cb);
     let (a, c, lock) = if sb <= lock_tol {
@@ -598,8 +601,9 @@ fn from_quaternion<T: RealField + Copy>(
     } else {
         (w, v[ei], v[ej], v[ek] * sign)
     };
-    let h_cd = c.hypot(d);
-    let h_ab = a.hypot(b);
+    // |a|, |b|, |c|, |d| <= 2: as for matrices, `sqrt` of the sum of squares is safe here.
+    let h_cd = (c * c + d * d).sqrt();
+    let h_ab = (a * a + b * b).sqrt();
     let two: T = nalgebra::convert(2.0);
     let mut mid = two * h_cd.atan2(h_ab);
     let plus = b.atan2(a);
