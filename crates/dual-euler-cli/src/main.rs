@@ -2,7 +2,7 @@
 //! dual-euler library. No mathematics lives here: every subcommand builds a protocol request
 //! (see `docs/batch-protocol.md`) and prints the library's answer.
 
-mod protocol;
+use dual_euler_cli::protocol;
 
 use clap::{Args, Parser, Subcommand};
 use serde_json::{Value, json};

@@ -12,9 +12,14 @@
 //! gives `(sb + sd)(1 + cos g)` and `(sb - sd)(1 - cos g)`. Next to parallel axes one of the two
 //! combinations is ill-conditioned (error about `eps |t| / sin g`), but the motion depends on it
 //! only through `sin g`, so the result still composes back to rounding.
-//! When the z axis and its image are parallel (`sin g = 0`, gimbal lock of `R`) the common normal
-//! is not unique: the result is then [`DualZxz::Parallel`], which names the determined
-//! combinations (`b +- d` and `sb +- sd`) and gives a representative that composes back.
+//! When the z axis and its image are parallel the common normal is not unique: the result is then
+//! [`DualZxz::Parallel`], which names the determined combinations (`b +- d` and `sb +- sd`) and
+//! gives a representative that composes back. "Parallel" here means `sin g <=
+//! max(gimbal_lock, parallel)` of the [`Tolerances`] (`sqrt(eps)` by default), not only an exact
+//! lock. Just above it the exact slides are about `|t| / sin g` long, and composing them back
+//! costs `eps |t| / sin g` in the translation. The parallel representative costs about
+//! `sin g |t|` instead. The two are equal at `sin g = sqrt(eps)`, so the worst composition
+//! residual of a rigid motion is about `sqrt(eps) |t|`, next to parallel axes only.
 
 use crate::error::{Error, Result};
 use crate::euler::{Combination, Convention, EulerAngles, wrap};
@@ -191,7 +196,12 @@ pub(crate) fn dual_zxz_parts<T: RealField + Copy>(
     let tr = *tr;
     let z = Vector3::z();
     let rz = r * z;
-    match zxz.decompose_with(r, tol) {
+    // Parallel axes up to sqrt(eps), not 16 eps: see the module docs.
+    let lock_tol = Tolerances {
+        gimbal_lock: tol.gimbal_lock.max(tol.parallel),
+        ..*tol
+    };
+    match zxz.decompose_with(r, &lock_tol) {
         EulerAngles::Regular { primary, alternate } => {
             let [b, g, d] = primary;
             // u = R_z(b) x = (z x w) / sin g is the unit common normal (w = R z), the same
@@ -230,7 +240,7 @@ pub(crate) fn dual_zxz_parts<T: RealField + Copy>(
             // points along t_perp.
             let perp = Vector3::new(tr.x, tr.y, T::zero());
             let dist = perp.norm();
-            let coaxial = dist <= tol.gimbal_lock * (T::one() + tr.norm());
+            let coaxial = dist <= lock_tol.gimbal_lock * (T::one() + tr.norm());
             let b = if coaxial {
                 lock.value
             } else {

@@ -357,7 +357,12 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// Inverse kinematics: every solution, checked against the limits (module docs).
     pub fn inverse(&self, pose: &Isometry3<T>) -> Inverse<T> {
         let target = self.base_inv * pose * self.right;
-        let outcome = self.remove_offsets(self.solver.decompose(&target));
+        let mut outcome = self.remove_offsets(self.solver.decompose(&target));
+        // The solver measured its residual in its own frame; report it against `pose`.
+        if let GeneralizedDual::Unreachable { nearest, residual } = &mut outcome {
+            let j = Joints::from_screws(nearest);
+            *residual = crate::screw::motion_residual(&self.forward(&j), pose);
+        }
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
             *slot = Some(self.check(&Joints::from_screws(set)));

@@ -1,0 +1,361 @@
+//! The properties every fuzz target checks, as functions of the raw input bytes: no panic, and
+//! every solution an entry point returns composes back within the documented bound. The fuzz
+//! targets in `fuzz/` call these; `tests/replay.rs` replays the kept corpora through them.
+//!
+//! Bounds (documented in ACCURACY.md):
+//! - rotations: `residual <= 8 dev + 1e-13`, where `dev` is the input's orthonormality deviation
+//!   (inputs are accepted up to `dev = 1e-6`, and an accepted matrix is decomposed as given);
+//! - rigid motions and 3C poses: residual `<= 1e-7 * scale` with `scale = 1 + |t| + sum |p_i|`
+//!   (lengths of the translation and of the lines' points or links), plus the rotation term above
+//!   times `scale`. The `1e-7` is the worst case next to parallel axes (about
+//!   `4 sqrt(eps)`, see the docs of `dual_euler::screw`); away from them the residual is
+//!   rounding.
+
+use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use dual_euler::rotation::{orthonormality_deviation, residual};
+use dual_euler::screw::{
+    DualZxz, Line, Screw, check_rigid, compose_dual_zxz, dual_zxz, motion_residual,
+};
+use dual_euler::three_c::{Joints, Link, ThreeC};
+use dual_euler::{Convention, Davenport, DavenportSolver, Tolerances};
+use nalgebra::{Isometry3, Matrix3, Matrix4, Quaternion, Rotation3, UnitQuaternion, Vector3};
+
+/// Reads numbers from the fuzzer's bytes; past the end it yields zeros.
+pub struct Reader<'a> {
+    data: &'a [u8],
+}
+
+impl<'a> Reader<'a> {
+    /// A reader over `data`.
+    pub fn new(data: &'a [u8]) -> Self {
+        Self { data }
+    }
+
+    /// One byte.
+    pub fn byte(&mut self) -> u8 {
+        match self.data.split_first() {
+            Some((b, rest)) => {
+                self.data = rest;
+                *b
+            }
+            None => 0,
+        }
+    }
+
+    /// Any f64 bit pattern: NaN, infinities, subnormals and negative zero included.
+    pub fn raw(&mut self) -> f64 {
+        let mut b = [0u8; 8];
+        for x in &mut b {
+            *x = self.byte();
+        }
+        f64::from_le_bytes(b)
+    }
+
+    /// A finite value in [-1, 1] from two bytes, or (one time in eight) a raw value.
+    pub fn unit(&mut self) -> f64 {
+        if self.byte() % 8 == 0 {
+            return self.raw();
+        }
+        let v = u16::from_le_bytes([self.byte(), self.byte()]);
+        f64::from(v) / 32767.5 - 1.0
+    }
+
+    /// A rotation from four values (Gaussian-free, but covering every direction), possibly
+    /// perturbed in one entry by a tiny raw amount, as a plain matrix.
+    pub fn rotation(&mut self) -> Matrix3<f64> {
+        let q = Quaternion::new(self.unit(), self.unit(), self.unit(), self.unit());
+        let mut m = if q.norm() > 1e-3 && q.norm().is_finite() {
+            UnitQuaternion::from_quaternion(q)
+                .to_rotation_matrix()
+                .into_inner()
+        } else {
+            Matrix3::identity()
+        };
+        match self.byte() % 4 {
+            0 => {
+                let k = usize::from(self.byte() % 9);
+                m[(k / 3, k % 3)] += self.unit() * 1e-7;
+            }
+            1 => {
+                // Snap to an exact signed permutation: gimbal locks and exact double roots.
+                m = m.map(|x| x.round());
+            }
+            _ => {}
+        }
+        m
+    }
+
+    /// A 3-vector of [`Reader::unit`] values times `scale`.
+    pub fn vector(&mut self, scale: f64) -> Vector3<f64> {
+        Vector3::new(self.unit(), self.unit(), self.unit()) * scale
+    }
+
+    /// A length scale: 1, 10, 1e3, 1e6 or 1e-6.
+    pub fn scale(&mut self) -> f64 {
+        [1.0, 10.0, 1e3, 1e6, 1e-6][usize::from(self.byte() % 5)]
+    }
+}
+
+fn rotation_bound(m: &Matrix3<f64>) -> f64 {
+    8.0 * orthonormality_deviation(m) + 1e-13
+}
+
+fn check_rotation_sets(
+    what: &str,
+    sets: &[[f64; 3]],
+    compose: impl Fn([f64; 3]) -> Rotation3<f64>,
+    m: &Matrix3<f64>,
+) {
+    let bound = rotation_bound(m);
+    for s in sets {
+        assert!(
+            s.iter().all(|x| x.is_finite()),
+            "{what}: non-finite angles {s:?}"
+        );
+        let r = residual(compose(*s).matrix(), m);
+        assert!(
+            r <= bound,
+            "{what}: residual {r:e} > {bound:e} for {s:?} of {m}"
+        );
+    }
+}
+
+/// Standard Euler angles: a raw or structured matrix and quaternion through every checked entry
+/// point of one convention.
+pub fn euler(data: &[u8]) {
+    let mut r = Reader::new(data);
+    let conv = Convention::all()[usize::from(r.byte() % 24)];
+    let tol = Tolerances::default();
+    let m = if r.byte() % 4 == 0 {
+        Matrix3::from_fn(|_, _| r.raw())
+    } else {
+        r.rotation()
+    };
+    if let Ok(e) = conv.decompose_matrix(&m, &tol) {
+        let sets: Vec<[f64; 3]> = [Some(e.primary()), e.alternate()]
+            .into_iter()
+            .flatten()
+            .collect();
+        check_rotation_sets("euler", &sets, |s| conv.compose(s), &m);
+    }
+    let q = Quaternion::new(r.unit(), r.unit(), r.unit(), r.unit());
+    if let Ok(e) = conv.decompose_quaternion_checked(&q, &tol) {
+        let uq = UnitQuaternion::new_unchecked(q);
+        let target = uq.to_rotation_matrix().into_inner();
+        let bound = 8.0 * (q.norm() - 1.0).abs() + 1e-13;
+        let res = residual(conv.compose(e.primary()).matrix(), &target);
+        assert!(
+            res <= bound,
+            "euler quaternion: residual {res:e} > {bound:e}"
+        );
+    }
+}
+
+/// Generalized Euler angles: raw or structured axes (parallel and equal axes included) and
+/// rotations, both frames.
+pub fn davenport(data: &[u8]) {
+    let mut r = Reader::new(data);
+    let mode = r.byte();
+    let mut axes = [r.vector(1.0), r.vector(1.0), r.vector(1.0)];
+    if mode % 3 == 0 {
+        axes[2] = axes[0]; // proper Euler axes
+    }
+    if mode % 7 == 0 {
+        axes[1] = axes[0] * r.unit() + Vector3::new(r.unit(), r.unit(), r.unit()) * 1e-9;
+    }
+    let m = if r.byte() % 8 == 0 {
+        Matrix3::from_fn(|_, _| r.raw())
+    } else {
+        r.rotation()
+    };
+    let extrinsic = mode & 1 == 1;
+    let solver = if extrinsic {
+        DavenportSolver::extrinsic(axes)
+    } else {
+        DavenportSolver::new(axes)
+    };
+    let Ok(solver) = solver else { return };
+    let Ok(d) = solver.decompose_matrix(&m) else {
+        return;
+    };
+    match d {
+        Davenport::Unreachable {
+            nearest,
+            residual: res,
+        } => {
+            assert!(res.is_finite() && res > 0.0, "unreachable residual {res}");
+            let actual = residual(solver.compose(nearest).matrix(), &m);
+            assert!(
+                (actual - res).abs() <= 1e-12,
+                "reported {res:e}, actual {actual:e}"
+            );
+        }
+        d => check_rotation_sets("davenport", d.sets(), |s| solver.compose(s), &m),
+    }
+}
+
+fn motion_bound(m: &Matrix3<f64>, scale: f64) -> f64 {
+    rotation_bound(m) * scale + 1e-7 * scale
+}
+
+/// Dual ZXZ angles and generalized dual Euler angles about three lines.
+pub fn screw(data: &[u8]) {
+    let mut r = Reader::new(data);
+    let scale = r.scale();
+    let mode = r.byte();
+    let rot = r.rotation();
+    let t = r.vector(scale);
+    let mut h = Matrix4::identity();
+    h.fixed_view_mut::<3, 3>(0, 0).copy_from(&rot);
+    h.fixed_view_mut::<3, 1>(0, 3).copy_from(&t);
+    if mode % 16 == 0 {
+        let k = usize::from(r.byte() % 16);
+        h[(k / 4, k % 4)] = r.raw();
+    }
+    let tol = Tolerances::default();
+    let Ok(motion) = check_rigid(&h, &tol) else {
+        return;
+    };
+    // The translation as accepted (a raw entry may have replaced part of it).
+    let t = motion.translation.vector;
+    let rot = h.fixed_view::<3, 3>(0, 0).into_owned();
+    let size = 1.0 + t.norm();
+    let dz = dual_zxz(&motion);
+    let sets: Vec<[Screw<f64>; 3]> = match dz {
+        DualZxz::Regular { sets } => sets.to_vec(),
+        DualZxz::Parallel(f) => vec![f.representative],
+    };
+    for s in sets {
+        let res = motion_residual(&compose_dual_zxz(s), &motion);
+        assert!(
+            res <= motion_bound(&rot, size),
+            "dual zxz: residual {res:e} at size {size:e}: {s:?} of {motion:?} ({dz:?})"
+        );
+    }
+    // Three lines: raw directions, points at the same scale; parallel and intersecting lines.
+    let mut dirs = [r.vector(1.0), r.vector(1.0), r.vector(1.0)];
+    let mut points = [r.vector(scale), r.vector(scale), r.vector(scale)];
+    if mode % 5 == 0 {
+        dirs[2] = dirs[0];
+    }
+    if mode % 3 == 0 {
+        points = [points[0]; 3];
+    }
+    if mode % 11 == 0 {
+        dirs[1] = dirs[0] + Vector3::new(r.unit(), r.unit(), r.unit()) * 1e-9;
+    }
+    let mut lines = [Line::z_axis(); 3];
+    for i in 0..3 {
+        let Ok(l) = Line::new(dirs[i], points[i]) else {
+            return;
+        };
+        lines[i] = l;
+    }
+    let Ok(solver) = GeneralizedDualSolver::new(lines) else {
+        return;
+    };
+    let size = 1.0 + t.norm() + points.iter().map(|p| p.norm()).sum::<f64>();
+    let out = solver.decompose(&motion);
+    check_dual(
+        &out,
+        |s| solver.compose(s),
+        &motion,
+        &rot,
+        size,
+        "generalized dual",
+    );
+}
+
+fn check_dual(
+    out: &GeneralizedDual<f64>,
+    compose: impl Fn([Screw<f64>; 3]) -> Isometry3<f64>,
+    target: &Isometry3<f64>,
+    rot: &Matrix3<f64>,
+    size: f64,
+    what: &str,
+) {
+    if let GeneralizedDual::Unreachable {
+        nearest,
+        residual: res,
+    } = out
+    {
+        assert!(
+            res.is_finite() && *res > 0.0,
+            "{what}: unreachable residual {res}"
+        );
+        let actual = motion_residual(&compose(*nearest), target);
+        assert!(
+            (actual - res).abs() <= 1e-9 * size,
+            "{what}: reported {res:e}, actual {actual:e}"
+        );
+        return;
+    }
+    for s in out.sets() {
+        assert!(
+            s.iter().all(|x| x.angle.is_finite() && x.slide.is_finite()),
+            "{what}: non-finite {s:?}"
+        );
+        let res = motion_residual(&compose(*s), target);
+        let bound = motion_bound(rot, size);
+        assert!(
+            res <= bound,
+            "{what}: residual {res:e} > {bound:e} for {s:?} ({out:?})"
+        );
+    }
+}
+
+/// 3C inverse and forward kinematics of a random robot.
+pub fn three_c(data: &[u8]) {
+    let mut r = Reader::new(data);
+    let scale = r.scale();
+    let links: [Link<f64>; 3] = [0; 3].map(|_| {
+        let alpha = r.unit() * std::f64::consts::PI;
+        Link::new(alpha, r.unit() * scale)
+    });
+    let Ok(robot) = ThreeC::new(links) else {
+        return;
+    };
+    let rot = r.rotation();
+    let t = r.vector(scale);
+    let mut h = Matrix4::identity();
+    h.fixed_view_mut::<3, 3>(0, 0).copy_from(&rot);
+    h.fixed_view_mut::<3, 1>(0, 3).copy_from(&t);
+    // Through the checked entry point: non-finite or non-rigid poses are refused there.
+    let Ok(ik) = robot.inverse_matrix(&h) else {
+        return;
+    };
+    let Ok(pose) = check_rigid(&h, &Tolerances::default()) else {
+        return;
+    };
+    let rot = pose.rotation.to_rotation_matrix().into_inner();
+    let size = 1.0 + pose.translation.vector.norm() + links.iter().map(|l| l.a.abs()).sum::<f64>();
+    let fk = |s: [Screw<f64>; 3]| {
+        robot.forward(&Joints {
+            angles: s.map(|x| x.angle),
+            slides: s.map(|x| x.slide),
+        })
+    };
+    check_dual(&ik.outcome, fk, &pose, &rot, size, "3C");
+    let joints = Joints {
+        angles: [r.raw(), r.unit(), r.unit()],
+        slides: [r.unit() * scale, r.raw(), r.unit()],
+    };
+    // Forward kinematics is total: non-finite joints give a non-finite pose, never a panic.
+    let _ = robot.forward(&joints);
+}
+
+/// The batch protocol: any bytes as one line; the answer is an object with an id and a status.
+pub fn protocol(data: &[u8]) {
+    let Ok(line) = std::str::from_utf8(data) else {
+        return;
+    };
+    let answer = dual_euler_cli::protocol::answer_line(line);
+    let status = answer["status"].as_str().unwrap_or("");
+    assert!(
+        matches!(status, "ok" | "unreachable" | "error"),
+        "bad status in {answer}"
+    );
+    assert!(answer.get("id").is_some(), "no id in {answer}");
+    // An answer is always serializable (no NaN slipped into JSON).
+    assert!(serde_json::to_string(&answer).is_ok());
+}
