@@ -15,6 +15,7 @@ array([0.1, 0.2, 0.3])
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -68,9 +69,8 @@ class ScrewResult(NamedTuple):
 
 def _float_array(x: Any, name: str) -> np.ndarray:
     a = np.asarray(x)
-    if a.dtype == np.bool_ or not (
-        np.issubdtype(a.dtype, np.integer) or np.issubdtype(a.dtype, np.floating)
-    ):
+    # Signed and unsigned integers and floats; not bool, complex, strings or objects.
+    if a.dtype.kind not in "iuf":
         raise TypeError(f"{name}: expected an array of real numbers, got dtype {a.dtype}")
     # asarray with order="C" keeps 0-d arrays 0-d (ascontiguousarray would make them 1-d).
     return np.asarray(a, dtype=np.float64, order="C")
@@ -89,7 +89,7 @@ def _items(a: np.ndarray, name: str, tail: tuple[int, ...]) -> tuple[np.ndarray,
         want = ", ".join(["..."] + [str(t) for t in tail])
         raise ValueError(f"{name}: expected shape ({want}), got {a.shape}")
     lead = a.shape[: a.ndim - k]
-    return a.reshape(-1, int(np.prod(tail))), lead
+    return a.reshape(-1, math.prod(tail)), lead
 
 
 def _call(fn: Any, name: str, lead: tuple[int, ...], *args: Any) -> Any:
@@ -102,13 +102,13 @@ def _call(fn: Any, name: str, lead: tuple[int, ...], *args: Any) -> Any:
 
 
 def _status(kinds: np.ndarray, lead: tuple[int, ...]) -> Any:
-    names = _KIND_ARRAY[kinds].reshape(lead)
-    return str(names) if lead == () else names
+    if lead == ():
+        return KINDS[int(kinds[0])]
+    return _KIND_ARRAY[kinds].reshape(lead)
 
 
 def _scalar(x: np.ndarray, lead: tuple[int, ...]) -> Any:
-    x = x.reshape(lead)
-    return float(x) if lead == () else x
+    return float(x[0]) if lead == () else x.reshape(lead)
 
 
 def euler_angles(rotations: Any, convention: str, both: bool = False) -> np.ndarray:
