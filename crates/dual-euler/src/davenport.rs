@@ -153,7 +153,13 @@ pub struct DavenportSolver<T: RealField + Copy> {
     rot_b2: (T, T),
     rot_d2b3: (T, T),
     rot_d3: (T, T),
+    /// Consecutive axes closer than `ILL_CONDITIONED` (in `|n_a x n_b|`): the closed-form sets
+    /// are then polished, as rounding in them is amplified by about `1 / |n_a x n_b|`.
+    ill_conditioned: bool,
 }
+
+/// See [`DavenportSolver`]'s `ill_conditioned`.
+const ILL_CONDITIONED: f64 = 0.05;
 
 #[inline(always)]
 fn cmul<T: RealField + Copy>(a: (T, T), b: (T, T)) -> (T, T) {
@@ -275,6 +281,8 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             rot_b2: unit_conj(beta2),
             rot_d2b3,
             rot_d3: unit_conj(delta3),
+            ill_conditioned: p1.cross(&p2).norm().min(p2.cross(&p3).norm())
+                < nalgebra::convert(ILL_CONDITIONED),
         })
     }
 
@@ -381,11 +389,13 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             if near_lock {
                 let a3 = unit(self.fit_third(m, unit(z1), unit(z2)));
                 let set = [arg(z1), arg(z2), arg(a3)];
-                if s1_sq < polish_below {
+                if s1_sq < polish_below || self.ill_conditioned {
                     self.order(self.polish(m, set))
                 } else {
                     self.order(set)
                 }
+            } else if self.ill_conditioned {
+                self.order(self.polish(m, [arg(z1), arg(z2), arg(z3)]))
             } else {
                 self.order([arg(z1), arg(z2), arg(z3)])
             }

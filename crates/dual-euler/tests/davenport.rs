@@ -442,3 +442,32 @@ fn nearly_orthonormal_input_and_projection() {
         Err(Error::NoNearestRotation { .. })
     ));
 }
+
+#[test]
+fn nearly_parallel_consecutive_axes_compose_back() {
+    // |n1 x n2| or |n2 x n3| between 1e-7 and 0.05: rounding in the closed form is amplified by
+    // 1 / |n_a x n_b|, and the polished sets still compose back to rounding.
+    let mut g = rng(77);
+    let mut worst: f64 = 0.0;
+    for case in 0..20_000 {
+        let n1 = random_unit(&mut g);
+        let close = 10f64.powf(rand::Rng::random_range(&mut g, -7.0..-1.3));
+        let n2 = (n1 + random_unit(&mut g) * close).normalize();
+        let n3 = random_unit(&mut g);
+        let axes = if case % 2 == 0 {
+            [n1, n2, n3]
+        } else {
+            [n3, n2, n1]
+        };
+        let Ok(solver) = DavenportSolver::new(axes) else {
+            continue;
+        };
+        let r = solver.compose([0; 3].map(|_| random_angle(&mut g)));
+        for set in solver.decompose(&r).sets() {
+            let res = residual(&solver.compose(*set), &r);
+            worst = worst.max(res);
+            assert!(res < 1e-14, "case {case}: {res:e}");
+        }
+    }
+    println!("largest residual {worst:e}");
+}

@@ -190,7 +190,12 @@ pub fn davenport(data: &[u8]) {
                 "reported {res:e}, actual {actual:e}"
             );
         }
-        d => check_rotation_sets("davenport", d.sets(), |s| solver.compose(s), &m),
+        d => check_rotation_sets(
+            &format!("davenport {:?} {:?} {d:?}", solver.axes(), solver.frame()),
+            d.sets(),
+            |s| solver.compose(s),
+            &m,
+        ),
     }
 }
 

@@ -63,3 +63,17 @@ fn seeds() {
         dual_euler_fuzz_checks::protocol(line.as_bytes());
     }
 }
+
+#[test]
+fn regressions_replay() {
+    // Inputs that once failed a property, kept after the fix.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions");
+    for (name, check) in TARGETS {
+        let Ok(entries) = std::fs::read_dir(root.join(name)) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            check(&std::fs::read(e.path()).unwrap());
+        }
+    }
+}
