@@ -291,6 +291,12 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         self.axes
     }
 
+    /// Whether consecutive axes are closer than `|n_a x n_b| = 0.05`, where rounding in the closed
+    /// form is amplified and the solver polishes its sets.
+    pub fn is_ill_conditioned(&self) -> bool {
+        self.ill_conditioned
+    }
+
     /// Intrinsic or extrinsic.
     pub fn frame(&self) -> Frame {
         self.frame
@@ -365,7 +371,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             )
         };
         if margin < -tol.boundary {
-            return self.unreachable(m, w);
+            return self.unreachable(m, w, margin);
         }
         // Not snapped to zero inside the boundary tolerance: next to a lock a tiny Y still
         // moves t1 and t3 a lot, and the exact value composes back best.
@@ -518,8 +524,20 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         [arg(a1c), arg(a2c), arg(a3c)]
     }
 
-    fn unreachable(&self, m: &Matrix3<T>, w: T) -> Davenport<T> {
-        let angles = self.nearest(m, w);
+    fn unreachable(&self, m: &Matrix3<T>, w: T, margin: T) -> Davenport<T> {
+        let mut angles = self.nearest(m, w);
+        if margin > -T::default_epsilon().sqrt() {
+            // Just outside, maybe by rounding only (the fold of the boundary makes the
+            // closed-form nearest set accurate to about sqrt(|margin|) alone): polish it, and
+            // call it a double root when it then composes back to rounding.
+            angles = self.polish(m, angles);
+            let res = residual(self.compose_p(angles).matrix(), m);
+            if res <= T::default_epsilon() * nalgebra::convert(64.0) {
+                return Davenport::DoubleRoot {
+                    set: self.order(angles),
+                };
+            }
+        }
         Davenport::Unreachable {
             nearest: self.order(angles),
             residual: residual(self.compose_p(angles).matrix(), m),

@@ -275,11 +275,27 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                     let sys = self.slide_system(t, a);
                     match solve_slides(&sys.m, &sys.r, self.tol.parallel) {
                         (d, _, false) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
-                        // Coplanar joint axes: the two roots are about to merge.
-                        (_, _, true) => return self.singular(t, sets[k]),
+                        // Coplanar joint axes. Either the two roots are about to merge (a
+                        // double root), or two lines are nearly parallel: then only the sum of
+                        // their slides is well determined, and the set stays regular.
+                        (_, _, true) => {
+                            if set_gap(&sets[0], &sets[1]) < nalgebra::convert(1e-6) {
+                                return self.singular(t, sets[k]);
+                            }
+                            // Every singular value counts here, however small: the long
+                            // slides along the near-null direction are part of the answer.
+                            let tiny = T::default_epsilon() * nalgebra::convert(64.0);
+                            let (d, _, _) = min_norm(&sys.m, &sys.r, tiny);
+                            let set = core::array::from_fn(|i| Screw::new(a[i], d[i]));
+                            out[k] = self.polish(t, set, 10);
+                        }
                     }
                 }
             }
+        }
+        if self.rot.is_ill_conditioned() {
+            // Nearly parallel lines: long slides amplify the rounding of the closed form.
+            out = out.map(|set| self.polish(t, set, 10));
         }
         GeneralizedDual::Regular { sets: out }
     }
@@ -346,7 +362,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         // At a double root the angles along the null direction of the rotation are known only to
         // about sqrt(eps) from the orientation, but the translation pins them: refine all six
         // variables together, then take the minimum-norm slides again.
-        let set = self.polish(t, core::array::from_fn(|i| Screw::new(a[i], d[i])));
+        let set = self.polish(t, core::array::from_fn(|i| Screw::new(a[i], d[i])), 64);
         let a = set.map(|s| s.angle);
         let sys = self.slide_system(t, &a);
         let (d, free, _) = min_norm(&sys.m, &sys.r, self.tol.parallel);
@@ -354,8 +370,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let res = motion_residual(&self.compose(set), t);
         // The translation must be met to rounding: a looser test would accept the polish's
         // trade of a little rotation error for an off-plane translation.
+        // Long slides cannot be met closer than their own rounding, eps |d|.
         let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
-        if res <= exact * self.scale(t) {
+        if res <= exact * (self.scale(t) + d.norm()) {
             GeneralizedDual::DoubleRoot {
                 set,
                 free_slides: [free.x, free.y, free.z],
@@ -369,24 +386,40 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     }
 
     /// Gauss-Newton on all six variables with minimum-norm steps, while the residual falls.
-    fn polish(&self, t: &Isometry3<T>, set: [Screw<T>; 3]) -> [Screw<T>; 3] {
+    /// `steps` Gauss-Newton steps at most. At a double root the Jacobian is singular and the
+    /// steps converge only linearly (about halving the error), hence the callers' budgets.
+    fn polish(&self, t: &Isometry3<T>, set: [Screw<T>; 3], steps: usize) -> [Screw<T>; 3] {
         let (mut best, mut best_res) = (set, motion_residual(&self.compose(set), t));
-        for _ in 0..6 {
-            let next = self.gauss_newton(t, &best);
-            let res = motion_residual(&self.compose(next), t);
-            if res < best_res {
-                (best, best_res) = (next, res);
-            } else {
+        let half: T = nalgebra::convert(0.5);
+        'steps: for _ in 0..steps {
+            let Some(step) = self.gauss_newton(t, &best) else {
                 break;
+            };
+            // Ill-conditioned steps may overshoot: halve up to three times before giving up.
+            let mut scale = T::one();
+            for _ in 0..4 {
+                let next = core::array::from_fn(|i| {
+                    Screw::new(
+                        wrap(best[i].angle + step[i] * scale),
+                        best[i].slide + step[i + 3] * scale,
+                    )
+                });
+                let res = motion_residual(&self.compose(next), t);
+                if res < best_res {
+                    (best, best_res) = (next, res);
+                    continue 'steps;
+                }
+                scale *= half;
             }
+            break;
         }
         best
     }
 
-    /// One step: with the space-frame joint axes `w_i` through points `q_i` at the current
+    /// One step (the change of angles and slides): with the space-frame joint axes `w_i` through points `q_i` at the current
     /// configuration, a change `da_i` moves the pose by the twist `(w_i, w_i x (t - q_i)) da_i`
     /// and `dd_i` by `(0, w_i) dd_i`.
-    fn gauss_newton(&self, t: &Isometry3<T>, set: &[Screw<T>; 3]) -> [Screw<T>; 3] {
+    fn gauss_newton(&self, t: &Isometry3<T>, set: &[Screw<T>; 3]) -> Option<Vector6<T>> {
         let [l1, l2, l3] = &self.lines;
         let s1 = l1.motion(set[0]);
         let s12 = s1 * l2.motion(set[1]);
@@ -424,12 +457,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             dt.z,
         );
         let eps = T::default_epsilon() * nalgebra::convert(64.0);
-        match jac.svd(true, true).solve(&err, eps) {
-            Ok(d) => core::array::from_fn(|i| {
-                Screw::new(wrap(set[i].angle + d[i]), set[i].slide + d[i + 3])
-            }),
-            Err(_) => *set,
-        }
+        jac.svd(true, true).solve(&err, eps).ok()
     }
 
     fn unreachable(&self, t: &Isometry3<T>, a: [T; 3]) -> GeneralizedDual<T> {
@@ -541,6 +569,11 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let (nearest, residual) = self.lock_slides(t, &a);
         GeneralizedDual::Unreachable { nearest, residual }
     }
+}
+
+/// The largest angle distance between two angle sets.
+fn set_gap<T: RealField + Copy>(a: &[T; 3], b: &[T; 3]) -> T {
+    (0..3).fold(T::zero(), |acc, i| acc.max(wrap(a[i] - b[i]).abs()))
 }
 
 /// `M d = r` by LU with partial pivoting (backward stable) when `M` is clearly regular, judged by

@@ -1,4 +1,4 @@
-//! Replays the kept fuzz corpora (`fuzz/corpus/TARGET/*`) and a few hand-made seeds through the
+//! Replays the kept, minimized fuzz corpora (`fuzz/kept/TARGET/*`) and a few hand-made seeds through the
 //! same properties the fuzz targets check.
 use std::path::Path;
 
@@ -14,7 +14,7 @@ const TARGETS: [(&str, Check); 5] = [
 
 #[test]
 fn kept_corpora_replay() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/kept");
     let mut replayed = 0;
     for (name, check) in TARGETS {
         let dir = root.join(name);

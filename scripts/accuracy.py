@@ -1,0 +1,281 @@
+"""Accuracy study against a 50-digit reference (mpmath).
+
+For each operation, cases are built from known answers in 50-digit arithmetic: random axes or
+lines and random angles (and slides), or angles placed within 1e-4..1e-12 of a singular
+configuration (gimbal lock, the reachability boundary) or lines within 1e-4..1e-7 of parallel (the solver refuses 1.5e-8).
+The input is the 50-digit rotation or motion rounded to float64, decomposed by `dual_euler`. Three
+errors are measured in 50 digits:
+
+- angle error: the largest angle difference (mod 2 pi) between the known answer and the nearest
+  returned set. This is the forward error. It includes the conditioning of the problem, since
+  rounding the input to float64 already moves the exact answer by about eps / sin(b) next to a
+  lock;
+- slide error: the same for slides, relative to 1 + |slide|;
+- residual: the largest entry of compose(returned set) - input, over every returned set, with
+  compose evaluated in 50 digits. This is the backward error, and it is what the docs promise.
+
+    .venv/bin/python scripts/accuracy.py 100000 > accuracy.json
+
+prints a JSON summary (max and 99.9th percentile per operation and family).
+"""
+
+import json
+import math
+import random
+import sys
+
+import mpmath as mp
+import numpy as np
+
+import dual_euler
+
+mp.mp.dps = 50
+TAU = 2 * math.pi
+
+
+def m_rot(axis, angle):
+    """R_axis(angle) in 50 digits (axis normalized in 50 digits)."""
+    x, y, z = (mp.mpf(v) for v in axis)
+    n = mp.sqrt(x * x + y * y + z * z)
+    x, y, z = x / n, y / n, z / n
+    c, s = mp.cos(angle), mp.sin(angle)
+    t = 1 - c
+    return [
+        [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+        [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+        [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
+    ]
+
+
+def m_mul(a, b):
+    n = len(a)
+    return [[sum(a[i][k] * b[k][j] for k in range(n)) for j in range(n)] for i in range(n)]
+
+
+def m_screw(d, p, angle, slide):
+    """4x4 screw motion about the line through p along d, in 50 digits."""
+    r = m_rot(d, angle)
+    dn = [mp.mpf(v) for v in d]
+    nn = mp.sqrt(sum(v * v for v in dn))
+    dn = [v / nn for v in dn]
+    pm = [mp.mpf(v) for v in p]
+    rp = [sum(r[i][k] * pm[k] for k in range(3)) for i in range(3)]
+    t = [pm[i] - rp[i] + dn[i] * slide for i in range(3)]
+    return [r[0] + [t[0]], r[1] + [t[1]], r[2] + [t[2]], [mp.mpf(0)] * 3 + [mp.mpf(1)]]
+
+
+def to_f64(m):
+    return np.array([[float(v) for v in row] for row in m])
+
+
+def residual(exact, given):
+    """max |exact - given| with exact in 50 digits and given float64 (exact in mp)."""
+    return max(
+        abs(exact[i][j] - mp.mpf(float(given[i, j])))
+        for i in range(len(exact))
+        for j in range(len(exact[0]))
+    )
+
+
+def angle_err(a, b):
+    d = (float(a) - float(b)) % TAU
+    return min(d, TAU - d)
+
+
+CONVENTION_AXES = {"ZXZ": [(0, 0, 1), (1, 0, 0), (0, 0, 1)]}
+
+
+def euler_case(rng, family):
+    """ZXZ Euler angles; for `lock`, the middle angle within 1e-4..1e-12 of 0 or pi."""
+    a, c = rng.uniform(-math.pi, math.pi), rng.uniform(-math.pi, math.pi)
+    if family == "random":
+        b = math.acos(rng.uniform(-1, 1))
+    else:
+        off = 10 ** rng.uniform(-12, -4)
+        b = off if rng.random() < 0.5 else math.pi - off
+    ax = CONVENTION_AXES["ZXZ"]
+    exact = m_mul(m_mul(m_rot(ax[0], a), m_rot(ax[1], b)), m_rot(ax[2], c))
+    m = to_f64(exact)
+    sets = dual_euler.euler_angles(m, "ZXZ", both=True)
+    known = (a, b, c)
+    res = 0.0
+    for s in sets:
+        comp = m_mul(m_mul(m_rot(ax[0], s[0]), m_rot(ax[1], s[1])), m_rot(ax[2], s[2]))
+        res = max(res, float(residual(comp, m)))
+    # Next to a lock only a + c (b = 0) or a - c (b = pi) is determined: compare it and b.
+    errs = []
+    for s in sets:
+        if family == "lock":
+            comb = (s[0] + s[2], a + c) if b < 1 else (s[0] - s[2], a - c)
+            errs.append(max(angle_err(*comb), angle_err(s[1], b)))
+        else:
+            errs.append(max(angle_err(s[k], known[k]) for k in range(3)))
+    return min(errs), 0.0, res
+
+
+def random_unit(rng):
+    while True:
+        v = [rng.gauss(0, 1) for _ in range(3)]
+        n = math.sqrt(sum(x * x for x in v))
+        if n > 1e-3:
+            return [x / n for x in v]
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def random_axes(rng):
+    while True:
+        n = [random_unit(rng) for _ in range(3)]
+        if min(math.sqrt(dot(cross(n[0], n[1]), cross(n[0], n[1]))),
+               math.sqrt(dot(cross(n[1], n[2]), cross(n[1], n[2])))) > 0.05:
+            return n
+
+
+def coplanar_a2(n):
+    """a2 that puts R_n2(a2) n3 in the plane of n1 and n2 (the reachability boundary)."""
+    m = cross(n[0], n[1])
+    return math.atan2(-dot(m, n[2]), dot(m, cross(n[1], n[2])))
+
+
+def davenport_case(rng, family):
+    n = random_axes(rng)
+    a = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+    if family == "boundary":
+        a[1] = coplanar_a2(n) + (1 if rng.random() < 0.5 else -1) * 10 ** rng.uniform(-12, -4)
+    elif family == "lock":
+        # n3 = n1 rotated about n2, and a2 undoing it up to 1e-4..1e-12: R n3 next to n1.
+        phi = rng.uniform(0.3, 2.8)
+        n[2] = [float(v) for v in (np.array(to_f64(m_rot(n[1], phi))) @ np.array(n[0]))]
+        a[1] = -phi + (1 if rng.random() < 0.5 else -1) * 10 ** rng.uniform(-12, -4)
+    exact = m_mul(m_mul(m_rot(n[0], a[0]), m_rot(n[1], a[1])), m_rot(n[2], a[2]))
+    m = to_f64(exact)
+    out = dual_euler.davenport_angles(m, n)
+    res, errs = 0.0, []
+    for s in out.angles:
+        comp = m_mul(m_mul(m_rot(n[0], s[0]), m_rot(n[1], s[1])), m_rot(n[2], s[2]))
+        res = max(res, float(residual(comp, m)))
+        errs.append(max(angle_err(s[k], a[k]) for k in range(3)))
+    if family == "lock":
+        # Next to the lock only a2 and a1 + a3 are well determined (R n3 = +n1 here).
+        errs = [max(angle_err(s[1], a[1]), angle_err(s[0] + s[2], a[0] + a[2])) for s in out.angles]
+    return min(errs), 0.0, res, out.status
+
+
+def random_lines(rng, family):
+    n = random_axes(rng)
+    if family == "parallel":
+        off = 10 ** rng.uniform(-7, -4)  # the parallel tolerance is 1.5e-8
+        k = rng.randrange(2)
+        v = random_unit(rng)
+        w = [n[k][i] + off * v[i] for i in range(3)]
+        nw = math.sqrt(dot(w, w))
+        n[k + 1] = [x / nw for x in w]
+    p = [[rng.uniform(-10, 10) for _ in range(3)] for _ in range(3)]
+    return n, p
+
+
+def screw_case(rng, family):
+    n, p = random_lines(rng, family)
+    a = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+    d = [rng.uniform(-10, 10) for _ in range(3)]
+    if family == "boundary":
+        a[1] = coplanar_a2(n) + (1 if rng.random() < 0.5 else -1) * 10 ** rng.uniform(-12, -4)
+    exact = m_mul(m_mul(m_screw(n[0], p[0], a[0], d[0]), m_screw(n[1], p[1], a[1], d[1])),
+                  m_screw(n[2], p[2], a[2], d[2]))
+    t = to_f64(exact)
+    out = dual_euler.screw_angles(t, list(zip(n, p)))
+    res, errs, serrs = 0.0, [], []
+    for s, sl in zip(out.angles, out.slides):
+        comp = m_mul(m_mul(m_screw(n[0], p[0], s[0], sl[0]), m_screw(n[1], p[1], s[1], sl[1])),
+                     m_screw(n[2], p[2], s[2], sl[2]))
+        res = max(res, float(residual(comp, t)))
+        errs.append(max(angle_err(s[k], a[k]) for k in range(3)))
+        serrs.append(max(abs(sl[k] - d[k]) / (1 + abs(d[k])) for k in range(3)))
+    best = int(np.argmin(errs))
+    return errs[best], serrs[best], res, out.status
+
+
+def three_c_case(rng, family):
+    """3C IK: random robot (|sin alpha| > 0.1), random joints; `boundary` puts theta2 next to
+    the coplanar configuration of the joint axes."""
+    while True:
+        alpha = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+        if min(abs(math.sin(x)) for x in alpha[:2]) > 0.1:
+            break
+    links = [[alpha[i], rng.uniform(-10, 10)] for i in range(3)]
+    th = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+    dd = [rng.uniform(-10, 10) for _ in range(3)]
+
+    def chain(th, dd):
+        e = [[mp.mpf(int(i == j)) for j in range(4)] for i in range(4)]
+        for i in range(3):
+            z = m_screw((0, 0, 1), (0, 0, 0), th[i], dd[i])
+            x = m_screw((1, 0, 0), (0, 0, 0), links[i][0], links[i][1])
+            e = m_mul(m_mul(e, z), x)
+        return e
+
+    if family == "boundary":
+        # Joint axes 1, 2, 3 coplanar: n3 rotated about n2 into the plane of n1 and n2; with
+        # the DH axes z, R_x(a1) z, R_x(a1) R_z(t2) R_x(a2) z this is sin(t2) = 0.
+        th[1] = (0 if rng.random() < 0.5 else math.pi) + (
+            1 if rng.random() < 0.5 else -1) * 10 ** rng.uniform(-12, -4)
+    exact = chain(th, dd)
+    pose = to_f64(exact)
+    robot = dual_euler.ThreeC(links)
+    out = robot.inverse(pose)
+    res, errs, serrs = 0.0, [], []
+    for s, sl in zip(out.angles, out.slides):
+        res = max(res, float(residual(chain(list(s), list(sl)), pose)))
+        errs.append(max(angle_err(s[k], th[k]) for k in range(3)))
+        serrs.append(max(abs(sl[k] - dd[k]) / (1 + abs(dd[k])) for k in range(3)))
+    best = int(np.argmin(errs))
+    return errs[best], serrs[best], res, out.status
+
+
+OPERATIONS = {
+    "euler ZXZ": (euler_case, {"random": 0.5, "lock": 0.5}),
+    "davenport": (davenport_case, {"random": 0.4, "lock": 0.3, "boundary": 0.3}),
+    "generalized dual": (screw_case, {"random": 0.4, "boundary": 0.3, "parallel": 0.3}),
+    "3C inverse": (three_c_case, {"random": 0.5, "boundary": 0.5}),
+}
+
+
+def summarize(values):
+    v = np.sort(np.asarray(values, dtype=float))
+    return {"max": float(v[-1]), "p99.9": float(v[int(0.999 * (len(v) - 1))]), "n": int(len(v))}
+
+
+def run(n, seed=2026, operations=None):
+    out = {}
+    for name, (case, families) in OPERATIONS.items():
+        if operations and name not in operations:
+            continue
+        rng = random.Random(seed)
+        for family, share in families.items():
+            errs, serrs, ress, kinds = [], [], [], {}
+            for _ in range(max(1, int(n * share))):
+                r = case(rng, family)
+                errs.append(r[0])
+                serrs.append(r[1])
+                ress.append(r[2])
+                kind = r[3] if len(r) > 3 else "n/a"
+                kinds[kind] = kinds.get(kind, 0) + 1
+            out[f"{name} / {family}"] = {
+                "angle": summarize(errs),
+                "slide": summarize(serrs),
+                "residual": summarize(ress),
+                "kinds": kinds,
+            }
+    return out
+
+
+if __name__ == "__main__":
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 100_000
+    ops = sys.argv[2:] or None
+    print(json.dumps(run(n, operations=ops), indent=1))
