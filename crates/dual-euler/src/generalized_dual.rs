@@ -286,8 +286,21 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                             // slides along the near-null direction are part of the answer.
                             let tiny = T::default_epsilon() * nalgebra::convert(64.0);
                             let (d, _, _) = min_norm(&sys.m, &sys.r, tiny);
-                            let set = core::array::from_fn(|i| Screw::new(a[i], d[i]));
-                            out[k] = self.polish(t, set, 10);
+                            let set = self.polish(
+                                t,
+                                core::array::from_fn(|i| Screw::new(a[i], d[i])),
+                                10,
+                            );
+                            let res = motion_residual(&self.compose(set), t);
+                            let slides = Vector3::new(set[0].slide, set[1].slide, set[2].slide);
+                            let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
+                            if res > exact * (self.scale(t) + slides.norm()) {
+                                return GeneralizedDual::Unreachable {
+                                    nearest: set,
+                                    residual: res,
+                                };
+                            }
+                            out[k] = set;
                         }
                     }
                 }
@@ -371,7 +384,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         // The translation must be met to rounding: a looser test would accept the polish's
         // trade of a little rotation error for an off-plane translation.
         // Long slides cannot be met closer than their own rounding, eps |d|.
-        let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
+        let exact: T = T::default_epsilon() * nalgebra::convert(64.0);
         if res <= exact * (self.scale(t) + d.norm()) {
             GeneralizedDual::DoubleRoot {
                 set,
