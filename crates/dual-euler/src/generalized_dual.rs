@@ -294,7 +294,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                             let res = motion_residual(&self.compose(set), t);
                             let slides = Vector3::new(set[0].slide, set[1].slide, set[2].slide);
                             let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
-                            if res > exact * (self.scale(t) + slides.norm()) {
+                            if res > exact * (self.scale(t) + slides.amax()) {
                                 return GeneralizedDual::Unreachable {
                                     nearest: set,
                                     residual: res,
@@ -360,11 +360,12 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     }
 
     /// The length scale that translation residuals are judged against.
+    /// (Max-abs sizes, which cannot overflow as a Euclidean norm of huge entries would.)
     fn scale(&self, t: &Isometry3<T>) -> T {
         self.lines
             .iter()
-            .fold(T::one() + t.translation.vector.norm(), |acc, l| {
-                acc + l.point().norm()
+            .fold(T::one() + t.translation.vector.amax(), |acc, l| {
+                acc + l.point().amax()
             })
     }
 
@@ -385,7 +386,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         // trade of a little rotation error for an off-plane translation.
         // Long slides cannot be met closer than their own rounding, eps |d|.
         let exact: T = T::default_epsilon() * nalgebra::convert(64.0);
-        if res <= exact * (self.scale(t) + d.norm()) {
+        if res <= exact * (self.scale(t) + d.amax()) {
             GeneralizedDual::DoubleRoot {
                 set,
                 free_slides: [free.x, free.y, free.z],
