@@ -25,8 +25,11 @@ pub fn orthonormality_deviation<T: RealField + Copy>(m: &Matrix3<T>) -> T {
 /// Checks that `m` is a rotation matrix and returns it as a [`Rotation3`].
 ///
 /// `m` is accepted when every entry is finite, `max_ij |(M^T M - I)_ij| <= tol.orthonormality`
-/// and `|det M - 1| <= tol.determinant`. The matrix is returned unchanged (not re-orthonormalized):
-/// use [`nearest_rotation`] to project a matrix that fails the check.
+/// and `|det M - 1| <= tol.determinant`. A matrix orthonormal to rounding (`1024 eps`) is
+/// returned unchanged; one that is accepted but less orthonormal is replaced by its
+/// [`nearest_rotation`], so every decomposition of it composes back to within about its
+/// distance from the rotations. Use [`nearest_rotation`] directly for a matrix that fails the
+/// check.
 pub fn check_rotation<T: RealField + Copy>(
     m: &Matrix3<T>,
     tol: &Tolerances<T>,
@@ -60,6 +63,13 @@ pub(crate) fn check_rotation_named<T: RealField + Copy>(
             determinant: to_f64(det),
             tolerance: to_f64(tol.determinant),
         });
+    }
+    // Accepted but not orthonormal to rounding: decompose its nearest rotation, so that answers
+    // do not depend on which entries a formula reads (next to ill-conditioned axes they would,
+    // amplified). The SVD runs only for such inputs.
+    let rounding: T = T::default_epsilon() * nalgebra::convert(1024.0);
+    if deviation > rounding {
+        return nearest_rotation(m);
     }
     Ok(Rotation3::from_matrix_unchecked(*m))
 }

@@ -186,8 +186,11 @@ pub fn davenport(data: &[u8]) {
         } => {
             assert!(res.is_finite() && res > 0.0, "unreachable residual {res}");
             let actual = residual(solver.compose(nearest).matrix(), &m);
+            // Reported against the rotation decomposed (the input's nearest when it is not
+            // orthonormal to rounding), so it may differ from the input's by about dev.
+            let slack = rotation_bound(&m) + 1e-12;
             assert!(
-                (actual - res).abs() <= 1e-12,
+                (actual - res).abs() <= slack,
                 "reported {res:e}, actual {actual:e}"
             );
         }
@@ -299,8 +302,9 @@ fn check_dual(
             "{what}: unreachable residual {res}"
         );
         let actual = motion_residual(&compose(*nearest), target);
+        let slack = rotation_bound(rot) * size + 1e-9 * size;
         assert!(
-            (actual - res).abs() <= 1e-9 * size,
+            (actual - res).abs() <= slack,
             "{what}: reported {res:e}, actual {actual:e}"
         );
         return;
