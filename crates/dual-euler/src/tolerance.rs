@@ -17,7 +17,8 @@ use nalgebra::RealField;
 /// | `gimbal_lock`    | `16 eps`                       | `3.6e-15`| `1.9e-6` |
 /// | `boundary`       | `16 eps`                       | `3.6e-15`| `1.9e-6` |
 ///
-/// So a matrix orthonormal to about `1e-9` is accepted as a rotation in `f64`, and a gimbal lock
+/// So a matrix whose entries are off by up to about `5e-7` is accepted as a rotation in `f64`
+/// (and decomposed as its nearest rotation, see [`crate::rotation::check_rotation`]), and a gimbal lock
 /// is reported only when it holds to rounding: near (not at) a lock the decomposition is regular
 /// and composes back to rounding, see the module docs of [`crate::euler`] and
 /// [`crate::davenport`]. [`Tolerances::scipy`] uses SciPy's gimbal-lock threshold instead.
