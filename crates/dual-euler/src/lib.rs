@@ -8,6 +8,7 @@ pub mod davenport;
 pub mod error;
 pub mod euler;
 pub mod generalized_dual;
+pub mod rates;
 pub mod rotation;
 pub mod screw;
 pub mod three_c;
