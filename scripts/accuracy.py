@@ -173,6 +173,11 @@ def random_lines(rng, family):
         off = 10 ** rng.uniform(-7, -4)  # the parallel tolerance is 1.5e-8
         k = rng.randrange(2)
         v = random_unit(rng)
+        # Perpendicular to n[k], so that |n[k] x n[k+1]| is off to first order.
+        vn = dot(v, n[k])
+        v = [v[i] - vn * n[k][i] for i in range(3)]
+        nv = math.sqrt(dot(v, v))
+        v = [x / nv for x in v]
         w = [n[k][i] + off * v[i] for i in range(3)]
         nw = math.sqrt(dot(w, w))
         n[k + 1] = [x / nw for x in w]

@@ -1,0 +1,32 @@
+"""The accuracy bounds of ACCURACY.md, held on a committed sample: the study's first cases of
+each family (fixed seed), against the 50-digit reference (mpmath)."""
+import pathlib
+import sys
+
+import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "scripts"))
+accuracy = pytest.importorskip("accuracy")
+
+# Largest composition residual promised per operation and family (ACCURACY.md): lengths up to
+# 10, slides up to 10 in the constructed cases.
+BOUNDS = {
+    "euler ZXZ / random": 2e-15,
+    "euler ZXZ / lock": 2e-15,
+    "davenport / random": 4e-14,
+    "davenport / lock": 4e-14,
+    "davenport / boundary": 1e-12,
+    "generalized dual / random": 1e-12,
+    "generalized dual / boundary": 1e-11,
+    # Nearly parallel lines: long slides, rounded to their own ulp (eps |d|, |d| up to ~1e8).
+    "generalized dual / parallel": 1e-6,
+    "3C inverse / random": 1e-11,
+    "3C inverse / boundary": 1e-8,
+}
+
+
+def test_sample_meets_the_bounds():
+    out = accuracy.run(400)
+    assert set(out) == set(BOUNDS)
+    for key, bound in BOUNDS.items():
+        assert out[key]["residual"]["max"] <= bound, (key, out[key])
