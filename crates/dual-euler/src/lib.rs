@@ -4,6 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod continuity;
 pub mod davenport;
 pub mod error;
 pub mod euler;

@@ -342,3 +342,39 @@ fn glam_conventions_used_by_the_benchmark_match() {
         }
     }
 }
+
+/// A trajectory through an exact gimbal lock: followed frame by frame, the angles have no jumps
+/// and every frame composes back (the lock frame through the family member nearest the previous
+/// one).
+#[test]
+fn trajectory_through_gimbal_lock_has_no_jumps() {
+    use dual_euler::continuity::follow_euler;
+    for name in ["ZXZ", "xyz", "YXY"] {
+        let conv = Convention::parse(name).unwrap();
+        let lock_middle = if conv.is_proper() {
+            0.0
+        } else {
+            std::f64::consts::FRAC_PI_2
+        };
+        let path = |t: f64| [2.0 * t + 3.0, lock_middle + t, -3.0 * t + 2.5];
+        let mut prev = path(-0.3);
+        let steps = 600;
+        for k in 0..=steps {
+            let t = -0.3 + 0.6 * f64::from(k) / f64::from(steps);
+            // Hit the lock exactly at the middle step.
+            let t = if k == steps / 2 { 0.0 } else { t };
+            let r = conv.compose(path(t));
+            let e = conv.decompose(&r);
+            if k == steps / 2 {
+                assert!(e.is_gimbal_lock(), "{name}");
+            }
+            let next = follow_euler(prev, &e);
+            let jump = (0..3)
+                .map(|i| (next[i] - prev[i]).abs())
+                .fold(0.0, f64::max);
+            assert!(jump < 0.02, "{name}, step {k}: {prev:?} -> {next:?}");
+            assert!(residual(&conv.compose(next), &r) < 1e-14);
+            prev = next;
+        }
+    }
+}
