@@ -78,7 +78,7 @@
 
 use crate::error::{Error, Result};
 use crate::euler::{Combination, Frame, GimbalLock, wrap};
-use crate::rotation::{check_rotation_named, complete_basis, residual, unit_axis};
+use crate::rotation::{SVD_MAX_ITER, check_rotation_named, complete_basis, residual, unit_axis};
 use crate::to_f64;
 use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
@@ -473,9 +473,13 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         ) * half;
         let w = Matrix3::from_columns(&[self.n1, r1 * self.n2, r12 * self.n3]);
         let eps = T::default_epsilon() * nalgebra::convert(64.0);
-        match w.svd(true, true).solve(&err, eps) {
-            Ok(d) => [wrap(a[0] + d[0]), wrap(a[1] + d[1]), wrap(a[2] + d[2])],
-            Err(_) => a,
+        // Bounded iterations: a non-finite matrix must not make the SVD loop forever.
+        match w
+            .try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER)
+            .map(|svd| svd.solve(&err, eps))
+        {
+            Some(Ok(d)) => [wrap(a[0] + d[0]), wrap(a[1] + d[1]), wrap(a[2] + d[2])],
+            _ => a,
         }
     }
 

@@ -84,7 +84,7 @@
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::error::Result;
 use crate::euler::{Frame, GimbalLock, wrap};
-use crate::rotation::complete_basis;
+use crate::rotation::{SVD_MAX_ITER, complete_basis};
 use crate::screw::{DualZxz, Line, Screw, check_rigid, dual_zxz_parts, motion_residual};
 use crate::tolerance::Tolerances;
 use nalgebra::{Isometry3, Matrix3, Matrix4, Matrix6, RealField, Rotation3, Vector3, Vector6};
@@ -471,7 +471,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             dt.z,
         );
         let eps = T::default_epsilon() * nalgebra::convert(64.0);
-        jac.svd(true, true).solve(&err, eps).ok()
+        jac.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER)?
+            .solve(&err, eps)
+            .ok()
     }
 
     fn unreachable(&self, t: &Isometry3<T>, a: [T; 3]) -> GeneralizedDual<T> {
@@ -623,7 +625,9 @@ fn min_norm<T: RealField + Copy>(
     r: &Vector3<T>,
     tol: T,
 ) -> (Vector3<T>, Vector3<T>, bool) {
-    let svd = m.svd(true, true);
+    let Some(svd) = m.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER) else {
+        return (Vector3::zeros(), Vector3::z(), true);
+    };
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
         return (Vector3::zeros(), Vector3::z(), true);
     };

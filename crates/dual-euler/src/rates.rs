@@ -23,6 +23,7 @@
 
 use crate::euler::Frame;
 use crate::generalized_dual::GeneralizedDualSolver;
+use crate::rotation::SVD_MAX_ITER;
 use crate::screw::Screw;
 use nalgebra::{Matrix3, Matrix6, RealField, Rotation3, Unit, Vector3, Vector6};
 
@@ -110,7 +111,9 @@ pub fn angle_rates<T: RealField + Copy>(
     };
     let w = axes_at(axes, frame, angles);
     let m = Matrix3::from_columns(&w);
-    let svd = m.svd(true, true);
+    let Some(svd) = m.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER) else {
+        return singular_nan_free();
+    };
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
         return singular_nan_free();
     };
@@ -205,8 +208,10 @@ pub fn joint_rates<T: RealField + Copy>(
     // and when it is regular the block structure gives the transference: theta' = W^-1 omega, then
     // d' = W^-1 (v - V theta').
     let w = Matrix3::from_columns(&[lines[0].0, lines[1].0, lines[2].0]);
-    let ws = w.singular_values();
-    let (wmax, wmin) = (ws.max(), ws.min());
+    let (wmax, wmin) = match w.try_svd(false, false, T::default_epsilon(), SVD_MAX_ITER) {
+        Some(svd) => (svd.singular_values.max(), svd.singular_values.min()),
+        None => (T::one(), T::zero()),
+    };
     if wmin > tol * wmax
         && let Some(lu_theta) = w.lu().solve(omega)
     {
@@ -221,15 +226,14 @@ pub fn joint_rates<T: RealField + Copy>(
         }
     }
     let rhs = Vector6::new(omega.x, omega.y, omega.z, v.x, v.y, v.z);
-    let svd = jac.svd(true, true);
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+    let svd = jac.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER);
+    let Some((Some(u), Some(v_t), s)) = svd.map(|svd| (svd.u, svd.v_t, svd.singular_values)) else {
         return JointRates::Singular {
             rates: [Screw::new(T::zero(), T::zero()); 3],
             free: [Screw::new(T::zero(), T::zero()); 3],
             residual: T::zero(),
         };
     };
-    let s = svd.singular_values;
     // The squared conditioning of W: cut at tol^2 relative.
     let cut = tol * tol * s[0];
     let mut x = Vector6::zeros();

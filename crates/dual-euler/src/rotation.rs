@@ -107,15 +107,14 @@ pub fn nearest_rotation<T: RealField + Copy>(m: &Matrix3<T>) -> Result<Rotation3
             smallest_singular_value: 0.0,
         });
     }
-    let svd = (m / scale).svd(true, true);
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+    let svd = (m / scale).try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER);
+    let Some((Some(u), Some(v_t), s)) = svd.map(|svd| (svd.u, svd.v_t, svd.singular_values)) else {
         return Err(Error::NoNearestRotation {
             what,
             smallest_singular_value: f64::NAN,
         });
     };
-    // `svd` sorts the singular values in decreasing order.
-    let s = svd.singular_values;
+    // `try_svd` sorts the singular values in decreasing order.
     // Also catches NaN from a failed SVD.
     if s[1].partial_cmp(&(T::default_epsilon() * s[0])) != Some(core::cmp::Ordering::Greater) {
         return Err(Error::NoNearestRotation {
@@ -148,6 +147,10 @@ pub fn unit_axis<T: RealField + Copy>(v: &Vector3<T>, axis: AxisIndex) -> Result
     let w = v / scale;
     Ok(Unit::new_normalize(w))
 }
+
+/// The iteration cap of every SVD in the crate: a non-finite or pathological matrix makes the
+/// SVD fail (an answer of the caller's kind) instead of iterating forever.
+pub(crate) const SVD_MAX_ITER: usize = 256;
 
 const AXIS_NAMES: [&str; 3] = ["axis n1", "axis n2", "axis n3"];
 
