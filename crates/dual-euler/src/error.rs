@@ -104,6 +104,16 @@ pub enum Error {
         /// The name as given (up to 8 bytes kept).
         name: ConventionName,
     },
+    /// A length (a translation or a line's point) beyond what the screw solvers accept.
+    #[error("{what} has an entry of size {value:e}, beyond the accepted {max:e}")]
+    LengthOutOfRange {
+        /// Which argument.
+        what: &'static str,
+        /// Its largest entry in size.
+        value: f64,
+        /// The largest accepted, [`crate::screw::MAX_LENGTH`].
+        max: f64,
+    },
     /// An output slice of a batch call does not have the input's length.
     #[error("batch output {what} has length {got}, expected {expected}")]
     LengthMismatch {

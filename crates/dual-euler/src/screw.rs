@@ -40,10 +40,11 @@ pub struct Line<T: RealField + Copy> {
 
 impl<T: RealField + Copy> Line<T> {
     /// The line through `point` along `direction` (any non-zero length). Fails on non-finite
-    /// entries and a zero direction.
+    /// entries, a zero direction and a point farther than [`MAX_LENGTH`] in some coordinate.
     pub fn new(direction: Vector3<T>, point: Vector3<T>) -> Result<Self> {
         let direction = unit_axis(&direction, 0)?;
         check_finite(point.as_slice(), "line point")?;
+        check_length(&point, "line point")?;
         let d = direction.into_inner();
         Ok(Self {
             direction,
@@ -85,6 +86,22 @@ impl<T: RealField + Copy> Line<T> {
     }
 }
 
+/// The largest length (entry of a translation or a line's point) the screw solvers accept:
+/// beyond it the slides, about a length over the sine of an angle between axes, could overflow.
+pub const MAX_LENGTH: f64 = 1e100;
+
+fn check_length<T: RealField + Copy>(v: &Vector3<T>, what: &'static str) -> Result<()> {
+    let size = to_f64(v.amax());
+    if size > MAX_LENGTH {
+        return Err(Error::LengthOutOfRange {
+            what,
+            value: size,
+            max: MAX_LENGTH,
+        });
+    }
+    Ok(())
+}
+
 /// A screw displacement (dual angle `angle + eps slide`): rotation angle and slide along a line.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -124,6 +141,7 @@ pub fn check_rigid<T: RealField + Copy>(
         tol,
     )?;
     let t = Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
+    check_length(&t, "translation of transform")?;
     Ok(Isometry3::from_parts(
         Translation3::from(t),
         UnitQuaternion::from_rotation_matrix(&r),

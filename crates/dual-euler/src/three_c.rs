@@ -242,6 +242,13 @@ impl<T: RealField + Copy> ThreeC<T> {
                     index: i,
                 });
             }
+            if to_f64(l.a.abs()) > crate::screw::MAX_LENGTH {
+                return Err(Error::LengthOutOfRange {
+                    what: "link length a",
+                    value: to_f64(l.a.abs()),
+                    max: crate::screw::MAX_LENGTH,
+                });
+            }
         }
         let x1 = link_motion(&links[0]);
         let x12 = x1 * link_motion(&links[1]);

@@ -101,13 +101,22 @@ fn rotation_bound(m: &Matrix3<f64>) -> f64 {
     8.0 * orthonormality_deviation(m) + 1e-13
 }
 
+/// The conditioning term of nearly parallel consecutive axes: rounding is amplified by about
+/// `1 / min |n_a x n_b|` (unit axes), so the bound grows by `1e-15 / min |n_a x n_b|`.
+fn axes_term(axes: &[Vector3<f64>; 3]) -> f64 {
+    let u = axes.map(|a| a / a.amax()).map(|a| a.normalize());
+    let s = u[0].cross(&u[1]).norm().min(u[1].cross(&u[2]).norm());
+    1e-15 / s
+}
+
 fn check_rotation_sets(
     what: &str,
     sets: &[[f64; 3]],
     compose: impl Fn([f64; 3]) -> Rotation3<f64>,
     m: &Matrix3<f64>,
+    extra: f64,
 ) {
-    let bound = rotation_bound(m);
+    let bound = rotation_bound(m) + extra;
     for s in sets {
         assert!(
             s.iter().all(|x| x.is_finite()),
@@ -137,7 +146,7 @@ pub fn euler(data: &[u8]) {
             .into_iter()
             .flatten()
             .collect();
-        check_rotation_sets("euler", &sets, |s| conv.compose(s), &m);
+        check_rotation_sets("euler", &sets, |s| conv.compose(s), &m, 0.0);
     }
     let q = Quaternion::new(r.unit(), r.unit(), r.unit(), r.unit());
     if let Ok(e) = conv.decompose_quaternion_checked(&q, &tol) {
@@ -199,6 +208,7 @@ pub fn davenport(data: &[u8]) {
             d.sets(),
             |s| solver.compose(s),
             &m,
+            axes_term(&axes),
         ),
     }
 }
@@ -274,6 +284,7 @@ pub fn screw(data: &[u8]) {
         &motion,
         &rot,
         size,
+        axes_term(&dirs),
         "generalized dual",
     );
 }
@@ -284,6 +295,7 @@ fn check_dual(
     target: &Isometry3<f64>,
     rot: &Matrix3<f64>,
     size: f64,
+    extra: f64,
     what: &str,
 ) {
     // The residual bounds hold for lengths up to DOMAIN; beyond, only totality is checked (no
@@ -318,7 +330,7 @@ fn check_dual(
             continue;
         }
         let res = motion_residual(&compose(*s), target);
-        let bound = motion_bound(rot, size);
+        let bound = motion_bound(rot, size) + extra * size;
         assert!(
             res <= bound,
             "{what}: residual {res:e} > {bound:e} for {s:?} ({out:?})"
@@ -357,7 +369,8 @@ pub fn three_c(data: &[u8]) {
             slides: s.map(|x| x.slide),
         })
     };
-    check_dual(&ik.outcome, fk, &pose, &rot, size, "3C");
+    let dirs = robot.joint_lines().map(|l| l.direction().into_inner());
+    check_dual(&ik.outcome, fk, &pose, &rot, size, axes_term(&dirs), "3C");
     let joints = Joints {
         angles: [r.raw(), r.unit(), r.unit()],
         slides: [r.unit() * scale, r.raw(), r.unit()],
