@@ -411,7 +411,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // no longer exists: keep whichever of the merged root and the polished
             // least-squares set of the unreachable case composes back better.
             let merged = finish(solve(y));
-            let ls = self.order(self.polish(m, self.nearest(m, w)));
+            let ls = self.order(self.polish_steps(m, self.nearest(m, w), 48));
             let res = |set: [T; 3]| residual(self.compose(set).matrix(), m);
             Davenport::DoubleRoot {
                 set: if res(ls) < res(merged) { ls } else { merged },
@@ -438,9 +438,14 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// the least-squares, minimum-norm sense (the system is nearly rank two next to a lock).
     /// Only used next to a lock or on the boundary, where the closed form loses digits.
     fn polish(&self, m: &Matrix3<T>, a: [T; 3]) -> [T; 3] {
-        // Up to four steps, while the residual keeps falling.
+        self.polish_steps(m, a, 4)
+    }
+
+    /// Up to `steps` Gauss-Newton steps while the residual keeps falling. At a double root the
+    /// Jacobian is singular and the steps converge only linearly, hence the larger budgets there.
+    fn polish_steps(&self, m: &Matrix3<T>, a: [T; 3], steps: usize) -> [T; 3] {
         let (mut best, mut best_res) = (a, residual(self.compose_p(a).matrix(), m));
-        for _ in 0..4 {
+        for _ in 0..steps {
             let next = self.gauss_newton(m, best);
             let res = residual(self.compose_p(next).matrix(), m);
             if res < best_res {
@@ -534,7 +539,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // Just outside, maybe by rounding only (the fold of the boundary makes the
             // closed-form nearest set accurate to about sqrt(|margin|) alone): polish it, and
             // call it a double root when it then composes back to rounding.
-            angles = self.polish(m, angles);
+            angles = self.polish_steps(m, angles, 48);
             let res = residual(self.compose_p(angles).matrix(), m);
             if res <= T::default_epsilon() * nalgebra::convert(64.0) {
                 return Davenport::DoubleRoot {

@@ -477,8 +477,15 @@ struct Raw<T> {
 pub(crate) fn wrap<T: RealField + Copy>(x: T) -> T {
     let pi = T::pi();
     if x > pi {
+        if x > pi * nalgebra::convert(3.0) {
+            // Far out (sums of many angles): reduce by whole turns first.
+            return wrap(x - (x / T::two_pi()).round() * T::two_pi());
+        }
         x - T::two_pi()
     } else if x < -pi {
+        if x < -pi * nalgebra::convert(3.0) {
+            return wrap(x - (x / T::two_pi()).round() * T::two_pi());
+        }
         x + T::two_pi()
     } else {
         x

@@ -406,9 +406,16 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let (mut best, mut best_res) = (set, motion_residual(&self.compose(set), t));
         let half: T = nalgebra::convert(0.5);
         'steps: for _ in 0..steps {
-            let Some(step) = self.gauss_newton(t, &best) else {
+            let Some(mut step) = self.gauss_newton(t, &best) else {
                 break;
             };
+            // A polish corrects, it does not jump: near a singular Jacobian the raw step can be
+            // enormous. Cap the angle change at an eighth of a turn, keeping the direction.
+            let big = (0..3).fold(T::zero(), |acc, i| acc.max(step[i].abs()));
+            let cap: T = nalgebra::convert(core::f64::consts::FRAC_PI_4);
+            if big > cap {
+                step *= cap / big;
+            }
             // Ill-conditioned steps may overshoot: halve up to three times before giving up.
             let mut scale = T::one();
             for _ in 0..4 {
@@ -568,7 +575,11 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let u = sys.m.column(0).into_owned();
         let v = sys.m.column(1).into_owned();
         let cuv = u.dot(&v);
-        let det = T::one() - cuv * cuv; // >= sin^2 of the n1, n2 angle, bounded below
+        // 1 - cuv^2 as |u x v|^2: exact where the subtraction would cancel to zero.
+        let det = u
+            .cross(&v)
+            .norm_squared()
+            .max(T::min_value().unwrap_or(T::default_epsilon()));
         let (ur, vr) = (u.dot(&sys.r), v.dot(&sys.r));
         let e = (ur - cuv * vr) / det;
         let d2 = (vr - cuv * ur) / det;

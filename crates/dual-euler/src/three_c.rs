@@ -370,6 +370,27 @@ impl<T: RealField + Copy> ThreeC<T> {
             let j = Joints::from_screws(nearest);
             *residual = crate::screw::motion_residual(&self.forward(&j), pose);
         }
+        // Degenerate answers (long slides, singular systems) are checked through the forward
+        // kinematics in the pose's own frame; one that does not reproduce it is not exact.
+        if matches!(
+            outcome,
+            GeneralizedDual::DoubleRoot { .. } | GeneralizedDual::GimbalLock(_)
+        ) {
+            let size = T::one() + pose.translation.vector.amax();
+            let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
+            for set in outcome.sets() {
+                let j = Joints::from_screws(set);
+                let slides = j.slides.iter().fold(T::zero(), |a, d| a.max(d.abs()));
+                let res = crate::screw::motion_residual(&self.forward(&j), pose);
+                if res > exact * (size + slides) {
+                    outcome = GeneralizedDual::Unreachable {
+                        nearest: *set,
+                        residual: res,
+                    };
+                    break;
+                }
+            }
+        }
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
             *slot = Some(self.check(&Joints::from_screws(set)));

@@ -285,7 +285,7 @@ pub fn screw(data: &[u8]) {
         &rot,
         size,
         axes_term(&dirs),
-        "generalized dual",
+        &format!("generalized dual {lines:?} {motion:?}"),
     );
 }
 
@@ -324,7 +324,7 @@ fn check_dual(
     for s in out.sets() {
         assert!(
             s.iter().all(|x| x.angle.is_finite() && x.slide.is_finite()),
-            "{what}: non-finite {s:?}"
+            "{what}: non-finite {s:?} in {out:?}"
         );
         if !bounded {
             continue;
