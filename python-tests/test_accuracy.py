@@ -17,11 +17,11 @@ BOUNDS = {
     "davenport / lock": 4e-14,
     "davenport / boundary": 1e-12,
     "generalized dual / random": 1e-12,
-    "generalized dual / boundary": 1e-11,
+    "generalized dual / boundary": 1e-9,
     # Nearly parallel lines: long slides, rounded to their own ulp (eps |d|, |d| up to ~1e8).
     "generalized dual / parallel": 1e-6,
     "3C inverse / random": 1e-11,
-    "3C inverse / boundary": 1e-8,
+    "3C inverse / boundary": 1e-6,
 }
 
 

@@ -208,7 +208,13 @@ pub fn davenport(data: &[u8]) {
             d.sets(),
             |s| solver.compose(s),
             &m,
-            axes_term(&axes),
+            // At a double root (the fold of the boundary) the bound is 1e-12 (ACCURACY.md).
+            axes_term(&axes)
+                + if matches!(d, Davenport::DoubleRoot { .. }) {
+                    1e-12
+                } else {
+                    0.0
+                },
         ),
     }
 }
@@ -330,7 +336,9 @@ fn check_dual(
             continue;
         }
         let res = motion_residual(&compose(*s), target);
-        let bound = motion_bound(rot, size) + extra * size;
+        // Long slides are rounded to their own ulp: no float64 answer does better.
+        let slides: f64 = s.iter().map(|x| x.slide.abs()).sum();
+        let bound = motion_bound(rot, size) + extra * size + 64.0 * f64::EPSILON * slides;
         assert!(
             res <= bound,
             "{what}: residual {res:e} > {bound:e} for {s:?} ({out:?})"
