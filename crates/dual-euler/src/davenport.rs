@@ -156,6 +156,8 @@ pub struct DavenportSolver<T: RealField + Copy> {
     /// Consecutive axes closer than `ILL_CONDITIONED` (in `|n_a x n_b|`): the closed-form sets
     /// are then polished, as rounding in them is amplified by about `1 / |n_a x n_b|`.
     ill_conditioned: bool,
+    /// `min(|n1 x n2|, |n2 x n3|)`.
+    min_sine: T,
 }
 
 /// See [`DavenportSolver`]'s `ill_conditioned`.
@@ -283,6 +285,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             rot_d3: unit_conj(delta3),
             ill_conditioned: p1.cross(&p2).norm().min(p2.cross(&p3).norm())
                 < nalgebra::convert(ILL_CONDITIONED),
+            min_sine: p1.cross(&p2).norm().min(p2.cross(&p3).norm()),
         })
     }
 
@@ -511,12 +514,37 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             (Frame::Extrinsic, Combination::Difference) => -a1,
             _ => a1,
         };
-        GimbalLock {
+        let lock = GimbalLock {
             representative: [value, middle, T::zero()],
             combination,
             value,
+        };
+        // With nearly parallel axes the lock's closed form can miss. Check the representative,
+        // and when it does not compose back to rounding (amplified by the axes' conditioning),
+        // answer by the polished nearest set instead: never a wrong exact answer.
+        let rep = self.unorder(lock.representative);
+        let res = residual(self.compose_p(rep).matrix(), m);
+        let allowed = T::default_epsilon() * nalgebra::convert(1024.0) / self.min_sine;
+        if res <= allowed {
+            return lock.into();
         }
-        .into()
+        let polished = self.polish_steps(m, rep, 48);
+        let res = residual(self.compose_p(polished).matrix(), m);
+        if res <= allowed {
+            Davenport::DoubleRoot {
+                set: self.order(polished),
+            }
+        } else {
+            Davenport::Unreachable {
+                nearest: self.order(polished),
+                residual: res,
+            }
+        }
+    }
+
+    /// Output order to product order (the inverse of [`DavenportSolver::order`]).
+    fn unorder(&self, a: [T; 3]) -> [T; 3] {
+        self.order(a)
     }
 
     /// The least-squares set of the module docs (product order).

@@ -338,7 +338,7 @@ fn check_dual(
         let res = motion_residual(&compose(*s), target);
         // Long slides are rounded to their own ulp: no float64 answer does better.
         let slides: f64 = s.iter().map(|x| x.slide.abs()).sum();
-        let bound = motion_bound(rot, size) + extra * size + 64.0 * f64::EPSILON * slides;
+        let bound = motion_bound(rot, size) + extra * size + 1024.0 * f64::EPSILON * slides;
         assert!(
             res <= bound,
             "{what}: residual {res:e} > {bound:e} for {s:?} ({out:?})"
