@@ -15,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::euler::{Convention, EulerAngles};
 use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
 use crate::rotation::check_rotation_named;
-use crate::screw::{Screw, check_rigid};
+use crate::screw::Screw;
 use crate::three_c::{Joints, ThreeC};
 use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, Matrix4, RealField};
@@ -164,6 +164,35 @@ fn dual_parts<T: RealField + Copy>(g: &GeneralizedDual<T>) -> ([[Screw<T>; 3]; 2
     }
 }
 
+/// The loop shared by the screw-valued batch entry points: `solve` each row-major 4x4 input and
+/// store both solutions' angles and slides, the kind and the residual.
+fn dual_batch<T: RealField + Copy>(
+    inputs: &[[T; 16]],
+    angles: &mut [[[T; 3]; 2]],
+    slides: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+    residuals: &mut [T],
+    solve: impl Fn(&Matrix4<T>) -> Result<GeneralizedDual<T>>,
+) -> BatchResult {
+    lengths(
+        &[
+            ("angles", angles.len()),
+            ("slides", slides.len()),
+            ("kinds", kinds.len()),
+            ("residuals", residuals.len()),
+        ],
+        inputs.len(),
+    )?;
+    for (i, m) in inputs.iter().enumerate() {
+        let g = solve(&matrix4(m)).map_err(|e| (i, e))?;
+        let (sets, kind, res) = dual_parts(&g);
+        angles[i] = sets.map(|s| s.map(|x| x.angle));
+        slides[i] = sets.map(|s| s.map(|x| x.slide));
+        (kinds[i], residuals[i]) = (kind, res);
+    }
+    Ok(())
+}
+
 /// Generalized dual Euler angles of row-major 4x4 rigid motions (see
 /// [`GeneralizedDualSolver::decompose`]): angles and slides of both solutions.
 pub fn screw<T: RealField + Copy>(
@@ -174,23 +203,9 @@ pub fn screw<T: RealField + Copy>(
     kinds: &mut [Kind],
     residuals: &mut [T],
 ) -> BatchResult {
-    lengths(
-        &[
-            ("angles", angles.len()),
-            ("slides", slides.len()),
-            ("kinds", kinds.len()),
-            ("residuals", residuals.len()),
-        ],
-        transforms.len(),
-    )?;
-    for (i, m) in transforms.iter().enumerate() {
-        let g = solver.decompose_matrix(&matrix4(m)).map_err(|e| (i, e))?;
-        let (sets, kind, res) = dual_parts(&g);
-        angles[i] = sets.map(|s| s.map(|x| x.angle));
-        slides[i] = sets.map(|s| s.map(|x| x.slide));
-        (kinds[i], residuals[i]) = (kind, res);
-    }
-    Ok(())
+    dual_batch(transforms, angles, slides, kinds, residuals, |m| {
+        solver.decompose_matrix(m)
+    })
 }
 
 /// 3C inverse kinematics of row-major 4x4 poses (see [`ThreeC::inverse`]); the joint limits are
@@ -203,24 +218,9 @@ pub fn three_c_inverse<T: RealField + Copy>(
     kinds: &mut [Kind],
     residuals: &mut [T],
 ) -> BatchResult {
-    lengths(
-        &[
-            ("angles", angles.len()),
-            ("slides", slides.len()),
-            ("kinds", kinds.len()),
-            ("residuals", residuals.len()),
-        ],
-        poses.len(),
-    )?;
-    let tol = Tolerances::default();
-    for (i, m) in poses.iter().enumerate() {
-        let pose = check_rigid(&matrix4(m), &tol).map_err(|e| (i, e))?;
-        let (sets, kind, res) = dual_parts(&robot.inverse(&pose).outcome);
-        angles[i] = sets.map(|s| s.map(|x| x.angle));
-        slides[i] = sets.map(|s| s.map(|x| x.slide));
-        (kinds[i], residuals[i]) = (kind, res);
-    }
-    Ok(())
+    dual_batch(poses, angles, slides, kinds, residuals, |m| {
+        robot.inverse_matrix(m).map(|ik| ik.outcome)
+    })
 }
 
 /// 3C forward kinematics: row-major 4x4 poses (see [`ThreeC::forward`]).
