@@ -398,6 +398,50 @@ impl<T: RealField + Copy> ThreeC<T> {
         Inverse { outcome, checked }
     }
 
+    /// The twist `(omega, v)` of the end effector in the frame of the base's parent, for joint
+    /// values `j` and joint rates `r` (`angles` = `theta'`, `slides` = `d'`): `v` is the
+    /// velocity of the moving point at the origin. By transference ([`crate::rates::twist`]) on
+    /// the joint lines, carried through `base`.
+    pub fn twist(&self, j: &Joints<T>, r: &Joints<T>) -> (Vector3<T>, Vector3<T>) {
+        let screws = self.dh_screws(j);
+        let rates = core::array::from_fn(|i| Screw::new(r.angles[i], r.slides[i]));
+        let (w, v) = crate::rates::twist(&self.solver, &screws, &rates);
+        let rb = self.base.rotation;
+        let w = rb * w;
+        (w, rb * v + self.base.translation.vector.cross(&w))
+    }
+
+    /// The joint rates for an end-effector twist (the inverse of [`ThreeC::twist`]); singular
+    /// configurations are reported, see [`crate::rates::JointRates`].
+    pub fn joint_rates(
+        &self,
+        j: &Joints<T>,
+        omega: &Vector3<T>,
+        v: &Vector3<T>,
+    ) -> crate::rates::JointRates<T> {
+        // Back into the base frame: omega_b = R_b^T omega, v_b = R_b^T (v - t_b x omega).
+        let rb = self.base.rotation;
+        let wb = rb.inverse() * omega;
+        let vb = rb.inverse() * (v - self.base.translation.vector.cross(omega));
+        crate::rates::joint_rates(
+            &self.solver,
+            &self.dh_screws(j),
+            &wb,
+            &vb,
+            self.solver.tolerances().parallel,
+        )
+    }
+
+    /// Joint values as screws about the solver's lines (offsets applied).
+    fn dh_screws(&self, j: &Joints<T>) -> [Screw<T>; 3] {
+        core::array::from_fn(|i| {
+            Screw::new(
+                j.angles[i] + self.offsets.angles[i],
+                j.slides[i] + self.offsets.slides[i],
+            )
+        })
+    }
+
     /// Checks joint values against the limits; an accepted angle is moved into its range.
     pub fn check(&self, j: &Joints<T>) -> Checked<T> {
         let mut out = *j;

@@ -321,3 +321,45 @@ fn bad_robots_are_refused() {
         Err(Error::NotHomogeneous { .. })
     ));
 }
+
+#[test]
+fn twist_matches_finite_differences_of_forward_kinematics() {
+    let mut rng = rng(43);
+    for case in 0..500 {
+        let robot = ThreeC::new([0; 3].map(|_| random_link(&mut rng)))
+            .unwrap()
+            .with_base(random_pose(&mut rng, 5.0))
+            .with_tool(random_pose(&mut rng, 5.0))
+            .with_offsets(random_joints(&mut rng))
+            .unwrap();
+        let j = random_joints(&mut rng);
+        let r = random_joints(&mut rng);
+        let at = |h: f64| {
+            robot.forward(&Joints {
+                angles: [0, 1, 2].map(|i| j.angles[i] + h * r.angles[i]),
+                slides: [0, 1, 2].map(|i| j.slides[i] + h * r.slides[i]),
+            })
+        };
+        let h = 1e-6;
+        let (p, m) = (at(h), at(-h));
+        let d = (p.rotation * m.rotation.inverse()).scaled_axis() / (2.0 * h);
+        // The velocity of the moving point that is at the origin now.
+        let x0 = at(0.0).inverse() * nalgebra::Point3::origin();
+        let dv = ((p * x0).coords - (m * x0).coords) / (2.0 * h);
+        let (w, v) = robot.twist(&j, &r);
+        assert!((w - d).amax() < 1e-6, "case {case}: {w} vs {d}");
+        assert!(
+            (v - dv).amax() < 1e-5 * (1.0 + v.amax()),
+            "case {case}: {v} vs {dv}"
+        );
+        match robot.joint_rates(&j, &w, &v) {
+            dual_euler::rates::JointRates::Regular(back) => {
+                for i in 0..3 {
+                    assert!((back[i].angle - r.angles[i]).abs() < 1e-6 * (1.0 + r.angles[i].abs()));
+                    assert!((back[i].slide - r.slides[i]).abs() < 1e-6 * (1.0 + r.slides[i].abs()));
+                }
+            }
+            other => panic!("case {case}: {other:?}"),
+        }
+    }
+}
