@@ -354,9 +354,9 @@ fn twist_matches_finite_differences_of_forward_kinematics() {
         );
         match robot.joint_rates(&j, &w, &v) {
             dual_euler::rates::JointRates::Regular(back) => {
-                for i in 0..3 {
-                    assert!((back[i].angle - r.angles[i]).abs() < 1e-6 * (1.0 + r.angles[i].abs()));
-                    assert!((back[i].slide - r.slides[i]).abs() < 1e-6 * (1.0 + r.slides[i].abs()));
+                for (i, b) in back.iter().enumerate() {
+                    assert!((b.angle - r.angles[i]).abs() < 1e-6 * (1.0 + r.angles[i].abs()));
+                    assert!((b.slide - r.slides[i]).abs() < 1e-6 * (1.0 + r.slides[i].abs()));
                 }
             }
             other => panic!("case {case}: {other:?}"),
