@@ -416,8 +416,26 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             let merged = finish(solve(y));
             let ls = self.order(self.polish_steps(m, self.nearest(m, w), 48));
             let res = |set: [T; 3]| residual(self.compose(set).matrix(), m);
-            Davenport::DoubleRoot {
-                set: if res(ls) < res(merged) { ls } else { merged },
+            let (set, r) = if res(ls) < res(merged) {
+                (ls, res(ls))
+            } else {
+                (merged, res(merged))
+            };
+            // Next to a lock with nearly proper axes the fold is flat to second order, so a margin
+            // within rounding may still hide a real gap (or a root that the closed form misses).
+            // A double root must compose back; otherwise the set is the nearest one.
+            if r <= self.allowed() {
+                return Davenport::DoubleRoot { set };
+            }
+            let polished = self.order(self.polish_steps(m, self.unorder(set), 64));
+            let r = res(polished);
+            if r <= self.allowed() {
+                Davenport::DoubleRoot { set: polished }
+            } else {
+                Davenport::Unreachable {
+                    nearest: polished,
+                    residual: r,
+                }
             }
         } else {
             Davenport::Regular {
@@ -524,7 +542,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         // answer by the polished nearest set instead: never a wrong exact answer.
         let rep = self.unorder(lock.representative);
         let res = residual(self.compose_p(rep).matrix(), m);
-        let allowed = T::default_epsilon() * nalgebra::convert(1024.0) / self.min_sine;
+        let allowed = self.allowed();
         if res <= allowed {
             return lock.into();
         }
@@ -540,6 +558,16 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 residual: res,
             }
         }
+    }
+
+    /// The residual an answer called exact may have: `eps (256 + 4 / min |n_a x n_b|)`, rounding
+    /// plus its amplification by nearly parallel axes. It sits below the bound ACCURACY.md
+    /// promises (`1e-13 + 1e-15 / min |n_a x n_b|`). A lock or a double root found by the
+    /// tolerances but missing by more (a gap of a few hundred eps hides inside a margin that is
+    /// quadratic next to a lock) is answered as unreachable, with its nearest set.
+    fn allowed(&self) -> T {
+        let four: T = nalgebra::convert(4.0);
+        T::default_epsilon() * (nalgebra::convert::<f64, T>(256.0) + four / self.min_sine)
     }
 
     /// Output order to product order (the inverse of [`DavenportSolver::order`]).

@@ -477,10 +477,26 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             dt.y,
             dt.z,
         );
+        // Columns are equilibrated first: with long slides the moment columns are many orders
+        // of magnitude longer than the others, and a cut relative to the largest singular
+        // value would then drop the rotation's directions altogether.
+        let norms = Vector6::from_fn(|j, _| jac.column(j).amax());
+        let scale = norms.map(|n| {
+            if n > T::zero() {
+                T::one() / n
+            } else {
+                T::one()
+            }
+        });
+        for j in 0..6 {
+            let f = scale[j];
+            jac.column_mut(j).scale_mut(f);
+        }
         let eps = T::default_epsilon() * nalgebra::convert(64.0);
         jac.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER)?
             .solve(&err, eps)
             .ok()
+            .map(|y| y.component_mul(&scale))
     }
 
     fn unreachable(&self, t: &Isometry3<T>, a: [T; 3]) -> GeneralizedDual<T> {

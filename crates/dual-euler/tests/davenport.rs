@@ -6,6 +6,7 @@ use common::*;
 use dual_euler::euler::{Combination, Frame};
 use dual_euler::{Davenport, DavenportSolver, Error, Tolerances};
 use nalgebra::{Matrix3, Rotation3, Vector3};
+use rand::Rng;
 
 fn deg(x: f64) -> f64 {
     x.to_radians()
@@ -470,4 +471,75 @@ fn nearly_parallel_consecutive_axes_compose_back() {
         }
     }
     println!("largest residual {worst:e}");
+}
+
+/// Nearly proper Euler axes (`n1` within `e1` of `n3`, `n2` within `e2` of perpendicular to both)
+/// and a rotation with `R n3 = -n3`, next to a lock. The reachable set is
+/// `angle(n1, R n3) <= angle(n1, n2) + angle(n2, n3)`; its gap, measured here independently, is
+/// far below what the closed form's cosines resolve. The answer must follow the geometry: a
+/// gap means `Unreachable` with a residual of the gap's size (a rotation by `gap` moves no entry
+/// by more than `gap`, and some entry by at least `gap / sqrt 3`), never a `DoubleRoot` that does
+/// not compose back; inside, or within rounding outside, sets that compose back. (Two fuzz findings, now in `fuzz/regressions/davenport`.)
+#[test]
+fn sliver_outside_the_boundary_next_to_a_lock() {
+    let mut rng = rng(41);
+    let angle = |a: &Vector3<f64>, b: &Vector3<f64>| a.cross(b).norm().atan2(a.dot(b));
+    let (mut outside, mut inside) = (0, 0);
+    for k in 0..4000 {
+        let e1 = 10f64.powf(rng.random_range(-12.0..-8.0));
+        let e2 = 10f64.powf(rng.random_range(-12.0..-8.0));
+        let axes = [
+            Vector3::new(e1, 0.0, 1.0),
+            Vector3::new(0.0, 1.0, e2),
+            Vector3::z(),
+        ];
+        // A half turn about a horizontal axis: R z = -z.
+        let phi: f64 = if k < 4 {
+            [0.0, 0.25, 0.5, 1.0][k] * std::f64::consts::PI
+        } else {
+            rng.random_range(-3.2..3.2)
+        };
+        let r = Rotation3::from_axis_angle(
+            &nalgebra::Unit::new_normalize(Vector3::new(phi.cos(), phi.sin(), 0.0)),
+            std::f64::consts::PI,
+        );
+        let u = axes.map(|a| a.normalize());
+        let gap = angle(&u[0], &(r * u[2])) - angle(&u[0], &u[1]) - angle(&u[1], &u[2]);
+        for solver in [
+            DavenportSolver::new(axes).unwrap(),
+            DavenportSolver::extrinsic([axes[2], axes[1], axes[0]]).unwrap(),
+        ] {
+            let d = solver.decompose(&r);
+            match d {
+                Davenport::Unreachable {
+                    nearest,
+                    residual: reported,
+                } => {
+                    let actual = residual(&solver.compose(nearest), &r);
+                    assert!((actual - reported).abs() < 1e-15);
+                    assert!(gap > 0.0, "unreachable at gap {gap:e}: {d:?}");
+                    assert!(
+                        reported >= gap / 3f64.sqrt() - 1e-15 && reported <= 2.0 * gap + 1e-15,
+                        "residual {reported:e} for a gap of {gap:e}"
+                    );
+                    outside += 1;
+                }
+                d => {
+                    for s in d.sets() {
+                        let res = residual(&solver.compose(*s), &r);
+                        assert!(res < 1e-12, "{d:?} composes back to {res:e} (gap {gap:e})");
+                    }
+                    // Within rounding of the boundary (the solver's 1024 eps) either answer is
+                    // right, and the set composes back to that rounding.
+                    assert!(gap < 1e-12, "answered {d:?} across a gap of {gap:e}");
+                    inside += 1;
+                }
+            }
+        }
+    }
+    // Both sides were visited.
+    assert!(
+        outside > 1000 && inside > 1000,
+        "{outside} outside, {inside} inside"
+    );
 }
