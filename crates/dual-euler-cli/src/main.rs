@@ -85,6 +85,62 @@ enum Command {
     },
     /// Answer JSON Lines requests from standard input, one answer line per request line.
     Batch,
+    /// Decompose a CSV of poses frame by frame, following the solution without jumps.
+    ///
+    /// Input columns: `t,qw,qx,qy,qz` or `t,qw,qx,qy,qz,x,y,z` (quaternion, translation),
+    /// `t` and a row-major 3x3 matrix (10 columns) or 3x4 `[R|t]` (13 columns). Output columns:
+    /// `t,a1,a2,a3[,d1,d2,d3],kind,residual`.
+    Series {
+        /// Standard Euler angles in this convention.
+        #[arg(long, group = "target")]
+        convention: Option<String>,
+        /// Generalized Euler angles about three axes "x,y,z;x,y,z;x,y,z".
+        #[arg(long, group = "target")]
+        axes: Option<String>,
+        /// With --axes: rotations about fixed axes.
+        #[arg(long)]
+        extrinsic: bool,
+        /// Screws about three lines "dx,dy,dz;px,py,pz"; give it three times.
+        #[arg(long = "line", num_args = 1, group = "target")]
+        lines: Vec<String>,
+        /// The joint values of this 3C robot (TOML or JSON) for end-effector poses.
+        #[arg(long, group = "target")]
+        robot: Option<std::path::PathBuf>,
+        /// The solution before the first frame: "a1,a2,a3" (and ",d1,d2,d3" with slides).
+        #[arg(long, allow_hyphen_values = true)]
+        start: Option<String>,
+        /// The CSV of poses (standard input when absent).
+        #[arg(long)]
+        input: Option<std::path::PathBuf>,
+        /// Where to write the CSV of angles (standard output when absent).
+        #[arg(long)]
+        output: Option<std::path::PathBuf>,
+        /// Also draw angles and slides against time into this SVG file.
+        #[arg(long)]
+        plot: Option<std::path::PathBuf>,
+        /// Angles in degrees (output and --start).
+        #[arg(long)]
+        degrees: bool,
+    },
+    /// Draw a 3C robot in every inverse-kinematics configuration of a pose (or in one
+    /// configuration) side by side, as SVG.
+    Render {
+        /// Robot file, TOML or JSON (by extension).
+        #[arg(long)]
+        robot: std::path::PathBuf,
+        /// The pose, 16 numbers of the 4x4 matrix, row-major, comma-separated.
+        #[arg(long, allow_hyphen_values = true, required_unless_present = "joints")]
+        pose: Option<String>,
+        /// One configuration instead: "t1,t2,t3;d1,d2,d3".
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "pose")]
+        joints: Option<String>,
+        /// The SVG file to write.
+        #[arg(long)]
+        output: std::path::PathBuf,
+        /// Joint angles in degrees (input and labels); robot files say their own unit.
+        #[arg(long)]
+        degrees: bool,
+    },
 }
 
 #[derive(Args)]
@@ -278,7 +334,9 @@ fn request(command: &Command) -> Result<(Value, bool, bool), String> {
             );
             (out.degrees, out.json)
         }
-        Command::Paper | Command::Batch => unreachable!("handled in main"),
+        Command::Paper | Command::Batch | Command::Series { .. } | Command::Render { .. } => {
+            unreachable!("handled in main")
+        }
     };
     Ok((Value::Object(req), degrees, json_out))
 }
@@ -450,6 +508,8 @@ fn main() -> ExitCode {
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
             Err(e) => Err(format!("batch: {e}")),
         },
+        Command::Series { .. } => series(&cli.command),
+        Command::Render { .. } => render(&cli.command),
         other => one_shot(other),
     };
     match result {
@@ -462,3 +522,275 @@ fn main() -> ExitCode {
 }
 
 mod paper;
+
+fn build_robot(path: &std::path::Path) -> Result<dual_euler::ThreeC<f64>, String> {
+    let v = read_robot(path)?;
+    let d: dual_euler::three_c::RobotDescription =
+        serde_json::from_value(v).map_err(|e| format!("--robot {}: {e}", path.display()))?;
+    d.build()
+        .map_err(|e| format!("--robot {}: {e}", path.display()))
+}
+
+fn series(command: &Command) -> Result<(), String> {
+    use dual_euler_cli::series::{Follower, Target, header, pose, record};
+    let Command::Series {
+        convention,
+        axes,
+        extrinsic,
+        lines,
+        robot,
+        start,
+        input,
+        output,
+        plot,
+        degrees,
+    } = command
+    else {
+        unreachable!()
+    };
+    let target = if let Some(c) = convention {
+        Target::Euler(dual_euler::Convention::parse(c).map_err(|e| format!("--convention: {e}"))?)
+    } else if let Some(a) = axes {
+        let ax = parse_axes(a)?;
+        let solver = if *extrinsic {
+            dual_euler::DavenportSolver::extrinsic(ax)
+        } else {
+            dual_euler::DavenportSolver::new(ax)
+        };
+        Target::Davenport(Box::new(solver.map_err(|e| format!("--axes: {e}"))?))
+    } else if !lines.is_empty() {
+        Target::Screw(Box::new(
+            dual_euler::GeneralizedDualSolver::new(parse_lines(lines)?)
+                .map_err(|e| format!("--line: {e}"))?,
+        ))
+    } else if let Some(r) = robot {
+        Target::Robot(Box::new(build_robot(r)?))
+    } else {
+        return Err(
+            "series: give one of --convention, --axes, --line (three times), --robot".into(),
+        );
+    };
+    let slides = target.has_slides();
+    let start = match start {
+        None => None,
+        Some(s) => {
+            let n = if slides { 6 } else { 3 };
+            let mut v = numbers(s, n, "--start")?;
+            if *degrees {
+                v[..3].iter_mut().for_each(|x| *x = x.to_radians());
+            }
+            Some(v)
+        }
+    };
+    let mut follower = Follower::new(target, start.as_deref())?;
+    let (reader, len): (Box<dyn std::io::Read>, Option<u64>) = match input {
+        Some(p) => {
+            let f = std::fs::File::open(p).map_err(|e| format!("--input {}: {e}", p.display()))?;
+            let len = f.metadata().ok().map(|m| m.len());
+            (Box::new(f), len)
+        }
+        None => (Box::new(std::io::stdin().lock()), None),
+    };
+    // Long inputs get a progress bar on standard error (drawn only on a terminal).
+    let progress = match len {
+        Some(n) if n > 1 << 18 && std::io::stderr().is_terminal() => {
+            let bar = indicatif::ProgressBar::new(n);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {bytes}/{total_bytes} {per_sec} eta {eta}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            bar
+        }
+        _ => indicatif::ProgressBar::hidden(),
+    };
+    let mut csv_in = dual_euler_cli_csv_reader(reader);
+    let sink: Box<dyn std::io::Write> = match output {
+        Some(p) => Box::new(
+            std::fs::File::create(p).map_err(|e| format!("--output {}: {e}", p.display()))?,
+        ),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut csv_out = csv::Writer::from_writer(BufWriter::new(sink));
+    let io = |e: csv::Error| format!("series: {e}");
+    csv_out.write_record(header(slides)).map_err(io)?;
+    let mut rows = vec![];
+    let mut record_buf = csv::StringRecord::new();
+    let mut first = true;
+    loop {
+        match csv_in.read_record(&mut record_buf) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => return Err(format!("--input: {e}")),
+        }
+        let line = record_buf.position().map_or(0, |p| p.line());
+        progress.set_position(record_buf.position().map_or(0, |p| p.byte()));
+        let Some(values) = numbers_of(&record_buf) else {
+            if first {
+                first = false;
+                continue; // a header
+            }
+            return Err(format!(
+                "--input line {line}: not all numbers: {:?}",
+                record_buf
+            ));
+        };
+        first = false;
+        let m = pose(&values[1..]).map_err(|e| format!("--input line {line}: {e}"))?;
+        let row = follower
+            .next(values[0], &m)
+            .map_err(|e| format!("--input line {line}: {e}"))?;
+        match csv_out.write_record(record(&row, *degrees)) {
+            Ok(()) => {}
+            Err(e) if matches!(e.kind(), csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::BrokenPipe) =>
+            {
+                return Ok(());
+            }
+            Err(e) => return Err(io(e)),
+        }
+        if plot.is_some() {
+            rows.push(row);
+        }
+    }
+    match csv_out.flush() {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+        r => r.map_err(|e| format!("series: {e}"))?,
+    }
+    progress.finish_and_clear();
+    if let Some(p) = plot {
+        dual_euler_cli::plot::series_svg(&rows, p, *degrees)?;
+    }
+    Ok(())
+}
+
+fn dual_euler_cli_csv_reader(r: Box<dyn std::io::Read>) -> csv::Reader<Box<dyn std::io::Read>> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(r)
+}
+
+fn numbers_of(r: &csv::StringRecord) -> Option<Vec<f64>> {
+    let v = dual_euler_cli::series::numbers(r)?;
+    (!v.is_empty()).then_some(v)
+}
+
+fn parse_axes(a: &str) -> Result<[nalgebra::Vector3<f64>; 3], String> {
+    let parts: Vec<&str> = a.split(';').collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "--axes: expected three axes separated by ';', got {}",
+            parts.len()
+        ));
+    }
+    let mut out = [nalgebra::Vector3::zeros(); 3];
+    for (i, p) in parts.iter().enumerate() {
+        let v = numbers(p, 3, &format!("--axes, axis {}", i + 1))?;
+        out[i] = nalgebra::Vector3::new(v[0], v[1], v[2]);
+    }
+    Ok(out)
+}
+
+fn parse_lines(lines: &[String]) -> Result<[dual_euler::screw::Line<f64>; 3], String> {
+    if lines.len() != 3 {
+        return Err(format!(
+            "--line: give exactly three lines, got {}",
+            lines.len()
+        ));
+    }
+    let mut out = vec![];
+    for (i, l) in lines.iter().enumerate() {
+        let Some((d, p)) = l.split_once(';') else {
+            return Err(format!("--line {}: expected \"dx,dy,dz;px,py,pz\"", i + 1));
+        };
+        let d = numbers(d, 3, &format!("--line {} direction", i + 1))?;
+        let p = numbers(p, 3, &format!("--line {} point", i + 1))?;
+        out.push(
+            dual_euler::screw::Line::new(
+                nalgebra::Vector3::new(d[0], d[1], d[2]),
+                nalgebra::Vector3::new(p[0], p[1], p[2]),
+            )
+            .map_err(|e| format!("--line {}: {e}", i + 1))?,
+        );
+    }
+    Ok([out[0], out[1], out[2]])
+}
+
+fn render(command: &Command) -> Result<(), String> {
+    use dual_euler::generalized_dual::GeneralizedDual;
+    use dual_euler::three_c::{Checked, Joints};
+    use dual_euler_cli::render::{Figure, robot_svg};
+    let Command::Render {
+        robot,
+        pose,
+        joints,
+        output,
+        degrees,
+    } = command
+    else {
+        unreachable!()
+    };
+    let r = build_robot(robot)?;
+    let figures = if let Some(j) = joints {
+        let Some((a, d)) = j.split_once(';') else {
+            return Err("--joints: expected \"t1,t2,t3;d1,d2,d3\"".into());
+        };
+        let mut angles = numbers(a, 3, "--joints angles")?;
+        if *degrees {
+            angles.iter_mut().for_each(|x| *x = x.to_radians());
+        }
+        let slides = numbers(d, 3, "--joints slides")?;
+        vec![Figure {
+            joints: Joints {
+                angles: [angles[0], angles[1], angles[2]],
+                slides: [slides[0], slides[1], slides[2]],
+            },
+            title: "configuration".into(),
+            notes: vec![],
+        }]
+    } else {
+        let p = numbers(pose.as_deref().unwrap_or(""), 16, "--pose")?;
+        let m = nalgebra::Matrix4::from_row_slice(&p);
+        let ik = r.inverse_matrix(&m).map_err(|e| format!("--pose: {e}"))?;
+        let kind = match &ik.outcome {
+            GeneralizedDual::Regular { .. } => "",
+            GeneralizedDual::DoubleRoot { .. } => " (singular slides)",
+            GeneralizedDual::GimbalLock(_) => " (gimbal lock member)",
+            GeneralizedDual::Unreachable { .. } => "",
+        };
+        match &ik.outcome {
+            GeneralizedDual::Unreachable { nearest, residual } => vec![Figure {
+                joints: Joints {
+                    angles: nearest.map(|s| s.angle),
+                    slides: nearest.map(|s| s.slide),
+                },
+                title: "unreachable: the nearest configuration".into(),
+                notes: vec![format!("residual {residual:.3e}")],
+            }],
+            outcome => outcome
+                .sets()
+                .iter()
+                .zip(ik.checked.iter())
+                .enumerate()
+                .map(|(k, (s, c))| {
+                    let mut notes = vec![];
+                    if let Some(Checked::Dropped { violation, .. }) = c {
+                        notes.push(format!("outside the limits: {violation}"));
+                    }
+                    Figure {
+                        joints: Joints {
+                            angles: s.map(|x| x.angle),
+                            slides: s.map(|x| x.slide),
+                        },
+                        title: format!("solution {}{kind}", k + 1),
+                        notes,
+                    }
+                })
+                .collect(),
+        }
+    };
+    robot_svg(&r, &figures, output, *degrees)
+}

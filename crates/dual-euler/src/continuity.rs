@@ -2,6 +2,10 @@
 //! frame's, unwrap its angles (no `2 pi` jumps), and pass through gimbal lock by taking the
 //! family member nearest the previous frame.
 //!
+//! Screws ([`follow_dual`]) are followed the same way for their angles; where the slides are
+//! not determined (singular slide systems at a double root, `d1 + s d3` at a gimbal lock) the
+//! member of the family with the slides nearest the previous frame's is taken.
+//!
 //! Distances are the largest per-angle difference. Unwrapping moves each angle by a multiple
 //! of `2 pi` onto the value nearest the previous one, so the output is continuous but no longer
 //! wrapped to `(-pi, pi]`.
@@ -24,7 +28,9 @@
 
 use crate::davenport::Davenport;
 use crate::euler::{EulerAngles, GimbalLock};
-use nalgebra::RealField;
+use crate::generalized_dual::GeneralizedDual;
+use crate::screw::Screw;
+use nalgebra::{RealField, Vector3};
 
 /// `a + 2 pi k` nearest `prev`.
 pub fn unwrap_angle<T: RealField + Copy>(prev: T, a: T) -> T {
@@ -79,5 +85,90 @@ pub fn follow_davenport<T: RealField + Copy>(prev: [T; 3], next: &Davenport<T>) 
         Davenport::GimbalLock(lock) => lock_member(prev, lock),
         Davenport::Unreachable { nearest, .. } => unwrap(prev, *nearest),
         other => nearest_set(prev, other.sets()).unwrap_or(prev),
+    }
+}
+
+fn angles_of<T: Copy>(s: &[Screw<T>; 3]) -> [T; 3] {
+    s.map(|x| x.angle)
+}
+
+fn with_angles<T: RealField + Copy>(s: &[Screw<T>; 3], a: [T; 3]) -> [Screw<T>; 3] {
+    core::array::from_fn(|i| Screw::new(a[i], s[i].slide))
+}
+
+/// Slides `d + lambda v` (unit `v`) nearest `prev`: `lambda = v . (prev - d)`.
+fn slide_along<T: RealField + Copy>(prev: [T; 3], d: [T; 3], v: [T; 3]) -> [T; 3] {
+    let (p, d, v) = (Vector3::from(prev), Vector3::from(d), Vector3::from(v));
+    let norm = v.norm();
+    if norm <= T::zero() || !norm.is_finite() {
+        return d.into();
+    }
+    let v = v / norm;
+    (d + v * v.dot(&(p - d))).into()
+}
+
+/// The screws of the next frame nearest `prev`. Regular: the set whose angles are nearest,
+/// unwrapped. Double root: its set, with the slides moved along `free_slides` to the point
+/// nearest the previous slides. Gimbal lock: the lock member nearest in angles (any member of
+/// the rotation family when `angle_free`), with `d1 + s d3` split as the previous frame did.
+/// Unreachable: the nearest set, unwrapped.
+///
+/// ```
+/// use dual_euler::continuity::follow_dual;
+/// use dual_euler::generalized_dual::GeneralizedDualSolver;
+/// use dual_euler::screw::{Line, Screw};
+/// use nalgebra::Vector3;
+/// let lines = [
+///     Line::new(Vector3::z(), Vector3::zeros())?,
+///     Line::new(Vector3::new(1.0, 0.0, 1.0), Vector3::new(0.5, 0.0, 0.0))?,
+///     Line::new(Vector3::y(), Vector3::new(0.0, 0.0, 1.0))?,
+/// ];
+/// let solver = GeneralizedDualSolver::new(lines)?;
+/// let joints = |t: f64| [Screw::new(3.0 * t, t), Screw::new(1.0 - t, 0.5), Screw::new(2.9 + t, -t)];
+/// let mut prev = joints(0.0);
+/// for k in 1..=100 {
+///     let now = joints(0.01 * f64::from(k));
+///     let next = follow_dual(prev, &solver.decompose(&solver.compose(now)));
+///     // Angles unwrapped past pi, no jump between the two sets.
+///     assert!((0..3).all(|i| (next[i].angle - now[i].angle).abs() < 1e-9), "{k}: {next:?}");
+///     prev = next;
+/// }
+/// # Ok::<(), dual_euler::Error>(())
+/// ```
+pub fn follow_dual<T: RealField + Copy>(
+    prev: [Screw<T>; 3],
+    next: &GeneralizedDual<T>,
+) -> [Screw<T>; 3] {
+    let pa = angles_of(&prev);
+    let ps = prev.map(|x| x.slide);
+    let nearest = |sets: &[[Screw<T>; 3]]| {
+        sets.iter()
+            .map(|s| with_angles(s, unwrap(pa, angles_of(s))))
+            .min_by(|a, b| {
+                distance(&angles_of(a), &pa)
+                    .partial_cmp(&distance(&angles_of(b), &pa))
+                    .unwrap_or(core::cmp::Ordering::Equal)
+            })
+    };
+    match next {
+        GeneralizedDual::Regular { sets } => nearest(sets).unwrap_or(sets[0]),
+        GeneralizedDual::DoubleRoot { set, free_slides } => {
+            let s = with_angles(set, unwrap(pa, angles_of(set)));
+            let d = slide_along(ps, s.map(|x| x.slide), *free_slides);
+            core::array::from_fn(|i| Screw::new(s[i].angle, d[i]))
+        }
+        GeneralizedDual::GimbalLock(lock) => {
+            let base = nearest(&lock.sets).unwrap_or(lock.sets[0]);
+            let angles = if lock.angle_free {
+                lock_member(pa, &lock.rotation)
+            } else {
+                angles_of(&base)
+            };
+            // Every member keeps d2 and d1 + s d3; a3 changes by the same amount as
+            // s (a1 - a1_base) only when angle_free, which leaves the slides' sum alone.
+            let d = slide_along(ps, base.map(|x| x.slide), lock.free_slides);
+            core::array::from_fn(|i| Screw::new(angles[i], d[i]))
+        }
+        GeneralizedDual::Unreachable { nearest: n, .. } => with_angles(n, unwrap(pa, angles_of(n))),
     }
 }

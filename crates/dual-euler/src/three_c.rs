@@ -58,6 +58,20 @@ use crate::to_f64;
 use crate::tolerance::Tolerances;
 use nalgebra::{Isometry3, Matrix4, RealField, Translation3, UnitQuaternion, Vector3};
 
+/// The frames along a 3C chain at one configuration ([`ThreeC::frames`]), all in the frame of
+/// the base's parent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frames<T: RealField> {
+    /// `F_0`, the base: joint axis 1 is its `z` axis.
+    pub base: Isometry3<T>,
+    /// `J_i = F_(i-1) R_z(theta_i) T_z(d_i)`: on joint axis `i`, after the joint's motion.
+    pub joints: [Isometry3<T>; 3],
+    /// `F_i = J_i R_x(alpha_i) T_x(a_i)`: the end of link `i`; joint axis `i + 1` is its `z`.
+    pub links: [Isometry3<T>; 3],
+    /// The end effector, `E = F_3 tool` (the forward kinematics).
+    pub tool: Isometry3<T>,
+}
+
 /// One Denavit-Hartenberg link: the twist `alpha` about x and the length `a` along x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -343,7 +357,16 @@ impl<T: RealField + Copy> ThreeC<T> {
 
     /// Forward kinematics: the pose `E` of the chain for joint values `j`.
     pub fn forward(&self, j: &Joints<T>) -> Isometry3<T> {
-        let mut e = self.base;
+        self.frames(j).tool
+    }
+
+    /// Every frame along the chain for joint values `j` (what a drawing of the robot needs):
+    /// `F_0 = base`, `J_i = F_(i-1) Z_i` and `F_i = J_i X_i`, and `E = F_3 tool`. Joint axis `i`
+    /// is the `z` axis of `F_(i-1)`, and also of `J_i`, whose origin has slid `d_i` along it.
+    pub fn frames(&self, j: &Joints<T>) -> Frames<T> {
+        let mut f = self.base;
+        let mut joints = [f; 3];
+        let mut links = [f; 3];
         for i in 0..3 {
             let theta = j.angles[i] + self.offsets.angles[i];
             let d = j.slides[i] + self.offsets.slides[i];
@@ -351,9 +374,16 @@ impl<T: RealField + Copy> ThreeC<T> {
                 Translation3::new(T::zero(), T::zero(), d),
                 UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta),
             );
-            e = e * z * link_motion(&self.links[i]);
+            joints[i] = f * z;
+            f = joints[i] * link_motion(&self.links[i]);
+            links[i] = f;
         }
-        e * self.tool
+        Frames {
+            base: self.base,
+            joints,
+            links,
+            tool: f * self.tool,
+        }
     }
 
     /// Inverse kinematics of a 4x4 homogeneous pose, after checking it ([`check_rigid`]).

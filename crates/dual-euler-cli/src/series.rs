@@ -1,0 +1,286 @@
+//! `dual-euler series`: a CSV of poses in, a CSV of angles (and slides) out, each frame's
+//! solution followed from the previous frame's with [`dual_euler::continuity`].
+//!
+//! # Input columns
+//! One pose per row, the time first. The layout is read from the number of columns:
+//!
+//! | columns | layout |
+//! |---|---|
+//! | 5 | `t, qw, qx, qy, qz` (unit quaternion) |
+//! | 8 | `t, qw, qx, qy, qz, x, y, z` (unit quaternion, then translation) |
+//! | 10 | `t, m00, m01, m02, m10, ..., m22` (rotation matrix, row-major) |
+//! | 13 | `t, m00, m01, m02, m03, m10, ..., m23` (the 3x4 `[R | t]`, row-major) |
+//!
+//! A first row that is not numeric is a header and is skipped. Blank lines and lines starting
+//! with `#` are skipped. Rotation-only targets (`--convention`, `--axes`) ignore the translation.
+//!
+//! # Output columns
+//! `t, a1, a2, a3[, d1, d2, d3], kind, residual`: `kind` is `regular`, `double_root`,
+//! `gimbal_lock`, `singular_slides` or `unreachable`, and `residual` is empty for exact answers
+//! and the nearest solution's residual for unreachable ones.
+
+use dual_euler::continuity::{follow_davenport, follow_dual, follow_euler};
+use dual_euler::euler::EulerAngles;
+use dual_euler::generalized_dual::GeneralizedDual;
+use dual_euler::rotation::check_unit_quaternion;
+use dual_euler::screw::{Screw, check_rigid};
+use dual_euler::{Convention, Davenport, DavenportSolver, GeneralizedDualSolver, ThreeC};
+use nalgebra::{Matrix3, Matrix4, Quaternion};
+
+/// What each pose is decomposed into.
+pub enum Target {
+    /// Standard Euler angles (rotation only).
+    Euler(Convention),
+    /// Generalized Euler angles about three axes (rotation only).
+    Davenport(Box<DavenportSolver<f64>>),
+    /// Screws about three lines.
+    Screw(Box<GeneralizedDualSolver<f64>>),
+    /// The joint values of a 3C robot whose end effector has the pose.
+    Robot(Box<ThreeC<f64>>),
+}
+
+impl Target {
+    /// Whether the output has slides.
+    pub fn has_slides(&self) -> bool {
+        matches!(self, Target::Screw(_) | Target::Robot(_))
+    }
+}
+
+/// One output row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The time column, as read.
+    pub t: f64,
+    /// The angles, unwrapped (continuous, not reduced to `(-pi, pi]`), in radians.
+    pub angles: [f64; 3],
+    /// The slides, for screw and robot targets.
+    pub slides: Option<[f64; 3]>,
+    /// `regular`, `double_root`, `gimbal_lock`, `singular_slides` or `unreachable`.
+    pub kind: &'static str,
+    /// The residual of the nearest solution when the pose is unreachable.
+    pub residual: Option<f64>,
+}
+
+/// A pose from one row's numbers after the time (module docs for the layouts): the 4x4
+/// homogeneous matrix, the rotation part checked only by the decomposition that takes it.
+pub fn pose(values: &[f64]) -> Result<Matrix4<f64>, String> {
+    let mut m = Matrix4::identity();
+    match values.len() {
+        4 | 7 => {
+            let q = Quaternion::new(values[0], values[1], values[2], values[3]);
+            let u = check_unit_quaternion(&q, &Default::default()).map_err(|e| e.to_string())?;
+            m.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(u.to_rotation_matrix().matrix());
+            if values.len() == 7 {
+                for i in 0..3 {
+                    m[(i, 3)] = values[4 + i];
+                }
+            }
+        }
+        9 => {
+            let r = Matrix3::from_row_slice(values);
+            m.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        }
+        12 => {
+            for i in 0..3 {
+                for j in 0..4 {
+                    m[(i, j)] = values[4 * i + j];
+                }
+            }
+        }
+        n => {
+            return Err(format!(
+                "{} columns: expected 5 (t and a quaternion), 8 (and a translation), 10 (t and a \
+                 3x3 matrix) or 13 (t and a 3x4 matrix)",
+                n + 1
+            ));
+        }
+    }
+    Ok(m)
+}
+
+/// The state carried from frame to frame.
+#[derive(Clone, Copy)]
+enum Previous {
+    Angles([f64; 3]),
+    Screws([Screw<f64>; 3]),
+}
+
+/// Follows a motion frame by frame.
+pub struct Follower {
+    target: Target,
+    prev: Option<Previous>,
+}
+
+fn kind_of_dual(d: &GeneralizedDual<f64>) -> (&'static str, Option<f64>) {
+    match d {
+        GeneralizedDual::Regular { .. } => ("regular", None),
+        GeneralizedDual::DoubleRoot { .. } => ("singular_slides", None),
+        GeneralizedDual::GimbalLock(_) => ("gimbal_lock", None),
+        GeneralizedDual::Unreachable { residual, .. } => ("unreachable", Some(*residual)),
+    }
+}
+
+impl Follower {
+    /// A follower; `start` (angles, then slides for screw targets) is taken as the frame before
+    /// the first, otherwise the first frame takes its first solution.
+    pub fn new(target: Target, start: Option<&[f64]>) -> Result<Self, String> {
+        let prev = match start {
+            None => None,
+            Some(s) if target.has_slides() => {
+                if s.len() != 6 {
+                    return Err(format!(
+                        "--start: expected 6 numbers (three angles, three slides), got {}",
+                        s.len()
+                    ));
+                }
+                Some(Previous::Screws(core::array::from_fn(|i| {
+                    Screw::new(s[i], s[i + 3])
+                })))
+            }
+            Some(s) => {
+                if s.len() != 3 {
+                    return Err(format!(
+                        "--start: expected 3 numbers (three angles), got {}",
+                        s.len()
+                    ));
+                }
+                Some(Previous::Angles([s[0], s[1], s[2]]))
+            }
+        };
+        Ok(Self { target, prev })
+    }
+
+    /// Whether the output has slides.
+    pub fn has_slides(&self) -> bool {
+        self.target.has_slides()
+    }
+
+    /// The next frame's row.
+    pub fn next(&mut self, t: f64, pose: &Matrix4<f64>) -> Result<Row, String> {
+        let rotation = pose.fixed_view::<3, 3>(0, 0).into_owned();
+        let prev_angles = match self.prev {
+            Some(Previous::Angles(a)) => Some(a),
+            _ => None,
+        };
+        let prev_screws = match self.prev {
+            Some(Previous::Screws(s)) => Some(s),
+            _ => None,
+        };
+        let row = match &self.target {
+            Target::Euler(c) => {
+                let e = c
+                    .decompose_matrix(&rotation, &Default::default())
+                    .map_err(|e| e.to_string())?;
+                let angles = match prev_angles {
+                    Some(p) => follow_euler(p, &e),
+                    None => e.primary(),
+                };
+                let kind = match e {
+                    EulerAngles::Regular { .. } => "regular",
+                    EulerAngles::GimbalLock(_) => "gimbal_lock",
+                };
+                self.prev = Some(Previous::Angles(angles));
+                Row {
+                    t,
+                    angles,
+                    slides: None,
+                    kind,
+                    residual: None,
+                }
+            }
+            Target::Davenport(solver) => {
+                let d = solver
+                    .decompose_matrix(&rotation)
+                    .map_err(|e| e.to_string())?;
+                let first = match &d {
+                    Davenport::GimbalLock(l) => l.representative,
+                    Davenport::Unreachable { nearest, .. } => *nearest,
+                    other => other.sets().first().copied().unwrap_or([f64::NAN; 3]),
+                };
+                let angles = match prev_angles {
+                    Some(p) => follow_davenport(p, &d),
+                    None => first,
+                };
+                let (kind, residual) = match d {
+                    Davenport::Regular { .. } => ("regular", None),
+                    Davenport::DoubleRoot { .. } => ("double_root", None),
+                    Davenport::GimbalLock(_) => ("gimbal_lock", None),
+                    Davenport::Unreachable { residual, .. } => ("unreachable", Some(residual)),
+                };
+                self.prev = Some(Previous::Angles(angles));
+                Row {
+                    t,
+                    angles,
+                    slides: None,
+                    kind,
+                    residual,
+                }
+            }
+            Target::Screw(solver) => {
+                let d = solver.decompose_matrix(pose).map_err(|e| e.to_string())?;
+                self.dual_row(t, prev_screws, &d)
+            }
+            Target::Robot(robot) => {
+                let rigid = check_rigid(pose, &Default::default()).map_err(|e| e.to_string())?;
+                let ik = robot.inverse(&rigid);
+                self.dual_row(t, prev_screws, &ik.outcome)
+            }
+        };
+        Ok(row)
+    }
+
+    fn dual_row(&mut self, t: f64, prev: Option<[Screw<f64>; 3]>, d: &GeneralizedDual<f64>) -> Row {
+        let first = match d {
+            GeneralizedDual::Unreachable { nearest, .. } => *nearest,
+            other => other
+                .sets()
+                .first()
+                .copied()
+                .unwrap_or([Screw::new(f64::NAN, f64::NAN); 3]),
+        };
+        let s = match prev {
+            Some(p) => follow_dual(p, d),
+            None => first,
+        };
+        self.prev = Some(Previous::Screws(s));
+        let (kind, residual) = kind_of_dual(d);
+        Row {
+            t,
+            angles: s.map(|x| x.angle),
+            slides: Some(s.map(|x| x.slide)),
+            kind,
+            residual,
+        }
+    }
+}
+
+/// Parses one CSV record into numbers; `None` for a record that is not all numbers (a header).
+pub fn numbers(record: &csv::StringRecord) -> Option<Vec<f64>> {
+    record
+        .iter()
+        .map(|f| f.trim().parse::<f64>().ok())
+        .collect()
+}
+
+/// The output header.
+pub fn header(slides: bool) -> Vec<&'static str> {
+    if slides {
+        vec!["t", "a1", "a2", "a3", "d1", "d2", "d3", "kind", "residual"]
+    } else {
+        vec!["t", "a1", "a2", "a3", "kind", "residual"]
+    }
+}
+
+/// One output record; angles in degrees when `degrees`.
+pub fn record(row: &Row, degrees: bool) -> Vec<String> {
+    let angle = |a: f64| if degrees { a.to_degrees() } else { a };
+    let mut out = vec![row.t.to_string()];
+    out.extend(row.angles.iter().map(|a| angle(*a).to_string()));
+    if let Some(d) = row.slides {
+        out.extend(d.iter().map(|x| x.to_string()));
+    }
+    out.push(row.kind.to_string());
+    out.push(row.residual.map(|r| r.to_string()).unwrap_or_default());
+    out
+}
