@@ -286,3 +286,34 @@ def test_readme_python_example_runs():
     assert blocks
     for block in blocks:
         exec(compile(block, "README.md", "exec"), {})
+
+
+def test_workers_give_the_same_answers_and_bad_counts_are_refused():
+    rng = np.random.default_rng(7)
+    # More than one chunk of the parallel path (4096 items), so several threads share the work.
+    r = Rotation.random(20000, random_state=3).as_matrix()
+    axes = [[0.3, 0.2, 1.0], [1.0, 0.4, -0.1], [-0.2, 1.0, 0.5]]
+    lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 1], [0.5, 0, 0]), ([0, 1, 0], [0, 0, 1])]
+    t = np.zeros((20000, 4, 4))
+    t[:, :3, :3] = r
+    t[:, :3, 3] = rng.uniform(-5, 5, (20000, 3))
+    t[:, 3, 3] = 1
+    one = dual_euler.euler_angles(r, "ZXZ", both=True)
+    d1 = dual_euler.davenport_angles(r, axes)
+    s1 = dual_euler.screw_angles(t, lines)
+    for w in (-1, 2, 3):
+        assert np.array_equal(dual_euler.euler_angles(r, "ZXZ", both=True, workers=w), one)
+        d = dual_euler.davenport_angles(r, axes, workers=w)
+        assert np.array_equal(d.angles, d1.angles) and np.array_equal(d.status, d1.status)
+        s = dual_euler.screw_angles(t, lines, workers=w)
+        assert np.array_equal(s.angles, s1.angles) and np.array_equal(s.slides, s1.slides)
+    # The first bad item is named whichever thread met it.
+    bad = r.copy()
+    bad[12345, 0, 0] = 2.0
+    bad[17000, 0, 0] = 2.0
+    for w in (1, -1, 2):
+        with pytest.raises(ValueError, match=r"rotations\[12345\]"):
+            dual_euler.euler_angles(bad, "ZXZ", workers=w)
+    for w in (0, -2, True, 1.5, "2"):
+        with pytest.raises(ValueError, match="workers"):
+            dual_euler.davenport_angles(r[:3], axes, workers=w)

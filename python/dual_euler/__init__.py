@@ -101,6 +101,12 @@ def _call(fn: Any, name: str, lead: tuple[int, ...], *args: Any) -> Any:
         raise ValueError(f"{name}[{where}]: {message}") from None
 
 
+def _workers(workers: Any) -> int:
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)):
+        raise ValueError(f"workers: expected an integer, got {workers!r}")
+    return int(workers)
+
+
 def _status(kinds: np.ndarray, lead: tuple[int, ...]) -> Any:
     if lead == ():
         return KINDS[int(kinds[0])]
@@ -111,13 +117,16 @@ def _scalar(x: np.ndarray, lead: tuple[int, ...]) -> Any:
     return float(x[0]) if lead == () else x.reshape(lead)
 
 
-def euler_angles(rotations: Any, convention: str, both: bool = False) -> np.ndarray:
+def euler_angles(
+    rotations: Any, convention: str, both: bool = False, workers: int = 1
+) -> np.ndarray:
     """Euler angles of rotation matrices in one of the 24 conventions.
 
     ``rotations`` is ``(..., 3, 3)`` or a SciPy ``Rotation``. Returns ``(..., 3)`` in SciPy's
     ranges, equal to ``Rotation.from_matrix(R).as_euler(convention)`` away from gimbal lock; at a
     lock the third angle is zero, as in SciPy. With ``both=True`` returns ``(..., 2, 3)``: the
-    set in SciPy's ranges and the other one.
+    set in SciPy's ranges and the other one. ``workers`` is the number of threads (``-1``: all
+    cores), as in SciPy's ``workers`` arguments; the answer does not depend on it.
 
     >>> import numpy as np, dual_euler
     >>> r = np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]])  # R_x(90 deg)
@@ -127,7 +136,9 @@ def euler_angles(rotations: Any, convention: str, both: bool = False) -> np.ndar
     """
     a = _rotations(rotations, "rotations")
     flat, lead = _items(a, "rotations", (3, 3))
-    angles, _ = _call(_native.euler_angles, "rotations", lead, flat, str(convention))
+    angles, _ = _call(
+        _native.euler_angles, "rotations", lead, flat, str(convention), _workers(workers)
+    )
     angles = angles.reshape(lead + (2, 3))
     return angles if both else angles[..., 0, :]
 
@@ -154,12 +165,15 @@ def _three_vectors(x: Any, name: str) -> np.ndarray:
     return a
 
 
-def davenport_angles(rotations: Any, axes: Any, extrinsic: bool = False) -> DavenportResult:
+def davenport_angles(
+    rotations: Any, axes: Any, extrinsic: bool = False, workers: int = 1
+) -> DavenportResult:
     """Generalized Euler angles about three arbitrary axes, both solution sets.
 
     Solves ``R = R_n1(a1) R_n2(a2) R_n3(a3)`` (or ``R_n3(a3) R_n2(a2) R_n1(a1)`` with
     ``extrinsic=True``) for ``rotations`` ``(..., 3, 3)`` (or a SciPy ``Rotation``) and
     ``axes`` ``(3, 3)`` (one axis per row, any length; consecutive axes must not be parallel).
+    ``workers``: threads, as in :func:`euler_angles`.
 
     >>> import numpy as np, dual_euler
     >>> d = np.radians
@@ -179,7 +193,7 @@ def davenport_angles(rotations: Any, axes: Any, extrinsic: bool = False) -> Dave
     flat, lead = _items(a, "rotations", (3, 3))
     ax = _three_vectors(axes, "axes")
     angles, kinds, res = _call(
-        _native.davenport_angles, "rotations", lead, flat, ax, bool(extrinsic)
+        _native.davenport_angles, "rotations", lead, flat, ax, bool(extrinsic), _workers(workers)
     )
     return DavenportResult(
         angles.reshape(lead + (2, 3)), _status(kinds, lead), _scalar(res, lead)
@@ -197,7 +211,7 @@ def _lines(lines: Any) -> tuple[np.ndarray, np.ndarray]:
     return _three_vectors(directions, "lines (directions)"), _three_vectors(points, "lines (points)")
 
 
-def screw_angles(transforms: Any, lines: Any) -> ScrewResult:
+def screw_angles(transforms: Any, lines: Any, workers: int = 1) -> ScrewResult:
     """Generalized dual Euler angles: three screws about three lines.
 
     Solves ``T = S_L1(a1, d1) S_L2(a2, d2) S_L3(a3, d3)``, where ``S_L(a, d)`` turns by ``a``
@@ -215,7 +229,9 @@ def screw_angles(transforms: Any, lines: Any) -> ScrewResult:
     a = _float_array(transforms, "transforms")
     flat, lead = _items(a, "transforms", (4, 4))
     d, p = _lines(lines)
-    angles, slides, kinds, res = _call(_native.screw_angles, "transforms", lead, flat, d, p)
+    angles, slides, kinds, res = _call(
+        _native.screw_angles, "transforms", lead, flat, d, p, _workers(workers)
+    )
     return ScrewResult(
         angles.reshape(lead + (2, 3)),
         slides.reshape(lead + (2, 3)),

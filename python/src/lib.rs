@@ -70,6 +70,25 @@ fn pairs_out(py: Python<'_>, n: usize) -> Bound<'_, PyArray3<f64>> {
     PyArray3::zeros(py, [n, 2, 3], false)
 }
 
+/// Runs `f` sequentially (`workers == 1`), on rayon's global pool (`workers == -1`: all
+/// cores) or on a pool of `workers` threads; `parallel` tells `f` which entry points to call.
+fn with_workers<R: Send>(workers: i64, f: impl FnOnce(bool) -> R + Send) -> PyResult<R> {
+    match workers {
+        1 => Ok(f(false)),
+        -1 => Ok(f(true)),
+        n if n > 1 => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n as usize)
+                .build()
+                .map_err(|e| PyValueError::new_err(format!("workers: {e}")))?;
+            Ok(pool.install(|| f(true)))
+        }
+        n => Err(PyValueError::new_err(format!(
+            "workers: expected 1, -1 (all cores) or a thread count > 1, got {n}"
+        ))),
+    }
+}
+
 type Pairs<'py> = Bound<'py, PyArray3<f64>>;
 type Kinds<'py> = Bound<'py, PyArray1<u8>>;
 type Residuals<'py> = Bound<'py, PyArray1<f64>>;
@@ -80,6 +99,7 @@ fn euler_angles<'py>(
     py: Python<'py>,
     rotations: PyReadonlyArray2<'py, f64>,
     convention: &str,
+    workers: i64,
 ) -> PyResult<(Pairs<'py>, Bound<'py, PyArray1<u8>>)> {
     let conv = Convention::parse(convention).map_err(|e| value_error("convention", e))?;
     let input = rows::<9>(&rotations, "rotations")?;
@@ -88,8 +108,16 @@ fn euler_angles<'py>(
     let mut kinds = vec![Kind::Regular; n];
     let tol = Tolerances::default();
     fill(&out, |o| {
-        py.detach(|| batch::euler(conv, input, &tol, o, &mut kinds))
-    })?
+        py.detach(|| {
+            with_workers(workers, |par| {
+                if par {
+                    batch::par::euler(conv, input, &tol, o, &mut kinds)
+                } else {
+                    batch::euler(conv, input, &tol, o, &mut kinds)
+                }
+            })
+        })
+    })??
     .map_err(item_error)?;
     Ok((out, kinds_array(py, kinds)))
 }
@@ -126,6 +154,7 @@ fn davenport_angles<'py>(
     rotations: PyReadonlyArray2<'py, f64>,
     axes: PyReadonlyArray2<'py, f64>,
     extrinsic: bool,
+    workers: i64,
 ) -> PyResult<(Pairs<'py>, Kinds<'py>, Residuals<'py>)> {
     let axes = three_vectors(&axes, "axes")?;
     let solver = if extrinsic {
@@ -139,8 +168,16 @@ fn davenport_angles<'py>(
     let out = pairs_out(py, n);
     let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
     fill(&out, |o| {
-        py.detach(|| batch::davenport(&solver, input, o, &mut kinds, &mut res))
-    })?
+        py.detach(|| {
+            with_workers(workers, |par| {
+                if par {
+                    batch::par::davenport(&solver, input, o, &mut kinds, &mut res)
+                } else {
+                    batch::davenport(&solver, input, o, &mut kinds, &mut res)
+                }
+            })
+        })
+    })??
     .map_err(item_error)?;
     Ok((out, kinds_array(py, kinds), PyArray1::from_vec(py, res)))
 }
@@ -159,6 +196,7 @@ fn screw_angles<'py>(
     transforms: PyReadonlyArray2<'py, f64>,
     directions: PyReadonlyArray2<'py, f64>,
     points: PyReadonlyArray2<'py, f64>,
+    workers: i64,
 ) -> PyResult<Dual<'py>> {
     let d = three_vectors(&directions, "lines")?;
     let p = three_vectors(&points, "lines")?;
@@ -173,9 +211,17 @@ fn screw_angles<'py>(
     let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
     fill(&a, |ao| {
         fill(&s, |so| {
-            py.detach(|| batch::screw(&solver, input, ao, so, &mut kinds, &mut res))
+            py.detach(|| {
+                with_workers(workers, |par| {
+                    if par {
+                        batch::par::screw(&solver, input, ao, so, &mut kinds, &mut res)
+                    } else {
+                        batch::screw(&solver, input, ao, so, &mut kinds, &mut res)
+                    }
+                })
+            })
         })
-    })??
+    })???
     .map_err(item_error)?;
     Ok((a, s, kinds_array(py, kinds), PyArray1::from_vec(py, res)))
 }

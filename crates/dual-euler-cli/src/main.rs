@@ -464,6 +464,10 @@ fn one_shot(command: &Command) -> Result<(), String> {
     Ok(())
 }
 
+/// Lines answered together at most: runs in a block share their solver and go through the
+/// library's slice entry points (`protocol::answer_lines`).
+const BLOCK: usize = 256;
+
 fn batch() -> std::io::Result<()> {
     let stdin = std::io::stdin().lock();
     let mut out = BufWriter::new(std::io::stdout().lock());
@@ -472,25 +476,50 @@ fn batch() -> std::io::Result<()> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let mut reader = std::io::BufReader::new(stdin);
-    let mut buf = Vec::new();
+    let mut reader = std::io::BufReader::with_capacity(1 << 16, stdin);
+    let mut block: Vec<Vec<u8>> = Vec::with_capacity(BLOCK);
     let mut n: u64 = 0;
     loop {
-        buf.clear();
-        if reader.read_until(b'\n', &mut buf)? == 0 {
+        // A block is the lines already read in: never wait for more input before answering
+        // what has arrived (an interactive client sends one line and waits), and flush first.
+        if reader.buffer().is_empty() {
+            out.flush()?;
+        }
+        block.clear();
+        let mut line = Vec::new();
+        if reader.read_until(b'\n', &mut line)? == 0 {
             break;
         }
-        let answer = match std::str::from_utf8(&buf) {
-            Ok(line) if line.trim().is_empty() => continue,
-            Ok(line) => protocol::answer_line(line),
-            Err(e) => json!({"id": null, "status": "error", "error": format!("not UTF-8: {e}")}),
-        };
-        serde_json::to_writer(&mut out, &answer)?;
-        out.write_all(b"\n")?;
-        n += 1;
-        if n % 4096 == 0 {
-            progress.set_message(format!("{n} lines"));
-            progress.tick();
+        block.push(line);
+        while block.len() < BLOCK && reader.buffer().contains(&b'\n') {
+            let mut line = Vec::new();
+            reader.read_until(b'\n', &mut line)?;
+            block.push(line);
+        }
+        // Blank lines are skipped; a line that is not UTF-8 is answered in-band.
+        let texts: Vec<Result<&str, std::str::Utf8Error>> =
+            block.iter().map(|b| std::str::from_utf8(b)).collect();
+        let good: Vec<&str> = texts
+            .iter()
+            .filter_map(|t| t.as_ref().ok().copied())
+            .filter(|l| !l.trim().is_empty())
+            .collect();
+        let mut answers = protocol::answer_lines(&good).into_iter();
+        for t in &texts {
+            let answer = match t {
+                Ok(l) if l.trim().is_empty() => continue,
+                Ok(_) => answers.next().unwrap_or(Value::Null),
+                Err(e) => {
+                    json!({"id": null, "status": "error", "error": format!("not UTF-8: {e}")})
+                }
+            };
+            serde_json::to_writer(&mut out, &answer)?;
+            out.write_all(b"\n")?;
+            n += 1;
+            if n % 4096 == 0 {
+                progress.set_message(format!("{n} lines"));
+                progress.tick();
+            }
         }
     }
     out.flush()?;

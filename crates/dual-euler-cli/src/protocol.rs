@@ -2,6 +2,7 @@
 //! fields of a request, calling the core library, and writing its answer. The protocol is
 //! documented in `docs/batch-protocol.md`.
 
+use dual_euler::batch::Kind;
 use dual_euler::davenport::Davenport;
 use dual_euler::euler::EulerAngles;
 use dual_euler::generalized_dual::GeneralizedDual;
@@ -364,4 +365,314 @@ fn fk3c(obj: &Fields) -> Result<Value, String> {
     let h = robot.forward(&j).to_homogeneous();
     let rows: Vec<[f64; 4]> = (0..4).map(|r| [0, 1, 2, 3].map(|c| h[(r, c)])).collect();
     Ok(json!({"status": "ok", "pose": rows}))
+}
+
+/// The fields that build a request's solver: consecutive requests with the same op and equal
+/// values of these fields share one solver in [`answer_lines`].
+fn solver_fields(op: &str) -> &'static [&'static str] {
+    match op {
+        "euler" => &["convention"],
+        "davenport" => &["axes", "extrinsic"],
+        "screw" => &["lines"],
+        "ik3c" => &["robot"],
+        _ => &[],
+    }
+}
+
+fn same_solver(a: &Fields, b: &Fields, keys: &[&str]) -> bool {
+    a.get("op") == b.get("op") && keys.iter().all(|k| a.get(*k) == b.get(*k))
+}
+
+fn with_id(id: &Value, body: Value) -> Value {
+    let mut out = Map::new();
+    out.insert("id".into(), id.clone());
+    if let Value::Object(mut b) = body {
+        out.append(&mut b);
+    }
+    Value::Object(out)
+}
+
+fn row_major<const N: usize, const M: usize>(m: &[[f64; N]; N]) -> [f64; M] {
+    core::array::from_fn(|k| m[k / N][k % N])
+}
+
+/// Answers a block of lines, in order, exactly as [`answer_line`] answers each of them.
+///
+/// Runs of consecutive requests with the same op and the same solver fields (convention, axes,
+/// lines or robot) build their solver once and go through the slice entry points of
+/// [`dual_euler::batch`]; a request the slice path cannot answer in full (a bad field, a
+/// degenerate outcome whose answer carries more than the angles, a solution dropped by a joint
+/// limit) is answered on its own.
+pub fn answer_lines(lines: &[&str]) -> Vec<Value> {
+    let parsed: Vec<Option<Value>> = lines
+        .iter()
+        .map(|l| serde_json::from_str::<Value>(l).ok())
+        .collect();
+    let single = |k: usize| match &parsed[k] {
+        Some(v) => answer(v),
+        None => answer_line(lines[k]),
+    };
+    let mut out: Vec<Option<Value>> = vec![None; lines.len()];
+    let op_of = |k: usize| -> Option<(&Fields, &'static [&'static str])> {
+        let obj = parsed[k].as_ref()?.as_object()?;
+        let keys = solver_fields(obj.get("op")?.as_str()?);
+        (!keys.is_empty()).then_some((obj, keys))
+    };
+    let mut i = 0;
+    while i < lines.len() {
+        let Some((first, keys)) = op_of(i) else {
+            i += 1;
+            continue;
+        };
+        let mut j = i + 1;
+        while j < lines.len() && op_of(j).is_some_and(|(o, _)| same_solver(first, o, keys)) {
+            j += 1;
+        }
+        if j - i > 1 {
+            let objs: Vec<&Fields> = (i..j).filter_map(|k| op_of(k).map(|(o, _)| o)).collect();
+            let answers = run(first, &objs);
+            for (slot, a) in out[i..j].iter_mut().zip(answers) {
+                *slot = a;
+            }
+        }
+        i = j;
+    }
+    out.into_iter()
+        .enumerate()
+        .map(|(k, a)| a.unwrap_or_else(|| single(k)))
+        .collect()
+}
+
+/// One run of requests sharing a solver: the answers the slice path gives in full, `None` for
+/// the rest.
+fn run(first: &Fields, objs: &[&Fields]) -> Vec<Option<Value>> {
+    let mut out = vec![None; objs.len()];
+    let op = first.get("op").and_then(Value::as_str).unwrap_or("");
+    let id = |k: usize| objs[k].get("id").cloned().unwrap_or(Value::Null);
+    match op {
+        "euler" => {
+            let Ok(conv) = first
+                .get("convention")
+                .and_then(Value::as_str)
+                .ok_or(())
+                .and_then(|n| Convention::parse(n).map_err(|_| ()))
+            else {
+                return out;
+            };
+            let (idx, mats) = inputs(objs, |v| {
+                (v.get("quaternion").is_none())
+                    .then(|| {
+                        matrix::<3>(v.get("rotation")?, "")
+                            .ok()
+                            .map(|m| row_major(&m))
+                    })
+                    .flatten()
+            });
+            let mut sets = vec![[[f64::NAN; 3]; 2]; mats.len()];
+            let mut kinds = vec![Kind::Regular; mats.len()];
+            slices(mats.len(), |a, b| {
+                dual_euler::batch::euler(
+                    conv,
+                    &mats[a..b],
+                    &Default::default(),
+                    &mut sets[a..b],
+                    &mut kinds[a..b],
+                )
+            });
+            for (n, &k) in idx.iter().enumerate() {
+                if kinds[n] == Kind::Regular && sets[n][0][0].is_finite() {
+                    out[k] = Some(with_id(
+                        &id(k),
+                        json!({"status": "ok", "solutions": [angles(&sets[n][0]), angles(&sets[n][1])]}),
+                    ));
+                }
+            }
+        }
+        "davenport" => {
+            let Ok(solver) = (|| -> Result<_, String> {
+                let ax = axes(first)?;
+                match first.get("extrinsic") {
+                    None | Some(Value::Bool(false)) => {
+                        DavenportSolver::new(ax).map_err(|e| e.to_string())
+                    }
+                    Some(Value::Bool(true)) => {
+                        DavenportSolver::extrinsic(ax).map_err(|e| e.to_string())
+                    }
+                    Some(_) => Err(String::new()),
+                }
+            })() else {
+                return out;
+            };
+            let (idx, mats) = inputs(objs, |v| {
+                matrix::<3>(v.get("rotation")?, "")
+                    .ok()
+                    .map(|m| row_major(&m))
+            });
+            let mut sets = vec![[[f64::NAN; 3]; 2]; mats.len()];
+            let mut kinds = vec![Kind::Regular; mats.len()];
+            let mut res = vec![0.0; mats.len()];
+            slices(mats.len(), |a, b| {
+                dual_euler::batch::davenport(
+                    &solver,
+                    &mats[a..b],
+                    &mut sets[a..b],
+                    &mut kinds[a..b],
+                    &mut res[a..b],
+                )
+            });
+            for (n, &k) in idx.iter().enumerate() {
+                if !sets[n][0][0].is_finite() {
+                    continue;
+                }
+                // The answers of `davenport`, for the outcomes the slices describe in full.
+                let body = match kinds[n] {
+                    Kind::Regular => json!({
+                        "status": "ok",
+                        "solutions": [angles(&sets[n][0]), angles(&sets[n][1])],
+                    }),
+                    Kind::DoubleRoot => json!({
+                        "status": "ok",
+                        "solutions": [angles(&sets[n][0])],
+                        "degenerate": {"kind": "double_root", "free": "nothing: the two solutions coincide"},
+                    }),
+                    Kind::Unreachable => json!({
+                        "status": "unreachable",
+                        "nearest": angles(&sets[n][0]),
+                        "residual": res[n],
+                    }),
+                    _ => continue,
+                };
+                out[k] = Some(with_id(&id(k), body));
+            }
+        }
+        "screw" | "ik3c" => {
+            let field_name = if op == "screw" { "transform" } else { "pose" };
+            let (idx, mats) = inputs(objs, |v| {
+                matrix::<4>(v.get(field_name)?, "")
+                    .ok()
+                    .map(|m| row_major(&m))
+            });
+            let n = mats.len();
+            let (mut a, mut s) = (vec![[[f64::NAN; 3]; 2]; n], vec![[[f64::NAN; 3]; 2]; n]);
+            let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
+            if op == "screw" {
+                let Ok(solver) = lines(first)
+                    .and_then(|l| GeneralizedDualSolver::new(l).map_err(|e| e.to_string()))
+                else {
+                    return out;
+                };
+                slices(n, |x, y| {
+                    dual_euler::batch::screw(
+                        &solver,
+                        &mats[x..y],
+                        &mut a[x..y],
+                        &mut s[x..y],
+                        &mut kinds[x..y],
+                        &mut res[x..y],
+                    )
+                });
+                for (m, &k) in idx.iter().enumerate() {
+                    let set =
+                        |q: usize| core::array::from_fn(|i| Screw::new(a[m][q][i], s[m][q][i]));
+                    if let Some(body) = dual_body(kinds[m], &set(0), &set(1), res[m]) {
+                        out[k] = Some(with_id(&id(k), body));
+                    }
+                }
+            } else {
+                let Some(Ok(robot)) = first.get("robot").map(robot) else {
+                    return out;
+                };
+                slices(n, |x, y| {
+                    dual_euler::batch::three_c_inverse(
+                        &robot,
+                        &mats[x..y],
+                        &mut a[x..y],
+                        &mut s[x..y],
+                        &mut kinds[x..y],
+                        &mut res[x..y],
+                    )
+                });
+                for (m, &k) in idx.iter().enumerate() {
+                    if kinds[m] == Kind::Unreachable {
+                        let set =
+                            |q: usize| core::array::from_fn(|i| Screw::new(a[m][q][i], s[m][q][i]));
+                        if let Some(body) = dual_body(kinds[m], &set(0), &set(1), res[m]) {
+                            out[k] = Some(with_id(&id(k), body));
+                        }
+                        continue;
+                    }
+                    if kinds[m] != Kind::Regular || !a[m][0][0].is_finite() {
+                        continue;
+                    }
+                    let j = |q: usize| Joints {
+                        angles: a[m][q],
+                        slides: s[m][q],
+                    };
+                    // A solution outside a joint limit is reported as dropped: on its own.
+                    // Accepted ones are reported as the check returns them (within the range).
+                    if let (Checked::Accepted(j0), Checked::Accepted(j1)) =
+                        (robot.check(&j(0)), robot.check(&j(1)))
+                    {
+                        out[k] = Some(with_id(
+                            &id(k),
+                            json!({"status": "ok", "solutions": [joints(&j0), joints(&j1)]}),
+                        ));
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+    out
+}
+
+/// The answer of `screw` (and of `ik3c` when no limit drops a solution) for the outcomes the
+/// slices describe in full: regular and unreachable.
+fn dual_body(
+    kind: Kind,
+    s0: &[Screw<f64>; 3],
+    s1: &[Screw<f64>; 3],
+    residual: f64,
+) -> Option<Value> {
+    if !s0[0].angle.is_finite() {
+        return None;
+    }
+    match kind {
+        Kind::Regular => Some(json!({"status": "ok", "solutions": [screws(s0), screws(s1)]})),
+        Kind::Unreachable => Some(json!({
+            "status": "unreachable",
+            "nearest": screws(s0),
+            "residual": residual,
+        })),
+        _ => None,
+    }
+}
+
+/// The positions and row-major inputs of the requests whose input field reads cleanly (and that
+/// carry no other input field the slice path does not take).
+fn inputs<const M: usize>(
+    objs: &[&Fields],
+    read: impl Fn(&Fields) -> Option<[f64; M]>,
+) -> (Vec<usize>, Vec<[f64; M]>) {
+    let mut idx = vec![];
+    let mut vals = vec![];
+    for (k, o) in objs.iter().enumerate() {
+        if let Some(v) = read(o) {
+            idx.push(k);
+            vals.push(v);
+        }
+    }
+    (idx, vals)
+}
+
+/// Calls a slice entry point over `0..n`; where item `k` fails validation it is left for the
+/// single-request path (its slots keep NaN) and the call resumes after it.
+fn slices(n: usize, mut call: impl FnMut(usize, usize) -> dual_euler::batch::BatchResult) {
+    let mut start = 0;
+    while start < n {
+        match call(start, n) {
+            Ok(()) => return,
+            Err((k, _)) => start += k + 1,
+        }
+    }
 }

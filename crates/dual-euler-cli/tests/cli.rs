@@ -414,3 +414,41 @@ fn batch_into_a_closed_pipe_ends_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success(), "{:?} {err}", out.status);
 }
+
+/// An interactive client writes one request and waits for its answer before the next: the
+/// tool answers what has arrived without waiting for a full block.
+#[test]
+fn batch_answers_an_interactive_client_line_by_line() {
+    use std::io::{BufRead, BufReader, Write};
+    use std::process::{Command as Std, Stdio};
+    let mut child = Std::new(assert_cmd::cargo::cargo_bin("dual-euler"))
+        .arg("batch")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    let (tx, rx) = std::sync::mpsc::channel();
+    // Reads answers on a thread so that a hang fails the test instead of blocking it.
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        while stdout.read_line(&mut line).unwrap_or(0) > 0 {
+            let _ = tx.send(std::mem::take(&mut line));
+        }
+    });
+    for id in 0..3 {
+        let req = json!({"id": id, "op": "euler", "convention": "ZXZ",
+                         "rotation": [[1, 0, 0], [0, 0, -1], [0, 1, 0]]});
+        writeln!(stdin, "{req}").unwrap();
+        stdin.flush().unwrap();
+        let answer = rx
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .expect("an answer before the next request");
+        let v: Value = serde_json::from_str(&answer).unwrap();
+        assert_eq!(v["id"], id);
+        assert_eq!(v["status"], "ok");
+    }
+    drop(stdin);
+    assert!(child.wait().unwrap().success());
+}
