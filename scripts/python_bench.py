@@ -1,5 +1,5 @@
-"""Time per rotation of dual_euler against SciPy on the same 1e6 random rotations, single
-threaded, in one run (medians of 5 repetitions).
+"""Time per rotation of dual_euler against SciPy on the same 1e6 random rotations, in one run
+(medians of 5 repetitions): single-threaded, then dual_euler with workers=-1 (all cores).
 
     .venv/bin/python scripts/python_bench.py 1000000
 """
@@ -32,6 +32,12 @@ def main():
         ("euler_angles xyz", lambda: dual_euler.euler_angles(m, "xyz"),
          "from_matrix(...).as_euler xyz", lambda: Rotation.from_matrix(m).as_euler("xyz")),
         ("davenport_angles (both sets)", lambda: dual_euler.davenport_angles(m, axes),
+         "from_matrix(...).as_davenport (one set)",
+         lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
+        # All cores (workers=-1) against SciPy's single thread (SciPy has no workers here).
+        ("euler_angles ZXZ, workers=-1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=-1),
+         "from_matrix(...).as_euler ZXZ", lambda: Rotation.from_matrix(m).as_euler("ZXZ")),
+        ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
          "from_matrix(...).as_davenport (one set)",
          lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
     ]
