@@ -49,6 +49,12 @@
 //!   possible to `n1 . R n3` (subproblem 4), `a1` rotates `R_n2(a2) n3` about `n1` as close as
 //!   possible to `R n3` (subproblem 1), and `a3` minimizes `|R - R_n1(a1) R_n2(a2) R_n3(a3)|_F`;
 //!   `residual` is the largest entry of the difference.
+//! - **Checked degenerate answers.** Next to a lock the margin is quadratic in the rotation, so a
+//!   real gap of up to about `sqrt(boundary)` can hide inside the tolerance. A double root or a
+//!   lock is therefore returned only when it composes back within
+//!   `eps (256 + 4 / min |n_a x n_b|)`; otherwise the polished set is returned as
+//!   [`Davenport::Unreachable`] with its residual (about the gap: e.g. axes `2.9e-11` from proper
+//!   Euler axes and `R n3 = -n1` give a residual of `2.8e-11`).
 //!
 //! # Accuracy
 //! Next to gimbal lock (`sin g1 < 1/2`) the phases `beta_1`, `delta_1` are ill-conditioned

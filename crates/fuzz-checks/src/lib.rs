@@ -401,4 +401,12 @@ pub fn protocol(data: &[u8]) {
     assert!(answer.get("id").is_some(), "no id in {answer}");
     // An answer is always serializable (no NaN slipped into JSON).
     assert!(serde_json::to_string(&answer).is_ok());
+    // The same bytes as several lines: answered in a block (shared solvers, the slice entry
+    // points) exactly as line by line.
+    let lines: Vec<&str> = line.split('\n').collect();
+    let block = dual_euler_cli::protocol::answer_lines(&lines);
+    assert_eq!(block.len(), lines.len());
+    for (l, a) in lines.iter().zip(&block) {
+        assert_eq!(a, &dual_euler_cli::protocol::answer_line(l), "block answer for {l:?}");
+    }
 }
