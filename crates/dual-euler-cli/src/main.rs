@@ -261,18 +261,7 @@ fn request(command: &Command) -> Result<(Value, bool, bool), String> {
             rotation,
             out,
         } => {
-            let parts: Vec<&str> = axes.split(';').collect();
-            if parts.len() != 3 {
-                return Err(format!(
-                    "--axes: expected three axes separated by ';', got {}",
-                    parts.len()
-                ));
-            }
-            let ax: Vec<Vec<f64>> = parts
-                .iter()
-                .enumerate()
-                .map(|(i, p)| numbers(p, 3, &format!("--axes, axis {}", i + 1)))
-                .collect::<Result<_, _>>()?;
+            let ax = axes_parts(axes)?;
             req.insert("op".into(), json!("davenport"));
             req.insert("axes".into(), json!(ax));
             req.insert("extrinsic".into(), json!(extrinsic));
@@ -286,22 +275,10 @@ fn request(command: &Command) -> Result<(Value, bool, bool), String> {
             transform,
             out,
         } => {
-            if lines.len() != 3 {
-                return Err(format!(
-                    "--line: give exactly three lines, got {}",
-                    lines.len()
-                ));
-            }
-            let mut ls = vec![];
-            for (i, l) in lines.iter().enumerate() {
-                let Some((d, p)) = l.split_once(';') else {
-                    return Err(format!("--line {}: expected \"dx,dy,dz;px,py,pz\"", i + 1));
-                };
-                ls.push(json!({
-                    "direction": numbers(d, 3, &format!("--line {} direction", i + 1))?,
-                    "point": numbers(p, 3, &format!("--line {} point", i + 1))?,
-                }));
-            }
+            let ls: Vec<Value> = line_parts(lines)?
+                .iter()
+                .map(|(d, p)| json!({"direction": d, "point": p}))
+                .collect();
             req.insert("op".into(), json!("screw"));
             req.insert("lines".into(), json!(ls));
             req.insert(
@@ -707,7 +684,8 @@ fn numbers_of(r: &csv::StringRecord) -> Option<Vec<f64>> {
     (!v.is_empty()).then_some(v)
 }
 
-fn parse_axes(a: &str) -> Result<[nalgebra::Vector3<f64>; 3], String> {
+/// `--axes "x,y,z;x,y,z;x,y,z"` as three vectors.
+fn axes_parts(a: &str) -> Result<Vec<[f64; 3]>, String> {
     let parts: Vec<&str> = a.split(';').collect();
     if parts.len() != 3 {
         return Err(format!(
@@ -715,37 +693,60 @@ fn parse_axes(a: &str) -> Result<[nalgebra::Vector3<f64>; 3], String> {
             parts.len()
         ));
     }
-    let mut out = [nalgebra::Vector3::zeros(); 3];
-    for (i, p) in parts.iter().enumerate() {
-        let v = numbers(p, 3, &format!("--axes, axis {}", i + 1))?;
-        out[i] = nalgebra::Vector3::new(v[0], v[1], v[2]);
-    }
-    Ok(out)
+    parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let v = numbers(p, 3, &format!("--axes, axis {}", i + 1))?;
+            Ok([v[0], v[1], v[2]])
+        })
+        .collect()
 }
 
-fn parse_lines(lines: &[String]) -> Result<[dual_euler::screw::Line<f64>; 3], String> {
+/// A line's direction and point.
+type LineParts = ([f64; 3], [f64; 3]);
+
+/// Three `--line "dx,dy,dz;px,py,pz"` as (direction, point) pairs.
+fn line_parts(lines: &[String]) -> Result<Vec<LineParts>, String> {
     if lines.len() != 3 {
         return Err(format!(
             "--line: give exactly three lines, got {}",
             lines.len()
         ));
     }
-    let mut out = vec![];
-    for (i, l) in lines.iter().enumerate() {
-        let Some((d, p)) = l.split_once(';') else {
-            return Err(format!("--line {}: expected \"dx,dy,dz;px,py,pz\"", i + 1));
-        };
-        let d = numbers(d, 3, &format!("--line {} direction", i + 1))?;
-        let p = numbers(p, 3, &format!("--line {} point", i + 1))?;
-        out.push(
-            dual_euler::screw::Line::new(
-                nalgebra::Vector3::new(d[0], d[1], d[2]),
-                nalgebra::Vector3::new(p[0], p[1], p[2]),
-            )
-            .map_err(|e| format!("--line {}: {e}", i + 1))?,
-        );
+    let three = |s: &str, what: String| -> Result<[f64; 3], String> {
+        let v = numbers(s, 3, &what)?;
+        Ok([v[0], v[1], v[2]])
+    };
+    lines
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let Some((d, p)) = l.split_once(';') else {
+                return Err(format!("--line {}: expected \"dx,dy,dz;px,py,pz\"", i + 1));
+            };
+            Ok((
+                three(d, format!("--line {} direction", i + 1))?,
+                three(p, format!("--line {} point", i + 1))?,
+            ))
+        })
+        .collect()
+}
+
+fn parse_axes(a: &str) -> Result<[nalgebra::Vector3<f64>; 3], String> {
+    let v = axes_parts(a)?;
+    Ok([0, 1, 2].map(|i| nalgebra::Vector3::from(v[i])))
+}
+
+fn parse_lines(lines: &[String]) -> Result<[dual_euler::screw::Line<f64>; 3], String> {
+    let parts = line_parts(lines)?;
+    let mut out = [dual_euler::screw::Line::z_axis(); 3];
+    for (i, (d, p)) in parts.iter().enumerate() {
+        out[i] =
+            dual_euler::screw::Line::new(nalgebra::Vector3::from(*d), nalgebra::Vector3::from(*p))
+                .map_err(|e| format!("--line {}: {e}", i + 1))?;
     }
-    Ok([out[0], out[1], out[2]])
+    Ok(out)
 }
 
 fn render(command: &Command) -> Result<(), String> {

@@ -555,69 +555,50 @@ fn run(first: &Fields, objs: &[&Fields]) -> Vec<Option<Value>> {
             let n = mats.len();
             let (mut a, mut s) = (vec![[[f64::NAN; 3]; 2]; n], vec![[[f64::NAN; 3]; 2]; n]);
             let (mut kinds, mut res) = (vec![Kind::Regular; n], vec![0.0; n]);
-            if op == "screw" {
-                let Ok(solver) = lines(first)
+            let (solver, robot) = if op == "screw" {
+                match lines(first)
                     .and_then(|l| GeneralizedDualSolver::new(l).map_err(|e| e.to_string()))
-                else {
-                    return out;
-                };
-                slices(n, |x, y| {
-                    dual_euler::batch::screw(
-                        &solver,
-                        &mats[x..y],
-                        &mut a[x..y],
-                        &mut s[x..y],
-                        &mut kinds[x..y],
-                        &mut res[x..y],
-                    )
-                });
-                for (m, &k) in idx.iter().enumerate() {
-                    let set =
-                        |q: usize| core::array::from_fn(|i| Screw::new(a[m][q][i], s[m][q][i]));
-                    if let Some(body) = dual_body(kinds[m], &set(0), &set(1), res[m]) {
-                        out[k] = Some(with_id(&id(k), body));
-                    }
+                {
+                    Ok(solver) => (Some(solver), None),
+                    Err(_) => return out,
                 }
             } else {
-                let Some(Ok(robot)) = first.get("robot").map(robot) else {
-                    return out;
-                };
-                slices(n, |x, y| {
-                    dual_euler::batch::three_c_inverse(
-                        &robot,
-                        &mats[x..y],
-                        &mut a[x..y],
-                        &mut s[x..y],
-                        &mut kinds[x..y],
-                        &mut res[x..y],
-                    )
-                });
-                for (m, &k) in idx.iter().enumerate() {
-                    if kinds[m] == Kind::Unreachable {
-                        let set =
-                            |q: usize| core::array::from_fn(|i| Screw::new(a[m][q][i], s[m][q][i]));
-                        if let Some(body) = dual_body(kinds[m], &set(0), &set(1), res[m]) {
-                            out[k] = Some(with_id(&id(k), body));
+                match first.get("robot").map(robot) {
+                    Some(Ok(r)) => (None, Some(r)),
+                    _ => return out,
+                }
+            };
+            slices(n, |x, y| {
+                let (a, s, k, r) = (&mut a[x..y], &mut s[x..y], &mut kinds[x..y], &mut res[x..y]);
+                match (&solver, &robot) {
+                    (Some(solver), _) => dual_euler::batch::screw(solver, &mats[x..y], a, s, k, r),
+                    (_, Some(robot)) => {
+                        dual_euler::batch::three_c_inverse(robot, &mats[x..y], a, s, k, r)
+                    }
+                    _ => Ok(()),
+                }
+            });
+            for (m, &k) in idx.iter().enumerate() {
+                let set = |q: usize| core::array::from_fn(|i| Screw::new(a[m][q][i], s[m][q][i]));
+                let body = match &robot {
+                    // A robot's regular answer goes through its joint limits: a dropped solution
+                    // is answered on its own, accepted ones as the check returns them.
+                    Some(robot) if kinds[m] == Kind::Regular && a[m][0][0].is_finite() => {
+                        let j = |q: usize| Joints {
+                            angles: a[m][q],
+                            slides: s[m][q],
+                        };
+                        match (robot.check(&j(0)), robot.check(&j(1))) {
+                            (Checked::Accepted(j0), Checked::Accepted(j1)) => Some(
+                                json!({"status": "ok", "solutions": [joints(&j0), joints(&j1)]}),
+                            ),
+                            _ => None,
                         }
-                        continue;
                     }
-                    if kinds[m] != Kind::Regular || !a[m][0][0].is_finite() {
-                        continue;
-                    }
-                    let j = |q: usize| Joints {
-                        angles: a[m][q],
-                        slides: s[m][q],
-                    };
-                    // A solution outside a joint limit is reported as dropped: on its own.
-                    // Accepted ones are reported as the check returns them (within the range).
-                    if let (Checked::Accepted(j0), Checked::Accepted(j1)) =
-                        (robot.check(&j(0)), robot.check(&j(1)))
-                    {
-                        out[k] = Some(with_id(
-                            &id(k),
-                            json!({"status": "ok", "solutions": [joints(&j0), joints(&j1)]}),
-                        ));
-                    }
+                    _ => dual_body(kinds[m], &set(0), &set(1), res[m]),
+                };
+                if let Some(body) = body {
+                    out[k] = Some(with_id(&id(k), body));
                 }
             }
         }

@@ -407,6 +407,10 @@ pub fn protocol(data: &[u8]) {
     let block = dual_euler_cli::protocol::answer_lines(&lines);
     assert_eq!(block.len(), lines.len());
     for (l, a) in lines.iter().zip(&block) {
-        assert_eq!(a, &dual_euler_cli::protocol::answer_line(l), "block answer for {l:?}");
+        assert_eq!(
+            a,
+            &dual_euler_cli::protocol::answer_line(l),
+            "block answer for {l:?}"
+        );
     }
 }
