@@ -436,3 +436,108 @@ fn bad_transforms_are_refused() {
         Err(Error::NotOrthonormal { .. })
     ));
 }
+
+/// Follows a trajectory of known screws with `continuity::follow_dual` from its first frame and
+/// returns the outcome kinds met; every frame composes back and no step jumps.
+fn follow_trajectory(
+    lines: [Line<f64>; 3],
+    truth: impl Fn(f64) -> [Screw<f64>; 3],
+    step_bound: f64,
+) -> Vec<&'static str> {
+    let solver = GeneralizedDualSolver::new(lines).unwrap();
+    let mut prev = truth(0.0);
+    let mut kinds = vec![];
+    for k in 0..=200 {
+        let t = f64::from(k) / 200.0;
+        let pose = solver.compose(truth(t));
+        let d = solver.decompose(&pose);
+        kinds.push(match d {
+            GeneralizedDual::Regular { .. } => "regular",
+            GeneralizedDual::DoubleRoot { .. } => "double_root",
+            GeneralizedDual::GimbalLock(_) => "gimbal_lock",
+            GeneralizedDual::Unreachable { .. } => "unreachable",
+        });
+        let next = dual_euler::continuity::follow_dual(prev, &d);
+        let res = motion_residual(&solver.compose(next), &pose);
+        assert!(
+            res < 1e-9,
+            "t = {t}: {next:?} composes back to {res:e} ({d:?})"
+        );
+        let jump = (0..3).fold(0.0f64, |m, i| {
+            m.max((next[i].angle - prev[i].angle).abs())
+                .max((next[i].slide - prev[i].slide).abs())
+        });
+        assert!(
+            jump < step_bound,
+            "t = {t}: jump {jump} from {prev:?} to {next:?} ({d:?})"
+        );
+        prev = next;
+    }
+    kinds
+}
+
+#[test]
+fn follow_dual_through_a_lock_with_coincident_lines_and_through_a_double_root() {
+    // Joint lines 1 and 3 coincide at a2 = 0: every split of a1 + a3 and of d1 + d3 is exact.
+    let lines = [
+        Line::new(Vector3::z(), Vector3::zeros()).unwrap(),
+        Line::new(Vector3::x(), Vector3::new(0.0, 0.0, 1.0)).unwrap(),
+        Line::new(Vector3::z(), Vector3::zeros()).unwrap(),
+    ];
+    let truth = |t: f64| {
+        [
+            Screw::new(0.3 + t, 0.2 + t),
+            Screw::new(t - 0.5, 0.1),
+            Screw::new(1.0 - t, -t),
+        ]
+    };
+    let kinds = follow_trajectory(lines, truth, 0.05);
+    assert_eq!(kinds[100], "gimbal_lock", "{:?}", &kinds[95..105]);
+    // Non-orthogonal axes: the joint axes are coplanar (a double root, singular slides) where
+    // det[n1, n2, R_n2(a2) n3] = 0 away from a lock; found here by bisection.
+    let (n1, n2, n3) = (
+        Vector3::z(),
+        Vector3::new(1.0, 0.0, 0.5).normalize(),
+        Vector3::new(0.2, 0.6, 0.8).normalize(),
+    );
+    let f = |a: f64| {
+        let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(n2), a);
+        n1.dot(&n2.cross(&(r * n3)))
+    };
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for k in 0..3600 {
+        let (a, b) = (f64::from(k) * 1e-3 * 1.75, f64::from(k + 1) * 1e-3 * 1.75);
+        if f(a) * f(b) < 0.0 {
+            (lo, hi) = (a, b);
+            break;
+        }
+    }
+    assert!(hi > lo, "a sign change of the determinant");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    let star = 0.5 * (lo + hi);
+    let lines = [
+        Line::new(n1, Vector3::new(0.1, 0.0, 0.0)).unwrap(),
+        Line::new(n2, Vector3::new(0.0, 0.3, 1.0)).unwrap(),
+        Line::new(n3, Vector3::new(1.0, 0.0, 0.0)).unwrap(),
+    ];
+    let truth = |t: f64| {
+        [
+            Screw::new(0.3 + t, 0.2 + t),
+            Screw::new(star + 0.4 * (t - 0.5), 0.1 * t),
+            Screw::new(1.0 - t, 0.5 - t),
+        ]
+    };
+    let kinds = follow_trajectory(lines, truth, 0.05);
+    assert!(
+        kinds.iter().any(|k| *k == "double_root"),
+        "the trajectory meets the double root: {:?}",
+        &kinds[95..105]
+    );
+}
