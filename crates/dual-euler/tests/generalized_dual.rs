@@ -536,7 +536,7 @@ fn follow_dual_through_a_lock_with_coincident_lines_and_through_a_double_root() 
     };
     let kinds = follow_trajectory(lines, truth, 0.05);
     assert!(
-        kinds.iter().any(|k| *k == "double_root"),
+        kinds.contains(&"double_root"),
         "the trajectory meets the double root: {:?}",
         &kinds[95..105]
     );
