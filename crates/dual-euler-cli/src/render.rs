@@ -158,16 +158,28 @@ pub fn robot_svg(
             p.scale = 0.85;
             p.into_matrix()
         });
+        // Tick labels name the robot's axes (the plot's axes are a permutation of them).
+        let (fx, fy, fz) = (
+            |v: &f64| format!("y {v:.0}"),
+            |v: &f64| format!("z {v:.0}"),
+            |v: &f64| format!("x {v:.0}"),
+        );
         chart
             .configure_axes()
             .light_grid_style(RGBColor(240, 240, 240))
             .bold_grid_style(RGBColor(225, 225, 225))
             .axis_panel_style(RGBColor(250, 250, 250))
             .max_light_lines(2)
+            .x_labels(4)
+            .y_labels(4)
+            .z_labels(4)
+            .x_formatter(&fx)
+            .y_formatter(&fy)
+            .z_formatter(&fz)
             .label_style(
-                ("sans-serif", 10)
+                ("sans-serif", 11)
                     .into_font()
-                    .color(&RGBColor(150, 150, 150)),
+                    .color(&RGBColor(130, 130, 130)),
             )
             .draw()
             .map_err(err)?;
@@ -206,6 +218,7 @@ pub fn robot_svg(
             format!("d = {}", fmt3(fig.joints.slides, false)),
         ];
         lines.extend(fig.notes.iter().cloned());
+        lines.push("frames: x red, y green, z blue; orange: slides; black: links".into());
         for (k, line) in lines.iter().enumerate() {
             bottom
                 .draw_text(
