@@ -52,7 +52,7 @@
 //! - **Checked degenerate answers.** Next to a lock the margin is quadratic in the rotation, so a
 //!   real gap of up to about `sqrt(boundary)` can hide inside the tolerance. A double root or a
 //!   lock is therefore returned only when it composes back within
-//!   `eps (256 + 4 / min |n_a x n_b|)`; otherwise the polished set is returned as
+//!   `eps (256 + 4 / min |n_a x n_b|)` (plus `4096 eps` for a double root); otherwise the polished set is returned as
 //!   [`Davenport::Unreachable`] with its residual (about the gap: e.g. axes `2.9e-11` from proper
 //!   Euler axes and `R n3 = -n1` give a residual of `2.8e-11`).
 //!
@@ -430,12 +430,12 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // Next to a lock with nearly proper axes the fold is flat to second order, so a margin
             // within rounding may still hide a real gap (or a root that the closed form misses).
             // A double root must compose back; otherwise the set is the nearest one.
-            if r <= self.allowed() {
+            if r <= self.allowed_double_root() {
                 return Davenport::DoubleRoot { set };
             }
             let polished = self.order(self.polish_steps(m, self.unorder(set), 64));
             let r = res(polished);
-            if r <= self.allowed() {
+            if r <= self.allowed_double_root() {
                 Davenport::DoubleRoot { set: polished }
             } else {
                 Davenport::Unreachable {
@@ -574,6 +574,12 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     fn allowed(&self) -> T {
         let four: T = nalgebra::convert(4.0);
         T::default_epsilon() * (nalgebra::convert::<f64, T>(256.0) + four / self.min_sine)
+    }
+
+    /// The residual a double root may have: [`Self::allowed`] plus `4096 eps` (`9.1e-13`), as
+    /// the refinement converges only linearly at the fold; below the `1e-12` promised there.
+    fn allowed_double_root(&self) -> T {
+        self.allowed() + T::default_epsilon() * nalgebra::convert(4096.0)
     }
 
     /// Output order to product order (the inverse of [`DavenportSolver::order`]).

@@ -477,12 +477,19 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             dt.y,
             dt.z,
         );
-        // Columns are equilibrated first: with long slides the moment columns are many orders
-        // of magnitude longer than the others, and a cut relative to the largest singular
-        // value would then drop the rotation's directions altogether.
+        // With long slides the moment columns are many orders of magnitude longer than the
+        // others, and a cut relative to the largest singular value would drop the rotation's
+        // directions altogether: then the columns are equilibrated first. Only then, since at
+        // an ordinary double root the unscaled minimum-norm steps converge better (measured in
+        // ACCURACY.md's boundary family).
         let norms = Vector6::from_fn(|j, _| jac.column(j).amax());
+        let (lo, hi) = norms.iter().fold(
+            (T::max_value().unwrap_or(T::one()), T::zero()),
+            |(lo, hi), n| (if *n > T::zero() { lo.min(*n) } else { lo }, hi.max(*n)),
+        );
+        let spread: T = nalgebra::convert(1e4);
         let scale = norms.map(|n| {
-            if n > T::zero() {
+            if hi > spread * lo && n > T::zero() {
                 T::one() / n
             } else {
                 T::one()

@@ -529,9 +529,9 @@ fn sliver_outside_the_boundary_next_to_a_lock() {
                         let res = residual(&solver.compose(*s), &r);
                         assert!(res < 1e-12, "{d:?} composes back to {res:e} (gap {gap:e})");
                     }
-                    // Within rounding of the boundary (the solver's 1024 eps) either answer is
-                    // right, and the set composes back to that rounding.
-                    assert!(gap < 1e-12, "answered {d:?} across a gap of {gap:e}");
+                    // Within the double root's acceptance (about 1e-12) either answer is right,
+                    // and the set composes back within it.
+                    assert!(gap < 2e-12, "answered {d:?} across a gap of {gap:e}");
                     inside += 1;
                 }
             }
