@@ -106,7 +106,9 @@ pub enum Davenport<T> {
     /// `R n3 = +-n1`: a one-parameter family (`a1 + a3` or `a1 - a3` fixed); the representative
     /// has its third angle (in the order of the output) zero.
     GimbalLock(GimbalLock<T>),
-    /// No exact decomposition exists; the nearest one (see the module docs) and its residual.
+    /// No exact decomposition exists (or, within rounding of a degenerate configuration, none
+    /// that composes back within the promised bound was found); the nearest one (see the module
+    /// docs) and its residual.
     Unreachable {
         /// The nearest set.
         nearest: [T; 3],
