@@ -611,7 +611,7 @@ fn series(command: &Command) -> Result<(), String> {
         }
         _ => indicatif::ProgressBar::hidden(),
     };
-    let mut csv_in = dual_euler_cli_csv_reader(reader);
+    let mut csv_in = csv_reader(reader);
     let sink: Box<dyn std::io::Write> = match output {
         Some(p) => Box::new(
             std::fs::File::create(p).map_err(|e| format!("--output {}: {e}", p.display()))?,
@@ -632,7 +632,7 @@ fn series(command: &Command) -> Result<(), String> {
         }
         let line = record_buf.position().map_or(0, |p| p.line());
         progress.set_position(record_buf.position().map_or(0, |p| p.byte()));
-        let Some(values) = numbers_of(&record_buf) else {
+        let Some(values) = dual_euler_cli::series::numbers(&record_buf) else {
             if first {
                 first = false;
                 continue; // a header
@@ -670,18 +670,13 @@ fn series(command: &Command) -> Result<(), String> {
     Ok(())
 }
 
-fn dual_euler_cli_csv_reader(r: Box<dyn std::io::Read>) -> csv::Reader<Box<dyn std::io::Read>> {
+fn csv_reader(r: Box<dyn std::io::Read>) -> csv::Reader<Box<dyn std::io::Read>> {
     csv::ReaderBuilder::new()
         .has_headers(false)
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .flexible(true)
         .from_reader(r)
-}
-
-fn numbers_of(r: &csv::StringRecord) -> Option<Vec<f64>> {
-    let v = dual_euler_cli::series::numbers(r)?;
-    (!v.is_empty()).then_some(v)
 }
 
 /// `--axes "x,y,z;x,y,z;x,y,z"` as three vectors.

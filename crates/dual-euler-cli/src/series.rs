@@ -255,12 +255,14 @@ impl Follower {
     }
 }
 
-/// Parses one CSV record into numbers; `None` for a record that is not all numbers (a header).
+/// Parses one CSV record into numbers; `None` for an empty record or one that is not all
+/// numbers (a header).
 pub fn numbers(record: &csv::StringRecord) -> Option<Vec<f64>> {
-    record
+    let v: Option<Vec<f64>> = record
         .iter()
         .map(|f| f.trim().parse::<f64>().ok())
-        .collect()
+        .collect();
+    v.filter(|v| !v.is_empty())
 }
 
 /// The output header.

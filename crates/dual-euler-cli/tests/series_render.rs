@@ -390,27 +390,23 @@ fn render_draws_every_configuration() {
 #[test]
 fn series_and_render_refuse_bad_input_with_the_line() {
     let input = tmp("bad.csv");
-    std::fs::write(&input, "t,qw,qx,qy,qz\n0,1,0,0,0\n0.1,1,0,0\n").unwrap();
-    let out = bin()
-        .args(["series", "--convention", "ZXZ", "--input"])
-        .arg(&input)
-        .assert()
-        .code(1)
-        .get_output()
-        .stderr
-        .clone();
-    let err = String::from_utf8(out).unwrap();
+    let refused = |csv: &str| {
+        std::fs::write(&input, csv).unwrap();
+        let out = bin()
+            .args(["series", "--convention", "ZXZ", "--input"])
+            .arg(&input)
+            .assert()
+            .code(1)
+            .get_output()
+            .stderr
+            .clone();
+        String::from_utf8(out).unwrap()
+    };
+    let err = refused("t,qw,qx,qy,qz\n0,1,0,0,0\n0.1,1,0,0\n");
     assert!(err.contains("line 3") && err.contains("4 columns"), "{err}");
-    std::fs::write(&input, "0,2,0,0,0\n").unwrap();
-    let out = bin()
-        .args(["series", "--convention", "ZXZ", "--input"])
-        .arg(&input)
-        .assert()
-        .code(1)
-        .get_output()
-        .stderr
-        .clone();
-    assert!(String::from_utf8(out).unwrap().contains("line 1"));
+    // Not a unit quaternion.
+    let err = refused("0,2,0,0,0\n");
+    assert!(err.contains("line 1"), "{err}");
     bin()
         .args(["series", "--input"])
         .arg(&input)

@@ -164,8 +164,8 @@ pub fn follow_dual<T: RealField + Copy>(
             } else {
                 angles_of(&base)
             };
-            // Every member keeps d2 and d1 + s d3; a3 changes by the same amount as
-            // s (a1 - a1_base) only when angle_free, which leaves the slides' sum alone.
+            // Every member keeps d2 and d1 + s d3 (and, when angle_free, any split of the
+            // angles is exact with the same slides): only the split of d1 + s d3 is chosen.
             let d = slide_along(ps, base.map(|x| x.slide), lock.free_slides);
             core::array::from_fn(|i| Screw::new(angles[i], d[i]))
         }
