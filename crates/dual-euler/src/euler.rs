@@ -473,22 +473,40 @@ struct Raw<T> {
     lock: Option<(Combination, T)>,
 }
 
-/// Wraps an angle in `[-3 pi, 3 pi]` into `[-pi, pi]`.
+/// Wraps an angle into `[-pi, pi]`: one turn for `[-3 pi, 3 pi]`, the hot case, kept inlinable
+/// (a recursive version costs the Euler paths 45 instructions per call); any angle beyond it in
+/// [`wrap_far`].
+#[inline(always)]
 pub(crate) fn wrap<T: RealField + Copy>(x: T) -> T {
     let pi = T::pi();
+    let three_pi = pi * nalgebra::convert(3.0);
     if x > pi {
-        if x > pi * nalgebra::convert(3.0) {
-            // Far out (sums of many angles): reduce by whole turns first.
-            return wrap(x - (x / T::two_pi()).round() * T::two_pi());
+        if x > three_pi {
+            return wrap_far(x);
         }
         x - T::two_pi()
     } else if x < -pi {
-        if x < -pi * nalgebra::convert(3.0) {
-            return wrap(x - (x / T::two_pi()).round() * T::two_pi());
+        if x < -three_pi {
+            return wrap_far(x);
         }
         x + T::two_pi()
     } else {
         x
+    }
+}
+
+/// Far out (sums of many angles): reduce by whole turns, then by at most one more.
+#[cold]
+#[inline(never)]
+fn wrap_far<T: RealField + Copy>(x: T) -> T {
+    let pi = T::pi();
+    let r = x - (x / T::two_pi()).round() * T::two_pi();
+    if r > pi {
+        r - T::two_pi()
+    } else if r < -pi {
+        r + T::two_pi()
+    } else {
+        r
     }
 }
 
