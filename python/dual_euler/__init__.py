@@ -57,7 +57,7 @@ class ScrewResult(NamedTuple):
     """Screws about three lines (or 3C joint values) of each rigid motion.
 
     ``angles`` and ``slides`` have shape ``(..., 2, 3)`` (both solutions); ``status`` is
-    ``"regular"``, ``"singular_slides"``, ``"gimbal_lock"`` or ``"unreachable"`` per motion and
+    ``"regular"``, ``"single"``, ``"double_root"``, ``"gimbal_lock"`` or ``"unreachable"`` per motion and
     ``residual`` the residual of the nearest solution of unreachable motions (0 otherwise).
     """
 

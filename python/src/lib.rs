@@ -312,14 +312,8 @@ impl NativeThreeC {
     }
 }
 
-/// The kind names, indexed by the kind codes the functions return.
-const KINDS: [Kind; 5] = [
-    Kind::Regular,
-    Kind::DoubleRoot,
-    Kind::GimbalLock,
-    Kind::Unreachable,
-    Kind::SingularSlides,
-];
+/// The kinds, indexed by the kind codes the functions return (the library's order).
+const KINDS: [Kind; 5] = Kind::ALL;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {

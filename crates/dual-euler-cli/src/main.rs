@@ -745,6 +745,7 @@ fn parse_lines(lines: &[String]) -> Result<[dual_euler::screw::Line<f64>; 3], St
 }
 
 fn render(command: &Command) -> Result<(), String> {
+    use dual_euler::Kind;
     use dual_euler::generalized_dual::GeneralizedDual;
     use dual_euler::three_c::{Checked, Joints};
     use dual_euler_cli::render::{Figure, robot_svg};
@@ -780,11 +781,9 @@ fn render(command: &Command) -> Result<(), String> {
         let p = numbers(pose.as_deref().unwrap_or(""), 16, "--pose")?;
         let m = nalgebra::Matrix4::from_row_slice(&p);
         let ik = r.inverse_matrix(&m).map_err(|e| format!("--pose: {e}"))?;
-        let kind = match &ik.outcome {
-            GeneralizedDual::Regular { .. } => "",
-            GeneralizedDual::DoubleRoot { .. } => " (singular slides)",
-            GeneralizedDual::GimbalLock(_) => " (gimbal lock member)",
-            GeneralizedDual::Unreachable { .. } => "",
+        let kind = match ik.outcome.kind() {
+            Kind::Regular | Kind::Unreachable => String::new(),
+            k => format!(" ({})", k.name().replace('_', " ")),
         };
         match &ik.outcome {
             GeneralizedDual::Unreachable { nearest, residual } => vec![Figure {

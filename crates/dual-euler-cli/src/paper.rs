@@ -1,10 +1,10 @@
 //! `dual-euler paper`: both worked examples of the paper, each solution next to the paper's
 //! printed values (degrees), with its composition residual.
 
+use dual_euler::DavenportSolver;
 use dual_euler::rotation::residual;
 use dual_euler::screw::{check_rigid, motion_residual};
 use dual_euler::three_c::RobotDescription;
-use dual_euler::{Davenport, DavenportSolver};
 use nalgebra::{Matrix4, Rotation3, Unit, Vector3};
 
 const ROBOT: &str = include_str!("../../dual-euler/examples/paper_3c.toml");
@@ -29,12 +29,7 @@ pub fn run() -> Result<(), Box<dyn std::error::Error>> {
     println!("  n  = (cos50 cos25, cos50 sin25, sin50)");
     let solver = DavenportSolver::new([n1, n2, n3])?;
     let result = solver.decompose(&r);
-    let kind = match result {
-        Davenport::Regular { .. } => "regular",
-        Davenport::DoubleRoot { .. } => "double root",
-        Davenport::GimbalLock(_) => "gimbal lock",
-        Davenport::Unreachable { .. } => "unreachable",
-    };
+    let kind = result.kind();
     println!("  kind: {kind}");
     // The paper prints each set in the reverse order of equation (1) (PAPER-NOTES.md).
     let printed = [[48.63, -4.50, 33.73], [-12.21, 179.27, -139.79]];
@@ -70,12 +65,7 @@ pub fn run() -> Result<(), Box<dyn std::error::Error>> {
     println!("  E = [[0, 0, -1, -115], [0, 1, 0, 25], [1, 0, 0, 85], [0, 0, 0, 1]]");
     let ik = robot.inverse_matrix(&e)?;
     let pose = check_rigid(&e, &Default::default())?;
-    let kind = match ik.outcome {
-        dual_euler::GeneralizedDual::Regular { .. } => "regular",
-        dual_euler::GeneralizedDual::DoubleRoot { .. } => "double root",
-        dual_euler::GeneralizedDual::GimbalLock(_) => "gimbal lock",
-        dual_euler::GeneralizedDual::Unreachable { .. } => "unreachable",
-    };
+    let kind = ik.outcome.kind();
     println!("  kind: {kind}");
     // Paper: {43.16, -129.08, 67.16}, {52.49, 2.9, 89.54} and {-223.16, 129.08, 112.84},
     // {57.51, -2.9, 40.46}; -223.16 is 136.84.

@@ -264,11 +264,25 @@ fn dual_answer(g: &GeneralizedDual<f64>, dropped: Vec<Value>) -> Value {
             "status": "ok",
             "solutions": [screws(&sets[0]), screws(&sets[1])],
         }),
+        GeneralizedDual::Single {
+            set,
+            other,
+            other_residual,
+        } => json!({
+            "status": "ok",
+            "solutions": [screws(set)],
+            "degenerate": {
+                "kind": g.kind().name(),
+                "cause": "the other root's slides do not compose back within the exactness bound (next to a gimbal lock they grow like 1 / distance)",
+                "other": screws(other),
+                "other_residual": other_residual,
+            },
+        }),
         GeneralizedDual::DoubleRoot { set, free_slides } => json!({
             "status": "ok",
             "solutions": [screws(set)],
             "degenerate": {
-                "kind": "singular_slides",
+                "kind": g.kind().name(),
                 "cause": "double root: the joint axes are coplanar",
                 "free_slides": free_slides,
                 "free": "slides + lambda * free_slides, for every lambda",

@@ -16,11 +16,10 @@
 //!
 //! # Output columns
 //! `t, a1, a2, a3[, d1, d2, d3], kind, residual`: `kind` is `regular`, `double_root`,
-//! `gimbal_lock`, `singular_slides` or `unreachable`, and `residual` is empty for exact answers
+//! `gimbal_lock`, `single` or `unreachable`, and `residual` is empty for exact answers
 //! and the nearest solution's residual for unreachable ones.
 
 use dual_euler::continuity::{follow_davenport, follow_dual, follow_euler};
-use dual_euler::euler::EulerAngles;
 use dual_euler::generalized_dual::GeneralizedDual;
 use dual_euler::rotation::check_unit_quaternion;
 use dual_euler::screw::{Screw, check_rigid};
@@ -55,7 +54,7 @@ pub struct Row {
     pub angles: [f64; 3],
     /// The slides, for screw and robot targets.
     pub slides: Option<[f64; 3]>,
-    /// `regular`, `double_root`, `gimbal_lock`, `singular_slides` or `unreachable`.
+    /// `regular`, `double_root`, `gimbal_lock`, `single` or `unreachable`.
     pub kind: &'static str,
     /// The residual of the nearest solution when the pose is unreachable.
     pub residual: Option<f64>,
@@ -113,12 +112,7 @@ pub struct Follower {
 }
 
 fn kind_of_dual(d: &GeneralizedDual<f64>) -> (&'static str, Option<f64>) {
-    match d {
-        GeneralizedDual::Regular { .. } => ("regular", None),
-        GeneralizedDual::DoubleRoot { .. } => ("singular_slides", None),
-        GeneralizedDual::GimbalLock(_) => ("gimbal_lock", None),
-        GeneralizedDual::Unreachable { residual, .. } => ("unreachable", Some(*residual)),
-    }
+    (d.kind().name(), d.unreachable_residual())
 }
 
 impl Follower {
@@ -176,10 +170,7 @@ impl Follower {
                     Some(p) => follow_euler(p, &e),
                     None => e.primary(),
                 };
-                let kind = match e {
-                    EulerAngles::Regular { .. } => "regular",
-                    EulerAngles::GimbalLock(_) => "gimbal_lock",
-                };
+                let kind = e.kind().name();
                 self.prev = Some(Previous::Angles(angles));
                 Row {
                     t,
@@ -202,12 +193,7 @@ impl Follower {
                     Some(p) => follow_davenport(p, &d),
                     None => first,
                 };
-                let (kind, residual) = match d {
-                    Davenport::Regular { .. } => ("regular", None),
-                    Davenport::DoubleRoot { .. } => ("double_root", None),
-                    Davenport::GimbalLock(_) => ("gimbal_lock", None),
-                    Davenport::Unreachable { residual, .. } => ("unreachable", Some(residual)),
-                };
+                let (kind, residual) = (d.kind().name(), d.unreachable_residual());
                 self.prev = Some(Previous::Angles(angles));
                 Row {
                     t,

@@ -108,7 +108,7 @@ fn main() {
         let d = dual_zxz(&t);
         let found: Vec<[Screw<f64>; 3]> = match d {
             dual_euler::screw::DualZxz::Regular { sets } => sets.to_vec(),
-            dual_euler::screw::DualZxz::Parallel(f) => vec![f.representative],
+            dual_euler::screw::DualZxz::GimbalLock(f) => vec![f.representative],
         };
         for set in found {
             worst = worst.max(motion_residual(&compose_dual_zxz(set), &t));

@@ -20,37 +20,7 @@ use crate::three_c::{Joints, ThreeC};
 use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, Matrix4, RealField};
 
-/// The kind of one answer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[repr(u8)]
-pub enum Kind {
-    /// Two exact solutions.
-    #[default]
-    Regular = 0,
-    /// The two solutions coincide.
-    DoubleRoot = 1,
-    /// A one-parameter family; the representative is stored.
-    GimbalLock = 2,
-    /// No exact solution; the nearest is stored.
-    Unreachable = 3,
-    /// Screws: the joint axes are coplanar (a double root of the orientation); the slides are
-    /// free along one direction.
-    SingularSlides = 4,
-}
-
-impl Kind {
-    /// The name used by the CLI and the Python package.
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::Regular => "regular",
-            Kind::DoubleRoot => "double_root",
-            Kind::GimbalLock => "gimbal_lock",
-            Kind::Unreachable => "unreachable",
-            Kind::SingularSlides => "singular_slides",
-        }
-    }
-}
+pub use crate::outcome::Kind;
 
 /// A batch failure: the index of the first failing item and what was wrong with it.
 pub type BatchResult = core::result::Result<(), (usize, Error)>;
@@ -156,7 +126,8 @@ pub fn davenport<T: RealField + Copy>(
 fn dual_parts<T: RealField + Copy>(g: &GeneralizedDual<T>) -> ([[Screw<T>; 3]; 2], Kind, T) {
     match g {
         GeneralizedDual::Regular { sets } => (*sets, Kind::Regular, T::zero()),
-        GeneralizedDual::DoubleRoot { set, .. } => ([*set; 2], Kind::SingularSlides, T::zero()),
+        GeneralizedDual::Single { set, .. } => ([*set; 2], Kind::Single, T::zero()),
+        GeneralizedDual::DoubleRoot { set, .. } => ([*set; 2], Kind::DoubleRoot, T::zero()),
         GeneralizedDual::GimbalLock(l) => (l.sets, Kind::GimbalLock, T::zero()),
         GeneralizedDual::Unreachable { nearest, residual } => {
             ([*nearest; 2], Kind::Unreachable, *residual)

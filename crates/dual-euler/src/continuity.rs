@@ -26,22 +26,12 @@
 //! # Ok::<(), dual_euler::Error>(())
 //! ```
 
+pub use crate::angle::{unwrap, unwrap_angle};
 use crate::davenport::Davenport;
 use crate::euler::{EulerAngles, GimbalLock};
 use crate::generalized_dual::GeneralizedDual;
 use crate::screw::Screw;
 use nalgebra::{RealField, Vector3};
-
-/// `a + 2 pi k` nearest `prev`.
-pub fn unwrap_angle<T: RealField + Copy>(prev: T, a: T) -> T {
-    let tau = T::two_pi();
-    a + ((prev - a) / tau).round() * tau
-}
-
-/// Each angle of `a` unwrapped onto the value nearest the same angle of `prev`.
-pub fn unwrap<T: RealField + Copy>(prev: [T; 3], a: [T; 3]) -> [T; 3] {
-    core::array::from_fn(|i| unwrap_angle(prev[i], a[i]))
-}
 
 fn distance<T: RealField + Copy>(a: &[T; 3], b: &[T; 3]) -> T {
     (0..3).fold(T::zero(), |acc, i| acc.max((a[i] - b[i]).abs()))
@@ -152,6 +142,7 @@ pub fn follow_dual<T: RealField + Copy>(
     };
     match next {
         GeneralizedDual::Regular { sets } => nearest(sets).unwrap_or(sets[0]),
+        GeneralizedDual::Single { set, .. } => with_angles(set, unwrap(pa, angles_of(set))),
         GeneralizedDual::DoubleRoot { set, free_slides } => {
             let s = with_angles(set, unwrap(pa, angles_of(set)));
             let d = slide_along(ps, s.map(|x| x.slide), *free_slides);

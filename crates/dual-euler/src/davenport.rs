@@ -82,8 +82,9 @@
 //! # Ok::<(), dual_euler::Error>(())
 //! ```
 
+use crate::angle::wrap;
 use crate::error::{Error, Result};
-use crate::euler::{Combination, Frame, GimbalLock, wrap};
+use crate::outcome::{Combination, Frame, GimbalLock, Kind};
 use crate::rotation::{SVD_MAX_ITER, check_rotation_named, complete_basis, residual, unit_axis};
 use crate::to_f64;
 use crate::tolerance::Tolerances;
@@ -131,6 +132,24 @@ impl<T: RealField + Copy> Davenport<T> {
     /// Whether an exact decomposition exists.
     pub fn is_reachable(&self) -> bool {
         !matches!(self, Davenport::Unreachable { .. })
+    }
+
+    /// The residual of an unreachable answer's nearest set (`None` for exact answers).
+    pub fn unreachable_residual(&self) -> Option<T> {
+        match self {
+            Davenport::Unreachable { residual, .. } => Some(*residual),
+            _ => None,
+        }
+    }
+
+    /// The kind of the answer (its name is the one the CLI and the Python package use).
+    pub fn kind(&self) -> Kind {
+        match self {
+            Davenport::Regular { .. } => Kind::Regular,
+            Davenport::DoubleRoot { .. } => Kind::DoubleRoot,
+            Davenport::GimbalLock(_) => Kind::GimbalLock,
+            Davenport::Unreachable { .. } => Kind::Unreachable,
+        }
     }
 }
 
@@ -381,9 +400,6 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 self.c3 * c1 - self.c2,
             )
         };
-        if margin < -tol.boundary {
-            return self.unreachable(m, w, margin);
-        }
         // Not snapped to zero inside the boundary tolerance: next to a lock a tiny Y still
         // moves t1 and t3 a lot, and the exact value composes back best.
         let y = d.max(T::zero()).sqrt();
@@ -399,7 +415,15 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         };
         if s1_sq <= tol.gimbal_lock * tol.gimbal_lock {
             // A lock is on the boundary: Y = 0 exactly, as sqrt of rounding noise would not be.
+            // Decided before the margin, which at a lock only says whether the axes admit one:
+            // the lock's own check (its representative composes back) decides.
             return self.gimbal_lock(m, c1, solve(T::zero()).1);
+        }
+        // The fold test is on sin^2 t1 (see `Tolerances::boundary`): next to a lock the margin
+        // is quadratic in the distance to it and must not be mistaken for a double root.
+        let fold = margin / s1_sq.min(T::one());
+        if fold < -tol.boundary {
+            return self.unreachable(m, w, margin);
         }
         let polish_below: T = nalgebra::convert(0.01);
         let finish = |(z1, z2, z3): ((T, T), (T, T), (T, T))| {
@@ -417,7 +441,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 self.order([arg(z1), arg(z2), arg(z3)])
             }
         };
-        if margin <= tol.boundary {
+        if fold <= tol.boundary {
             // The two roots merge, and rounding may put R just outside, where the closed triangle
             // no longer exists: keep whichever of the merged root and the polished
             // least-squares set of the unreachable case composes back better.
@@ -432,12 +456,12 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // Next to a lock with nearly proper axes the fold is flat to second order, so a margin
             // within rounding may still hide a real gap (or a root that the closed form misses).
             // A double root must compose back; otherwise the set is the nearest one.
-            if r <= self.allowed_double_root() {
+            if self.is_exact(r) {
                 return Davenport::DoubleRoot { set };
             }
             let polished = self.order(self.polish_steps(m, self.unorder(set), 64));
             let r = res(polished);
-            if r <= self.allowed_double_root() {
+            if self.is_exact(r) {
                 Davenport::DoubleRoot { set: polished }
             } else {
                 Davenport::Unreachable {
@@ -545,43 +569,49 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             combination,
             value,
         };
-        // With nearly parallel axes the lock's closed form can miss. Check the representative,
-        // and when it does not compose back to rounding (amplified by the axes' conditioning),
-        // answer by the polished nearest set instead: never a wrong exact answer.
+        // With nearly parallel axes the lock's closed form can miss. Check the representative;
+        // when it does not compose back, refine it, and rebuild the family from the refined set
+        // (a lock stays a lock: moving along the family changes R by at most sin g1 times the
+        // move, within rounding here). Only when no member is exact is the answer unreachable.
         let rep = self.unorder(lock.representative);
         let res = residual(self.compose_p(rep).matrix(), m);
-        let allowed = self.allowed();
-        if res <= allowed {
+        if self.is_exact(res) {
             return lock.into();
         }
         let polished = self.polish_steps(m, rep, 48);
-        let res = residual(self.compose_p(polished).matrix(), m);
-        if res <= allowed {
-            Davenport::DoubleRoot {
-                set: self.order(polished),
+        let s: T = combination.sign();
+        let value_p = wrap(polished[0] + s * polished[2]);
+        let rebuilt = [value_p, polished[1], T::zero()];
+        let res = residual(self.compose_p(rebuilt).matrix(), m);
+        if self.is_exact(res) {
+            let value = match (self.frame, combination) {
+                (Frame::Extrinsic, Combination::Difference) => -value_p,
+                _ => value_p,
+            };
+            GimbalLock {
+                representative: [value, polished[1], T::zero()],
+                combination,
+                value,
             }
+            .into()
         } else {
             Davenport::Unreachable {
                 nearest: self.order(polished),
-                residual: res,
+                residual: residual(self.compose_p(polished).matrix(), m),
             }
         }
     }
 
-    /// The residual an answer called exact may have: `eps (256 + 4 / min |n_a x n_b|)`, rounding
-    /// plus its amplification by nearly parallel axes. It sits below the bound ACCURACY.md
-    /// promises (`1e-13 + 1e-15 / min |n_a x n_b|`). A lock or a double root found by the
-    /// tolerances but missing by more (a gap of a few hundred eps hides inside a margin that is
-    /// quadratic next to a lock) is answered as unreachable, with its nearest set.
-    fn allowed(&self) -> T {
-        let four: T = nalgebra::convert(4.0);
-        T::default_epsilon() * (nalgebra::convert::<f64, T>(256.0) + four / self.min_sine)
+    /// The problem's scale for the exactness predicate: [`crate::tolerance::rotation_scale`] of
+    /// the axes' smallest sine.
+    pub fn scale(&self) -> T {
+        crate::tolerance::rotation_scale(self.min_sine)
     }
 
-    /// The residual a double root may have: [`Self::allowed`] plus `4096 eps` (`9.1e-13`), as
-    /// the refinement converges only linearly at the fold; below the `1e-12` promised there.
-    fn allowed_double_root(&self) -> T {
-        self.allowed() + T::default_epsilon() * nalgebra::convert(4096.0)
+    /// Whether a rotation residual is exact for these axes ([`Tolerances::is_exact`] at
+    /// [`DavenportSolver::scale`]): the bound every answer this solver calls exact meets.
+    pub fn is_exact(&self, residual: T) -> bool {
+        self.tol.is_exact(residual, self.scale())
     }
 
     /// Output order to product order (the inverse of [`DavenportSolver::order`]).
@@ -611,7 +641,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // call it a double root when it then composes back to rounding.
             angles = self.polish_steps(m, angles, 48);
             let res = residual(self.compose_p(angles).matrix(), m);
-            if res <= T::default_epsilon() * nalgebra::convert(64.0) {
+            if self.is_exact(res) {
                 return Davenport::DoubleRoot {
                     set: self.order(angles),
                 };

@@ -43,7 +43,10 @@
 //! # Ok::<(), dual_euler::Error>(())
 //! ```
 
+pub(crate) use crate::angle::wrap;
 use crate::error::{ConventionName, Error, Result};
+use crate::outcome::Kind;
+pub use crate::outcome::{Combination, Frame, GimbalLock};
 use crate::rotation::{check_rotation_named, check_unit_quaternion};
 use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
@@ -83,68 +86,6 @@ impl Axis {
     }
 }
 
-/// Whether the rotations are about moving (intrinsic) or fixed (extrinsic) axes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Frame {
-    /// About the moving axes, `R = R_1(a) R_2(b) R_3(c)`. Upper-case names (`"ZXZ"`).
-    Intrinsic,
-    /// About the fixed axes, `R = R_3(c) R_2(b) R_1(a)`. Lower-case names (`"zxz"`).
-    Extrinsic,
-}
-
-/// Which combination of the outer angles a gimbal lock determines.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum Combination {
-    /// `angles[0] + angles[2]` is determined.
-    Sum,
-    /// `angles[0] - angles[2]` is determined.
-    Difference,
-}
-
-impl Combination {
-    /// `+1` for [`Combination::Sum`], `-1` for [`Combination::Difference`].
-    pub fn sign<T: RealField>(self) -> T {
-        match self {
-            Combination::Sum => T::one(),
-            Combination::Difference => -T::one(),
-        }
-    }
-
-    fn flipped(self) -> Self {
-        match self {
-            Combination::Sum => Combination::Difference,
-            Combination::Difference => Combination::Sum,
-        }
-    }
-}
-
-/// A one-parameter family of angle sets at gimbal lock: every `[a, b, c]` with
-/// `a + s c = value` (`s` the sign of [`Combination`]) and the middle angle `b` of
-/// `representative` gives the same rotation.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct GimbalLock<T> {
-    /// The member with the third angle zero (SciPy's choice).
-    pub representative: [T; 3],
-    /// Which combination of the outer angles is determined.
-    pub combination: Combination,
-    /// Its value, in `[-pi, pi]`.
-    pub value: T,
-}
-
-impl<T: RealField + Copy> GimbalLock<T> {
-    /// The member of the family whose third angle is `third`.
-    pub fn member(&self, third: T) -> [T; 3] {
-        let s: T = self.combination.sign();
-        [
-            wrap(self.value - s * third),
-            self.representative[1],
-            wrap(third),
-        ]
-    }
-}
-
 /// Euler angles of a rotation in one convention.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -180,6 +121,15 @@ impl<T: RealField + Copy> EulerAngles<T> {
     /// Whether the rotation is at gimbal lock.
     pub fn is_gimbal_lock(&self) -> bool {
         matches!(self, EulerAngles::GimbalLock(_))
+    }
+
+    /// The kind of the answer: [`Kind::Regular`] or [`Kind::GimbalLock`] (every rotation has
+    /// standard Euler angles).
+    pub fn kind(&self) -> Kind {
+        match self {
+            EulerAngles::Regular { .. } => Kind::Regular,
+            EulerAngles::GimbalLock(_) => Kind::GimbalLock,
+        }
     }
 }
 
@@ -471,43 +421,6 @@ impl<'de> serde::Deserialize<'de> for Convention {
 struct Raw<T> {
     angles: [T; 3],
     lock: Option<(Combination, T)>,
-}
-
-/// Wraps an angle into `[-pi, pi]`: one turn for `[-3 pi, 3 pi]`, the hot case, kept inlinable
-/// (a recursive version costs the Euler paths 45 instructions per call); any angle beyond it in
-/// [`wrap_far`].
-#[inline(always)]
-pub(crate) fn wrap<T: RealField + Copy>(x: T) -> T {
-    let pi = T::pi();
-    let three_pi = pi * nalgebra::convert(3.0);
-    if x > pi {
-        if x > three_pi {
-            return wrap_far(x);
-        }
-        x - T::two_pi()
-    } else if x < -pi {
-        if x < -three_pi {
-            return wrap_far(x);
-        }
-        x + T::two_pi()
-    } else {
-        x
-    }
-}
-
-/// Far out (sums of many angles): reduce by whole turns, then by at most one more.
-#[cold]
-#[inline(never)]
-fn wrap_far<T: RealField + Copy>(x: T) -> T {
-    let pi = T::pi();
-    let r = x - (x / T::two_pi()).round() * T::two_pi();
-    if r > pi {
-        r - T::two_pi()
-    } else if r < -pi {
-        r + T::two_pi()
-    } else {
-        r
-    }
 }
 
 /// `+1` when `(i, j, (i+j) third)` is a cyclic permutation of `(0, 1, 2)`.

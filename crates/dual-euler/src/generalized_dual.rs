@@ -84,6 +84,7 @@
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::error::Result;
 use crate::euler::{Frame, GimbalLock, wrap};
+use crate::outcome::Kind;
 use crate::rotation::{SVD_MAX_ITER, complete_basis};
 use crate::screw::{DualZxz, Line, Screw, check_rigid, dual_zxz_parts, motion_residual};
 use crate::tolerance::Tolerances;
@@ -98,6 +99,18 @@ pub enum GeneralizedDual<T> {
     Regular {
         /// The two solutions.
         sets: [[Screw<T>; 3]; 2],
+    },
+    /// One exact solution. The other root of the orientation has no slides that compose back
+    /// within the exactness bound ([`GeneralizedDualSolver::is_exact`]): next to a gimbal lock
+    /// (joint axes 1 and 3 nearly parallel) its slides grow like `1 / distance` and cannot be
+    /// composed back to the problem's rounding. It is reported with its residual.
+    Single {
+        /// The exact solution.
+        set: [Screw<T>; 3],
+        /// The other root's nearest solution.
+        other: [Screw<T>; 3],
+        /// [`motion_residual`] of `other`.
+        other_residual: T,
     },
     /// The orientation is a double root: one set of angles, and the joint axes are coplanar, so
     /// the slides are determined only up to `free_slides`.
@@ -128,7 +141,8 @@ pub struct DualGimbalLock<T> {
     /// The rotation family: `a1 + a3` (`Sum`) or `a1 - a3` (`Difference`) is fixed.
     pub rotation: GimbalLock<T>,
     /// The members of the family that also match the translation: two roots of
-    /// `P cos a1 + Q sin a1 = C` (equal when it has a double root), each with `d3 = 0`.
+    /// `P cos a1 + Q sin a1 = C`, each with `d3 = 0`. Equal when the equation has a double
+    /// root, or when only one of them composes back within the exactness bound.
     pub sets: [[Screw<T>; 3]; 2],
     /// Unit vector in `(d1, d2, d3)`, `(1, 0, -s) / sqrt 2`: only `d1 + s d3` is determined.
     pub free_slides: [T; 3],
@@ -138,11 +152,12 @@ pub struct DualGimbalLock<T> {
 }
 
 impl<T: RealField + Copy> GeneralizedDual<T> {
-    /// The exact solutions: two, one (double root) or the two lock members; none when
+    /// The exact solutions: two, one (single, double root) or the two lock members; none when
     /// unreachable.
     pub fn sets(&self) -> &[[Screw<T>; 3]] {
         match self {
             GeneralizedDual::Regular { sets } => sets,
+            GeneralizedDual::Single { set, .. } => core::slice::from_ref(set),
             GeneralizedDual::DoubleRoot { set, .. } => core::slice::from_ref(set),
             GeneralizedDual::GimbalLock(lock) => &lock.sets,
             GeneralizedDual::Unreachable { .. } => &[],
@@ -152,6 +167,92 @@ impl<T: RealField + Copy> GeneralizedDual<T> {
     /// Whether an exact solution exists.
     pub fn is_reachable(&self) -> bool {
         !matches!(self, GeneralizedDual::Unreachable { .. })
+    }
+
+    /// The residual of an unreachable answer's nearest solution (`None` for exact answers).
+    pub fn unreachable_residual(&self) -> Option<T> {
+        match self {
+            GeneralizedDual::Unreachable { residual, .. } => Some(*residual),
+            _ => None,
+        }
+    }
+
+    /// The kind of the answer (its name is the one the CLI and the Python package use).
+    pub fn kind(&self) -> Kind {
+        match self {
+            GeneralizedDual::Regular { .. } => Kind::Regular,
+            GeneralizedDual::Single { .. } => Kind::Single,
+            GeneralizedDual::DoubleRoot { .. } => Kind::DoubleRoot,
+            GeneralizedDual::GimbalLock(_) => Kind::GimbalLock,
+            GeneralizedDual::Unreachable { .. } => Kind::Unreachable,
+        }
+    }
+
+    /// Every solution judged on its own: each set whose residual (`residual`) is not exact
+    /// (`exact`) is dropped, and the kind follows what is left. Two exact sets stay
+    /// [`GeneralizedDual::Regular`]; one becomes [`GeneralizedDual::Single`]; a lock keeps its
+    /// exact members (an inexact one is replaced by the exact one); a double root or a single
+    /// set that fails, or a lock with no exact member, becomes [`GeneralizedDual::Unreachable`]
+    /// with the best set. This is the one place where an answer is downgraded.
+    pub fn judged(self, residual: impl Fn(&[Screw<T>; 3]) -> T, exact: impl Fn(T) -> bool) -> Self {
+        let unreachable = |cands: &[[Screw<T>; 3]]| {
+            let mut best = (cands[0], residual(&cands[0]));
+            for c in &cands[1..] {
+                let r = residual(c);
+                // NaN-safe: a finite residual beats a NaN one.
+                if r < best.1 || !best.1.is_finite() {
+                    best = (*c, r);
+                }
+            }
+            GeneralizedDual::Unreachable {
+                nearest: best.0,
+                residual: best.1,
+            }
+        };
+        match self {
+            GeneralizedDual::Regular { sets } => {
+                let r = sets.map(|s| residual(&s));
+                match (exact(r[0]), exact(r[1])) {
+                    (true, true) => self,
+                    (true, false) => GeneralizedDual::Single {
+                        set: sets[0],
+                        other: sets[1],
+                        other_residual: r[1],
+                    },
+                    (false, true) => GeneralizedDual::Single {
+                        set: sets[1],
+                        other: sets[0],
+                        other_residual: r[0],
+                    },
+                    (false, false) => unreachable(&sets),
+                }
+            }
+            GeneralizedDual::Single { set, other, .. } => {
+                if exact(residual(&set)) {
+                    self
+                } else {
+                    unreachable(&[set, other])
+                }
+            }
+            GeneralizedDual::DoubleRoot { set, .. } => {
+                if exact(residual(&set)) {
+                    self
+                } else {
+                    unreachable(&[set])
+                }
+            }
+            GeneralizedDual::GimbalLock(mut lock) => {
+                let ok = lock.sets.map(|s| exact(residual(&s)));
+                match ok {
+                    [true, true] => {}
+                    [true, false] => lock.sets[1] = lock.sets[0],
+                    [false, true] => lock.sets[0] = lock.sets[1],
+                    [false, false] => return unreachable(&lock.sets),
+                }
+                GeneralizedDual::GimbalLock(lock)
+            }
+            GeneralizedDual::Unreachable { .. } => self,
+        }
     }
 }
 
@@ -171,8 +272,23 @@ pub struct GeneralizedDualSolver<T: RealField + Copy> {
     g3: (T, T),
 }
 
-/// Below this `|b| = |sin g1 sin g2 sin t1|` the slides come from the space-frame system.
+/// Below this `|b| = |sin g1 sin g2 sin t1|` the slides come from the space-frame system:
+/// equation (6) divides by `b`, and the rounding it amplifies stays under 8 eps there.
 const B_SWITCH: f64 = 0.125;
+
+/// Two angle sets closer than this (largest angle difference) with coplanar joint axes are one
+/// double root: the roots separate like `sqrt(distance)` from the fold, so `1e-6` is a distance
+/// of about `1e-12` from it, where rounding of the orientation (`sqrt(eps)` in the angles at
+/// the fold) can no longer tell them apart.
+const SET_GAP: f64 = 1e-6;
+
+/// Gauss-Newton budget of an ordinary refinement (quadratic convergence: a few steps reach
+/// rounding from the closed form's error).
+const POLISH_STEPS: usize = 10;
+
+/// Gauss-Newton budget at a double root, where the Jacobian is singular and the steps only
+/// about halve the error: 64 halvings take any start below rounding.
+const POLISH_STEPS_FOLD: usize = 64;
 
 fn basis<T: RealField + Copy>(n: &Vector3<T>) -> Matrix3<T> {
     let (x, y) = complete_basis(n);
@@ -182,7 +298,7 @@ fn basis<T: RealField + Copy>(n: &Vector3<T>) -> Matrix3<T> {
 fn first_set<T: RealField + Copy>(z: DualZxz<T>) -> [Screw<T>; 3] {
     match z {
         DualZxz::Regular { sets } => sets[0],
-        DualZxz::Parallel(family) => family.representative,
+        DualZxz::GimbalLock(family) => family.representative,
     }
 }
 
@@ -250,14 +366,41 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     /// Decomposes a rigid motion; see the module docs for the method and the cases.
     pub fn decompose(&self, t: &Isometry3<T>) -> GeneralizedDual<T> {
         let r = t.rotation.to_rotation_matrix();
-        match self.rot.decompose(&r) {
+        let out = match self.rot.decompose(&r) {
             Davenport::Regular { sets } => self.regular(t, &r, sets),
             Davenport::DoubleRoot { set } => self.singular(t, set),
             Davenport::GimbalLock(lock) => self.gimbal_lock(t, &r, lock),
-            Davenport::Unreachable { nearest, .. } => self.unreachable(t, nearest),
-        }
+            Davenport::Unreachable { nearest, .. } => return self.unreachable(t, nearest),
+        };
+        out.judged(
+            |set| motion_residual(&self.compose(*set), t),
+            |res| self.is_exact(res, t),
+        )
     }
 
+    /// The problem's scale for the exactness predicate: [`crate::tolerance::motion_scale`] of
+    /// the lengths involved (the target's translation and the lines' points) and the axes'
+    /// smallest sine.
+    pub fn scale(&self, t: &Isometry3<T>) -> T {
+        crate::tolerance::motion_scale(self.length(t), T::one()) * self.rot.scale()
+    }
+
+    /// The solver of the rotation part.
+    pub fn rotation_solver(&self) -> &DavenportSolver<T> {
+        &self.rot
+    }
+
+    /// Whether a [`motion_residual`] against `t` is exact ([`Tolerances::is_exact`] at
+    /// [`GeneralizedDualSolver::scale`]): the bound every solution this solver returns meets.
+    pub fn is_exact(&self, residual: T, t: &Isometry3<T>) -> bool {
+        self.tol.is_exact(residual, self.scale(t))
+    }
+
+    /// Both angle sets of a regular orientation, each with its slides, judged on its own (see
+    /// the module docs): equation (6) when `|b| >= 1/8`, else the space-frame system, solved by
+    /// LU when it is clearly regular and by the minimum-norm SVD otherwise, and refined on all
+    /// six variables when that does not compose back (next to a lock the rotation alone fixes
+    /// `a1` and `a3` only to `eps / sin g1`, the translation fixes them to rounding).
     fn regular(&self, t: &Isometry3<T>, r: &Rotation3<T>, sets: [[T; 3]; 2]) -> GeneralizedDual<T> {
         // A_1 = C_3^-1 T^-1 C_1: rotation Q3^T R^T Q1, translation Q3^T (R^T (p1 - t) - p3).
         let p1 = self.lines[0].point();
@@ -267,48 +410,62 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let a1_tr = self.q3.tr_mul(&(rt * (p1 - t.translation.vector) - p3));
         let z1 = first_set(dual_zxz_parts(&a1_rot, &a1_tr, &self.tol));
         let g1 = z1[1].angle.sin_cos();
+        let with = |a: &[T; 3], d: &[T; 3]| core::array::from_fn(|i| Screw::new(a[i], d[i]));
+        let exact = |set: &[Screw<T>; 3]| self.is_exact(motion_residual(&self.compose(*set), t), t);
         let mut out = [[Screw::new(T::zero(), T::zero()); 3]; 2];
         for (k, a) in sets.iter().enumerate() {
-            match self.transference(&z1, g1, a) {
-                Some(d) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
+            let set = match self.transference(&z1, g1, a) {
+                Some(d) => with(a, &d),
                 None => {
                     let sys = self.slide_system(t, a);
                     match solve_slides(&sys.m, &sys.r, self.tol.parallel) {
-                        (d, _, false) => out[k] = core::array::from_fn(|i| Screw::new(a[i], d[i])),
-                        // Coplanar joint axes. Either the two roots are about to merge (a
-                        // double root), or two lines are nearly parallel: then only the sum of
-                        // their slides is well determined, and the set stays regular.
+                        // Next to a lock (sin g1 < 1/8) the rotation fixes a1 and a3 only to
+                        // eps / sin g1: the LU slides carry that error along the near-null
+                        // direction while composing back within the bound; refine to rounding.
+                        (d, _, false) if g1.0.abs() < nalgebra::convert(B_SWITCH) => {
+                            self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS)
+                        }
+                        (d, _, false) => with(a, &[d.x, d.y, d.z]),
+                        // Coplanar joint axes: where the two roots are about to merge, a
+                        // double root.
+                        (_, _, true)
+                            if set_gap(&sets[0], &sets[1]) < nalgebra::convert(SET_GAP) =>
+                        {
+                            return self.singular(t, sets[k]);
+                        }
+                        // Otherwise two joint axes are nearly parallel: lines nearly parallel,
+                        // where the long slides along the near-null direction are part of the
+                        // answer (every singular value counts), or axes 1 and 3 next to a lock,
+                        // where the rotation fixes a1 and a3 only to eps / sin g1 and the
+                        // near-null direction would turn that error into slides of about
+                        // eps / sin^2 g1 (there the truncated solve is the start). Both starts
+                        // are refined on all six variables; the better one is kept.
                         (_, _, true) => {
-                            if set_gap(&sets[0], &sets[1]) < nalgebra::convert(1e-6) {
-                                return self.singular(t, sets[k]);
-                            }
-                            // Every singular value counts here, however small: the long
-                            // slides along the near-null direction are part of the answer.
-                            let tiny = T::default_epsilon() * nalgebra::convert(64.0);
-                            let (d, _, _) = min_norm(&sys.m, &sys.r, tiny);
-                            let set = self.polish(
-                                t,
-                                core::array::from_fn(|i| Screw::new(a[i], d[i])),
-                                10,
-                            );
-                            let res = motion_residual(&self.compose(set), t);
-                            let slides = Vector3::new(set[0].slide, set[1].slide, set[2].slide);
-                            let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
-                            if res > exact * (self.scale(t) + slides.amax()) {
-                                return GeneralizedDual::Unreachable {
-                                    nearest: set,
-                                    residual: res,
-                                };
-                            }
-                            out[k] = set;
+                            let starts = [T::default_epsilon(), self.tol.parallel].map(|cut| {
+                                let (d, _, _) = min_norm(&sys.m, &sys.r, cut);
+                                // Refined even when it already passes: along the near-null
+                                // direction a residual within the bound still allows a slide
+                                // error of the bound over sin g1, and refining to rounding
+                                // removes it.
+                                self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS)
+                            });
+                            let res = starts.map(|s| motion_residual(&self.compose(s), t));
+                            out[k] = if res[1] < res[0] {
+                                starts[1]
+                            } else {
+                                starts[0]
+                            };
+                            continue;
                         }
                     }
                 }
-            }
-        }
-        if self.rot.is_ill_conditioned() {
-            // Nearly parallel lines: long slides amplify the rounding of the closed form.
-            out = out.map(|set| self.polish(t, set, 10));
+            };
+            out[k] = if exact(&set) && !self.rot.is_ill_conditioned() {
+                set
+            } else {
+                // Nearly parallel lines: long slides amplify the rounding of the closed form.
+                self.polish(t, set, POLISH_STEPS)
+            };
         }
         GeneralizedDual::Regular { sets: out }
     }
@@ -359,14 +516,12 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         }
     }
 
-    /// The length scale that translation residuals are judged against.
-    /// (Max-abs sizes, which cannot overflow as a Euclidean norm of huge entries would.)
-    fn scale(&self, t: &Isometry3<T>) -> T {
+    /// The lengths of the problem: the target's translation and the lines' points (max-abs
+    /// sizes, which cannot overflow as a Euclidean norm of huge entries would).
+    fn length(&self, t: &Isometry3<T>) -> T {
         self.lines
             .iter()
-            .fold(T::one() + t.translation.vector.amax(), |acc, l| {
-                acc + l.point().amax()
-            })
+            .fold(t.translation.vector.amax(), |acc, l| acc + l.point().amax())
     }
 
     /// Coplanar joint axes at the angles `a` (a double root).
@@ -376,17 +531,19 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         // At a double root the angles along the null direction of the rotation are known only to
         // about sqrt(eps) from the orientation, but the translation pins them: refine all six
         // variables together, then take the minimum-norm slides again.
-        let set = self.polish(t, core::array::from_fn(|i| Screw::new(a[i], d[i])), 64);
+        let set = self.polish(
+            t,
+            core::array::from_fn(|i| Screw::new(a[i], d[i])),
+            POLISH_STEPS_FOLD,
+        );
         let a = set.map(|s| s.angle);
         let sys = self.slide_system(t, &a);
         let (d, free, _) = min_norm(&sys.m, &sys.r, self.tol.parallel);
         let set = core::array::from_fn(|i| Screw::new(a[i], d[i]));
         let res = motion_residual(&self.compose(set), t);
-        // The translation must be met to rounding: a looser test would accept the polish's
-        // trade of a little rotation error for an off-plane translation.
-        // Long slides cannot be met closer than their own rounding, eps |d|.
-        let exact: T = T::default_epsilon() * nalgebra::convert(64.0);
-        if res <= exact * (self.scale(t) + d.amax()) {
+        // The translation must be met to rounding of the problem: a looser test would accept
+        // the polish's trade of a little rotation error for an off-plane translation.
+        if self.is_exact(res, t) {
             GeneralizedDual::DoubleRoot {
                 set,
                 free_slides: [free.x, free.y, free.z],
@@ -535,8 +692,8 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let qs = n1.cross(&m).dot(&k);
         let c = m.dot(&w);
         let rho = pc.hypot(qs);
-        let scale = self.scale(t);
-        let tiny = self.tol.parallel * scale;
+        // Zero to the rounding of the problem: joint lines 1 and 3 coincide.
+        let tiny = self.tol.exact * self.scale(t);
         let member = |a1: T| {
             let a3 = wrap(s * (lock.value - a1));
             [wrap(a1), a2, a3]
@@ -549,8 +706,10 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             if ratio.abs() <= T::one() {
                 let half = ratio.acos();
                 (Some([phi - half, phi + half]), false)
-            } else if ratio.abs() <= T::one() + self.tol.parallel {
-                // Tangent within rounding: one double root.
+            } else if ratio.abs() <= T::one() + T::default_epsilon().sqrt() {
+                // Tangent within rounding: one double root. A tangent root is known only to the
+                // square root of the rounding in `ratio`, hence the window; the member is then
+                // judged by its residual like every other.
                 let x = if ratio > T::zero() {
                     phi
                 } else {
@@ -572,15 +731,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             None => return self.lock_unreachable(t, lock.representative),
         };
         let mut sets = [[Screw::new(T::zero(), T::zero()); 3]; 2];
+        // Each member is judged on its own (`GeneralizedDual::judged`, in `decompose`).
         for (k, a) in angles.iter().enumerate() {
-            let (set, res) = self.lock_slides(t, a);
-            if res > tiny {
-                return GeneralizedDual::Unreachable {
-                    nearest: set,
-                    residual: res,
-                };
-            }
-            sets[k] = set;
+            sets[k] = self.lock_slides(t, a).0;
         }
         let half: T = nalgebra::convert(core::f64::consts::FRAC_1_SQRT_2);
         GeneralizedDual::GimbalLock(DualGimbalLock {

@@ -3,12 +3,14 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod angle;
 pub mod batch;
 pub mod continuity;
 pub mod davenport;
 pub mod error;
 pub mod euler;
 pub mod generalized_dual;
+pub mod outcome;
 pub mod rates;
 pub mod rotation;
 pub mod screw;
@@ -17,8 +19,9 @@ pub mod tolerance;
 
 pub use davenport::{Davenport, DavenportSolver};
 pub use error::{Error, Result};
-pub use euler::{Combination, Convention, EulerAngles};
+pub use euler::{Convention, EulerAngles};
 pub use generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+pub use outcome::{Combination, Frame, GimbalLock, Kind};
 pub use three_c::ThreeC;
 pub use tolerance::Tolerances;
 

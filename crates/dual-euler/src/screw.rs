@@ -13,7 +13,7 @@
 //! combinations is ill-conditioned (error about `eps |t| / sin g`), but the motion depends on it
 //! only through `sin g`, so the result still composes back to rounding.
 //! When the z axis and its image are parallel the common normal is not unique: the result is then
-//! [`DualZxz::Parallel`], which names the determined combinations (`b +- d` and `sb +- sd`) and
+//! [`DualZxz::GimbalLock`], which names the determined combinations (`b +- d` and `sb +- sd`) and
 //! gives a representative that composes back. "Parallel" here means `sin g <=
 //! max(gimbal_lock, parallel)` of the [`Tolerances`] (`sqrt(eps)` by default), not only an exact
 //! lock. Just above it the exact slides are about `|t| / sin g` long, and composing them back
@@ -21,8 +21,10 @@
 //! `sin g |t|` instead. The two are equal at `sin g = sqrt(eps)`, so the worst composition
 //! residual of a rigid motion is about `sqrt(eps) |t|`, next to parallel axes only.
 
+use crate::angle::wrap;
 use crate::error::{Error, Result};
-use crate::euler::{Combination, Convention, EulerAngles, wrap};
+use crate::euler::{Combination, Convention, EulerAngles};
+use crate::outcome::Kind;
 use crate::rotation::{check_finite, check_rotation_named, unit_axis};
 use crate::to_f64;
 use crate::tolerance::Tolerances;
@@ -163,10 +165,10 @@ pub fn compose_dual_zxz<T: RealField + Copy>(s: [Screw<T>; 3]) -> Isometry3<T> {
     z(s[0]) * x * z(s[2])
 }
 
-/// The family of dual ZXZ angles when the z axis and its image are parallel.
+/// The family of dual ZXZ angles at gimbal lock: the z axis and its image are parallel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct ParallelFamily<T> {
+pub struct DualZxzLock<T> {
     /// A member that composes back: `d = 0`, `sd = 0`.
     pub representative: [Screw<T>; 3],
     /// `Sum` when `R z = z` (`b + d` and `sb + sd` determined), `Difference` when `R z = -z`.
@@ -190,8 +192,19 @@ pub enum DualZxz<T> {
         /// The two sets.
         sets: [[Screw<T>; 3]; 2],
     },
-    /// The z axis and its image are parallel; see [`ParallelFamily`].
-    Parallel(ParallelFamily<T>),
+    /// The z axis and its image are parallel: a gimbal lock; see [`DualZxzLock`].
+    GimbalLock(DualZxzLock<T>),
+}
+
+impl<T> DualZxz<T> {
+    /// The kind of the answer: [`Kind::Regular`] or [`Kind::GimbalLock`] (every rigid motion
+    /// has dual ZXZ angles).
+    pub fn kind(&self) -> Kind {
+        match self {
+            DualZxz::Regular { .. } => Kind::Regular,
+            DualZxz::GimbalLock(_) => Kind::GimbalLock,
+        }
+    }
 }
 
 /// Dual ZXZ Euler angles of `t` (see the module docs), with the default tolerances.
@@ -273,7 +286,7 @@ pub(crate) fn dual_zxz_parts<T: RealField + Copy>(
                 Screw::new(g, sg),
                 Screw::new(d, T::zero()),
             ];
-            DualZxz::Parallel(ParallelFamily {
+            DualZxz::GimbalLock(DualZxzLock {
                 representative,
                 combination: lock.combination,
                 angle_value: lock.value,

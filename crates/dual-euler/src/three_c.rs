@@ -395,37 +395,55 @@ impl<T: RealField + Copy> ThreeC<T> {
     pub fn inverse(&self, pose: &Isometry3<T>) -> Inverse<T> {
         let target = self.base_inv * pose * self.right;
         let mut outcome = self.remove_offsets(self.solver.decompose(&target));
+        // The solver judged its answer in its own frame; `judged` below judges it again here.
         // The solver measured its residual in its own frame; report it against `pose`.
         if let GeneralizedDual::Unreachable { nearest, residual } = &mut outcome {
             let j = Joints::from_screws(nearest);
             *residual = crate::screw::motion_residual(&self.forward(&j), pose);
         }
-        // Degenerate answers (long slides, singular systems) are checked through the forward
-        // kinematics in the pose's own frame; one that does not reproduce it is not exact.
-        if matches!(
-            outcome,
-            GeneralizedDual::DoubleRoot { .. } | GeneralizedDual::GimbalLock(_)
-        ) {
-            let size = T::one() + pose.translation.vector.amax();
-            let exact: T = T::default_epsilon() * nalgebra::convert(1024.0);
-            for set in outcome.sets() {
-                let j = Joints::from_screws(set);
-                let slides = j.slides.iter().fold(T::zero(), |a, d| a.max(d.abs()));
-                let res = crate::screw::motion_residual(&self.forward(&j), pose);
-                if res > exact * (size + slides) {
-                    outcome = GeneralizedDual::Unreachable {
-                        nearest: *set,
-                        residual: res,
-                    };
-                    break;
-                }
-            }
-        }
+        // Every solution is judged on its own through the forward kinematics in the pose's own
+        // frame, against the robot's scale: one that does not reproduce the pose is not exact.
+        let outcome = outcome.judged(
+            |set| crate::screw::motion_residual(&self.forward(&Joints::from_screws(set)), pose),
+            |res| self.is_exact(res, pose),
+        );
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
             *slot = Some(self.check(&Joints::from_screws(set)));
         }
         Inverse { outcome, checked }
+    }
+
+    /// The lengths of the robot: link lengths, base and tool translations and slide offsets
+    /// (max-abs sizes).
+    fn length(&self) -> T {
+        self.links.iter().fold(
+            self.base.translation.vector.amax()
+                + self.tool.translation.vector.amax()
+                + self
+                    .offsets
+                    .slides
+                    .iter()
+                    .fold(T::zero(), |m, d| m.max(d.abs())),
+            |acc, l| acc + l.a.abs(),
+        )
+    }
+
+    /// The scale of the inverse-kinematics problem for `pose`
+    /// ([`crate::tolerance::motion_scale`]): the pose's translation and the robot's lengths
+    /// (links, base, tool, slide offsets), over the smallest sine of adjacent joint axes.
+    pub fn scale(&self, pose: &Isometry3<T>) -> T {
+        crate::tolerance::motion_scale(pose.translation.vector.amax() + self.length(), T::one())
+            * self.solver.rotation_solver().scale()
+    }
+
+    /// Whether a [`crate::screw::motion_residual`] of the forward kinematics against `pose`
+    /// is exact ([`Tolerances::is_exact`] at [`ThreeC::scale`]): the bound every solution
+    /// [`ThreeC::inverse`] returns meets.
+    pub fn is_exact(&self, residual: T, pose: &Isometry3<T>) -> bool {
+        self.solver
+            .tolerances()
+            .is_exact(residual, self.scale(pose))
     }
 
     /// The twist `(omega, v)` of the end effector in the frame of the base's parent, for joint
@@ -513,6 +531,15 @@ impl<T: RealField + Copy> ThreeC<T> {
         match g {
             GeneralizedDual::Regular { sets } => GeneralizedDual::Regular {
                 sets: sets.map(off),
+            },
+            GeneralizedDual::Single {
+                set,
+                other,
+                other_residual,
+            } => GeneralizedDual::Single {
+                set: off(set),
+                other: off(other),
+                other_residual,
             },
             GeneralizedDual::DoubleRoot { set, free_slides } => GeneralizedDual::DoubleRoot {
                 set: off(set),

@@ -1,4 +1,4 @@
-//! Tolerances, with documented defaults and explicit variants.
+//! Tolerances, with documented defaults and explicit variants, and the one exactness predicate.
 
 use crate::error::{Error, Result};
 use nalgebra::RealField;
@@ -16,6 +16,7 @@ use nalgebra::RealField;
 /// | `parallel`       | `sqrt(eps)`                    | `1.5e-8` | `3.5e-4` |
 /// | `gimbal_lock`    | `16 eps`                       | `3.6e-15`| `1.9e-6` |
 /// | `boundary`       | `16 eps`                       | `3.6e-15`| `1.9e-6` |
+/// | `exact`          | `4096 eps`                     | `9.1e-13`| `4.9e-4` |
 ///
 /// So a matrix whose entries are off by up to about `5e-7` is accepted as a rotation in `f64`
 /// (and decomposed as its nearest rotation, see [`crate::rotation::check_rotation`]), and a gimbal lock
@@ -36,9 +37,36 @@ pub struct Tolerances<T> {
     /// Gimbal lock is reported when the sine of the middle angle's distance to its singular
     /// value (`sin gamma_1` in the paper's notation) is at most `gimbal_lock`.
     pub gimbal_lock: T,
-    /// A rotation whose reachability margin `|n1 x n2||n2 x n3| - |n1.R n3 - (n1.n2)(n2.n3)|`
-    /// lies in `[-boundary, boundary]` is a double root; below `-boundary` it is unreachable.
+    /// A rotation whose reachability margin `|n1 x n2||n2 x n3| - |n1.R n3 - (n1.n2)(n2.n3)|`,
+    /// divided by `min(1, sin^2 g1)` (`sin g1 = |n1 x R n3|`), lies in `[-boundary, boundary]`
+    /// is a double root; below `-boundary` it is unreachable. The division makes the test one
+    /// on `sin^2 t1`, the closing angle of the spherical triangle: next to a gimbal lock the
+    /// margin itself is quadratic in the distance to the lock, and would call a regular
+    /// rotation a double root there.
     pub boundary: T,
+    /// The exactness bound, relative to the problem's scale: an answer is exact when its
+    /// residual is at most `exact * scale` ([`Tolerances::is_exact`], [`rotation_scale`],
+    /// [`motion_scale`]). Every solver judges every solution it returns with it, and returns
+    /// a solution as exact only when it passes.
+    pub exact: T,
+}
+
+/// The scale of a rotation problem about axes whose consecutive pairs have sines at least
+/// `min_sine` (`|n_a x n_b|`): `1 / min_sine`, the amplification of rounding by nearly
+/// parallel axes (angles themselves have scale 1).
+pub fn rotation_scale<T: RealField + Copy>(min_sine: T) -> T {
+    T::one() / min_sine
+}
+
+/// The scale of a rigid-motion problem: `(1 + length) / min_sine`, with `length` the sum of the
+/// largest absolute coordinates of every length the problem involves (the target's translation,
+/// the lines' points; for the 3C robot also the link lengths, base, tool and slide offsets).
+/// A slide about nearly parallel lines is about `length / min_sine` long and rounded to its own
+/// ulp, hence the division. The answer's own slides do not enter: an answer whose slides are
+/// much longer than the problem's lengths (the far root next to a lock) is not called exact
+/// because of them.
+pub fn motion_scale<T: RealField + Copy>(length: T, min_sine: T) -> T {
+    (T::one() + length) / min_sine
 }
 
 impl<T: RealField + Copy> Default for Tolerances<T> {
@@ -53,6 +81,7 @@ impl<T: RealField + Copy> Default for Tolerances<T> {
             parallel: eps.sqrt(),
             gimbal_lock: sixteen * eps,
             boundary: sixteen * eps,
+            exact: eps * nalgebra::convert(4096.0),
         }
     }
 }
@@ -68,6 +97,12 @@ impl<T: RealField + Copy> Tolerances<T> {
         }
     }
 
+    /// Whether a residual is exact for a problem of the given scale: `residual <= exact * scale`.
+    /// The one exactness predicate of the crate. A NaN residual is never exact.
+    pub fn is_exact(&self, residual: T, scale: T) -> bool {
+        residual <= self.exact * scale
+    }
+
     /// Checks that every tolerance is finite and non-negative.
     pub fn validate(&self) -> Result<Self> {
         let fields = [
@@ -77,6 +112,7 @@ impl<T: RealField + Copy> Tolerances<T> {
             ("parallel", self.parallel),
             ("gimbal_lock", self.gimbal_lock),
             ("boundary", self.boundary),
+            ("exact", self.exact),
         ];
         for (what, value) in fields {
             if !value.is_finite() || value < T::zero() {

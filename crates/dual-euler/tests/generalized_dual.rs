@@ -451,12 +451,7 @@ fn follow_trajectory(
         let t = f64::from(k) / 200.0;
         let pose = solver.compose(truth(t));
         let d = solver.decompose(&pose);
-        kinds.push(match d {
-            GeneralizedDual::Regular { .. } => "regular",
-            GeneralizedDual::DoubleRoot { .. } => "double_root",
-            GeneralizedDual::GimbalLock(_) => "gimbal_lock",
-            GeneralizedDual::Unreachable { .. } => "unreachable",
-        });
+        kinds.push(d.kind().name());
         let next = dual_euler::continuity::follow_dual(prev, &d);
         let res = motion_residual(&solver.compose(next), &pose);
         assert!(

@@ -106,7 +106,7 @@ fn parallel_axes_give_a_family_that_composes_back() {
                     Screw::new(random_angle(&mut g), g.random_range(-5.0..5.0)),
                 ];
                 let t = compose_dual_zxz(known);
-                let DualZxz::Parallel(fam) = dual_zxz(&t) else {
+                let DualZxz::GimbalLock(fam) = dual_zxz(&t) else {
                     panic!("parallel expected")
                 };
                 assert_eq!(fam.coaxial, coaxial);
@@ -155,7 +155,7 @@ fn walk_toward_parallel_axes() {
                     );
                 }
             }
-            DualZxz::Parallel(fam) => {
+            DualZxz::GimbalLock(fam) => {
                 assert!(iso_residual(&compose_dual_zxz(fam.representative), &t) < 1e-12);
             }
         }

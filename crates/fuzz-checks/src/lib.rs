@@ -109,6 +109,16 @@ fn axes_term(axes: &[Vector3<f64>; 3]) -> f64 {
     1e-15 / s
 }
 
+/// The exactness bound the library promises for every answer it calls exact
+/// (`Tolerances::exact` times the problem's scale, `(1 + length) / min |n_a x n_b|`), computed
+/// here from the inputs alone. `size` is `1 + length` with Euclidean norms, at least the
+/// library's sum of max-abs coordinates. It does not grow with the answer's own slides.
+fn exactness_bound(axes: &[Vector3<f64>; 3], size: f64) -> f64 {
+    let u = axes.map(|a| a / a.amax()).map(|a| a.normalize());
+    let s = u[0].cross(&u[1]).norm().min(u[1].cross(&u[2]).norm());
+    4096.0 * f64::EPSILON * size / s
+}
+
 fn check_rotation_sets(
     what: &str,
     sets: &[[f64; 3]],
@@ -208,13 +218,14 @@ pub fn davenport(data: &[u8]) {
             d.sets(),
             |s| solver.compose(s),
             &m,
-            // At a double root (the fold of the boundary) the bound is 1e-12 (ACCURACY.md).
-            axes_term(&axes)
-                + if matches!(d, Davenport::DoubleRoot { .. }) {
-                    1e-12
-                } else {
-                    0.0
-                },
+            // Regular sets meet the closed form's accuracy (ACCURACY.md); degenerate answers
+            // (a lock, a double root) are accepted by the exactness predicate, whose bound is
+            // recomputed here independently: 4096 eps / min |n_a x n_b|.
+            if matches!(d, Davenport::Regular { .. }) {
+                axes_term(&axes)
+            } else {
+                exactness_bound(&axes, 1.0)
+            },
         ),
     }
 }
@@ -251,7 +262,7 @@ pub fn screw(data: &[u8]) {
     let dz = dual_zxz(&motion);
     let sets: Vec<[Screw<f64>; 3]> = match dz {
         DualZxz::Regular { sets } => sets.to_vec(),
-        DualZxz::Parallel(f) => vec![f.representative],
+        DualZxz::GimbalLock(f) => vec![f.representative],
     };
     for s in sets.into_iter().filter(|_| size <= DOMAIN) {
         let res = motion_residual(&compose_dual_zxz(s), &motion);
@@ -290,9 +301,10 @@ pub fn screw(data: &[u8]) {
         &motion,
         &rot,
         size,
-        axes_term(&dirs),
+        exactness_bound(&dirs, size),
         &format!("generalized dual {lines:?} {motion:?}"),
     );
+    reachable_by_construction(&mut r, &solver, scale);
 }
 
 fn check_dual(
@@ -336,15 +348,71 @@ fn check_dual(
             continue;
         }
         let res = motion_residual(&compose(*s), target);
-        // Long slides are rounded to their own ulp: no float64 answer does better.
-        let slides: f64 = s.iter().map(|x| x.slide.abs()).sum();
-        let bound = motion_bound(rot, size) + extra * size + 1024.0 * f64::EPSILON * slides;
+        // The exactness bound of the problem (`extra`), plus what an input that is rigid only
+        // to the tolerance costs: not the answer's own slides.
+        let bound = rotation_bound(rot) * size + extra;
         assert!(
             res <= bound,
             "{what}: residual {res:e} > {bound:e} for {s:?} ({out:?})"
         );
     }
 }
+
+/// Poses composed from known screws (angles and slides from the input, the middle angle at or
+/// next to a gimbal lock when the lines allow one) are never answered unreachable outside the
+/// band around the reachability boundary, where the joint axes are coplanar to within
+/// `BOUNDARY_BAND` (`|det[n1, R1 n2, R1 R2 n3]|` at the generating configuration), nor by a kind
+/// whose solutions miss the bound.
+fn reachable_by_construction(r: &mut Reader, solver: &GeneralizedDualSolver<f64>, scale: f64) {
+    let mut known = [0; 3].map(|_| Screw::new(r.unit() * std::f64::consts::PI, r.unit() * scale));
+    if r.byte() % 2 == 0 {
+        // Next to a lock: exactly at it or 1e-12..1e-4 from it, when lines 1 and 3 admit one
+        // (n3 = R_n2(phi) (s n1)).
+        let l = solver.lines();
+        let (n1, n2, n3) = (l[0].direction(), l[1].direction(), l[2].direction());
+        let s = if n1.dot(&n2) * n2.dot(&n3) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let (a, b) = (n1.into_inner() * s, n3.into_inner());
+        let pa = a - n2.into_inner() * n2.dot(&a);
+        let pb = b - n2.into_inner() * n2.dot(&b);
+        if (n2.dot(&a) - n2.dot(&b)).abs() < 1e-12 && pa.norm() > 1e-3 {
+            // R_n2(lock) n3 = s n1: the angle from pb to pa about n2.
+            let lock = n2.dot(&pb.cross(&pa)).atan2(pb.dot(&pa));
+            let e = f64::from(r.byte() % 10);
+            let delta = if e == 0.0 {
+                0.0
+            } else {
+                10f64.powf(-12.0 + 8.0 * (e - 1.0) / 8.0)
+            };
+            known[1].angle = lock + delta * r.unit().signum();
+        }
+    }
+    let pose = solver.compose(known);
+    let out = solver.decompose(&pose);
+    let [l1, l2, l3] = solver.lines();
+    let r1 = Rotation3::from_axis_angle(&l1.direction(), known[0].angle);
+    let r12 = r1 * Rotation3::from_axis_angle(&l2.direction(), known[1].angle);
+    let det = Matrix3::from_columns(&[
+        l1.direction().into_inner(),
+        r1 * l2.direction().into_inner(),
+        r12 * l3.direction().into_inner(),
+    ])
+    .determinant();
+    if det.abs() > BOUNDARY_BAND && scale <= DOMAIN {
+        assert!(
+            out.is_reachable(),
+            "reachable by construction from {known:?} (det {det:e}) answered {out:?}"
+        );
+    }
+}
+
+/// Half-width of the band around the reachability boundary (in `det[n1, R1 n2, R1 R2 n3]`)
+/// where an input reachable by construction may be answered unreachable: the fold can't be
+/// decided in f64 there (ACCURACY.md).
+const BOUNDARY_BAND: f64 = 1e-6;
 
 /// 3C inverse and forward kinematics of a random robot.
 pub fn three_c(data: &[u8]) {
@@ -378,7 +446,8 @@ pub fn three_c(data: &[u8]) {
         })
     };
     let dirs = robot.joint_lines().map(|l| l.direction().into_inner());
-    check_dual(&ik.outcome, fk, &pose, &rot, size, axes_term(&dirs), "3C");
+    let extra = exactness_bound(&dirs, size);
+    check_dual(&ik.outcome, fk, &pose, &rot, size, extra, "3C");
     let joints = Joints {
         angles: [r.raw(), r.unit(), r.unit()],
         slides: [r.unit() * scale, r.raw(), r.unit()],

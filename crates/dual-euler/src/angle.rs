@@ -1,0 +1,51 @@
+//! Angle helpers: reduction to one turn and unwrapping along a sequence.
+
+use nalgebra::RealField;
+
+/// Wraps an angle into `[-pi, pi]`: one turn for `[-3 pi, 3 pi]`, the hot case, kept inlinable
+/// (a recursive version costs the Euler paths 45 instructions per call); any angle beyond it in
+/// [`wrap_far`].
+#[inline(always)]
+pub fn wrap<T: RealField + Copy>(x: T) -> T {
+    let pi = T::pi();
+    let three_pi = pi * nalgebra::convert(3.0);
+    if x > pi {
+        if x > three_pi {
+            return wrap_far(x);
+        }
+        x - T::two_pi()
+    } else if x < -pi {
+        if x < -three_pi {
+            return wrap_far(x);
+        }
+        x + T::two_pi()
+    } else {
+        x
+    }
+}
+
+/// Far out (sums of many angles): reduce by whole turns, then by at most one more.
+#[cold]
+#[inline(never)]
+fn wrap_far<T: RealField + Copy>(x: T) -> T {
+    let pi = T::pi();
+    let r = x - (x / T::two_pi()).round() * T::two_pi();
+    if r > pi {
+        r - T::two_pi()
+    } else if r < -pi {
+        r + T::two_pi()
+    } else {
+        r
+    }
+}
+
+/// `a + 2 pi k` nearest `prev`.
+pub fn unwrap_angle<T: RealField + Copy>(prev: T, a: T) -> T {
+    let tau = T::two_pi();
+    a + ((prev - a) / tau).round() * tau
+}
+
+/// Each angle of `a` unwrapped onto the value nearest the same angle of `prev`.
+pub fn unwrap<T: RealField + Copy>(prev: [T; 3], a: [T; 3]) -> [T; 3] {
+    core::array::from_fn(|i| unwrap_angle(prev[i], a[i]))
+}

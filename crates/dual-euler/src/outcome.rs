@@ -1,0 +1,131 @@
+//! The outcome vocabulary shared by every solver: what kind of answer a decomposition is
+//! ([`Kind`], with the one name the CLI, the Python package and the docs use), the gimbal-lock
+//! family ([`GimbalLock`], [`Combination`]) and the frame of a rotation sequence ([`Frame`]).
+//!
+//! Every result type has a `kind()`; [`Kind::name`] is the only place that names outcomes.
+
+use crate::angle::wrap;
+use nalgebra::RealField;
+
+/// The kind of one answer, the same for every solver.
+///
+/// | kind | exact solutions | what else the answer says |
+/// |---|---|---|
+/// | `regular` | two distinct sets | |
+/// | `single` | one set | the other root of the orientation has no exact slides within the bound (screws and 3C next to a lock, where its slides grow like `1 / distance`): its nearest solution and residual |
+/// | `double_root` | one set (the two roots coincide) | for screws and 3C, the free slide direction (coplanar joint axes) |
+/// | `gimbal_lock` | a one-parameter family | which combination is fixed, its value; for screws the members that meet the translation and the free slides |
+/// | `unreachable` | none | the nearest solution and its residual |
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[repr(u8)]
+pub enum Kind {
+    /// Two distinct exact solutions.
+    #[default]
+    Regular = 0,
+    /// The two solutions coincide (the reachability boundary); for screws the joint axes are
+    /// coplanar and the slides are free along one direction.
+    DoubleRoot = 1,
+    /// A one-parameter family (joint axes 1 and 3 parallel).
+    GimbalLock = 2,
+    /// No exact solution; the nearest is returned.
+    Unreachable = 3,
+    /// One exact solution; the other root could not be met within the exactness bound.
+    Single = 4,
+}
+
+impl Kind {
+    /// Every kind, in the order of their codes.
+    pub const ALL: [Kind; 5] = [
+        Kind::Regular,
+        Kind::DoubleRoot,
+        Kind::GimbalLock,
+        Kind::Unreachable,
+        Kind::Single,
+    ];
+
+    /// The name used by the CLI, the Python package and the docs.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Kind::Regular => "regular",
+            Kind::DoubleRoot => "double_root",
+            Kind::GimbalLock => "gimbal_lock",
+            Kind::Unreachable => "unreachable",
+            Kind::Single => "single",
+        }
+    }
+
+    /// Whether the answer holds at least one exact solution.
+    pub const fn is_exact(self) -> bool {
+        !matches!(self, Kind::Unreachable)
+    }
+}
+
+impl core::fmt::Display for Kind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Whether the rotations are about moving (intrinsic) or fixed (extrinsic) axes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Frame {
+    /// About the moving axes, `R = R_1(a) R_2(b) R_3(c)`. Upper-case names (`"ZXZ"`).
+    Intrinsic,
+    /// About the fixed axes, `R = R_3(c) R_2(b) R_1(a)`. Lower-case names (`"zxz"`).
+    Extrinsic,
+}
+
+/// Which combination of the outer angles a gimbal lock determines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Combination {
+    /// `angles[0] + angles[2]` is determined.
+    Sum,
+    /// `angles[0] - angles[2]` is determined.
+    Difference,
+}
+
+impl Combination {
+    /// `+1` for [`Combination::Sum`], `-1` for [`Combination::Difference`].
+    pub fn sign<T: RealField>(self) -> T {
+        match self {
+            Combination::Sum => T::one(),
+            Combination::Difference => -T::one(),
+        }
+    }
+
+    pub(crate) fn flipped(self) -> Self {
+        match self {
+            Combination::Sum => Combination::Difference,
+            Combination::Difference => Combination::Sum,
+        }
+    }
+}
+
+/// A one-parameter family of angle sets at gimbal lock: every `[a, b, c]` with
+/// `a + s c = value` (`s` the sign of [`Combination`]) and the middle angle `b` of
+/// `representative` gives the same rotation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GimbalLock<T> {
+    /// The member with the third angle zero (SciPy's choice).
+    pub representative: [T; 3],
+    /// Which combination of the outer angles is determined.
+    pub combination: Combination,
+    /// Its value, in `[-pi, pi]`.
+    pub value: T,
+}
+
+impl<T: RealField + Copy> GimbalLock<T> {
+    /// The member of the family whose third angle is `third`.
+    pub fn member(&self, third: T) -> [T; 3] {
+        let s: T = self.combination.sign();
+        [
+            wrap(self.value - s * third),
+            self.representative[1],
+            wrap(third),
+        ]
+    }
+}
