@@ -1,0 +1,162 @@
+//! Right answers near gimbal lock (issue 13): poses composed from known joint values with the
+//! middle joint at the lock or `1e-12..1e-4` from it. Every answer must be exact (regular, single
+//! or a lock family), every returned solution must compose back within the solver's exactness
+//! bound, and one of them must be the generating solution. The kinds are asserted first: a
+//! loop over the sets of an unreachable answer would pass vacuously.
+mod common;
+#[path = "common/near_lock.rs"]
+mod near_lock;
+
+use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use dual_euler::screw::{Line, Screw, motion_residual};
+use dual_euler::three_c::{Joints, Link, ThreeC};
+use dual_euler::{Davenport, DavenportSolver, Kind};
+use nalgebra::{Matrix3, Vector3};
+
+fn assert_clean(t: &near_lock::Tally, family: &str, must: &[&str]) {
+    assert_eq!(
+        t.unreachable, 0,
+        "{family}: unreachable answers, kinds {:?}",
+        t.kinds
+    );
+    assert_eq!(
+        t.missing, 0,
+        "{family}: generating solution missing, kinds {:?}",
+        t.kinds
+    );
+    assert_eq!(t.not_exact, 0, "{family}: a returned solution is not exact");
+    for k in must {
+        assert!(
+            t.kinds.get(k).copied().unwrap_or(0) > 0,
+            "{family}: no {k} answer in {:?}",
+            t.kinds
+        );
+    }
+}
+
+#[test]
+fn families_near_lock() {
+    let mut g = common::rng(1313);
+    let n = 400;
+    let t = near_lock::davenport(n, &mut g);
+    assert_clean(&t, "davenport", &["regular", "gimbal_lock"]);
+    let t = near_lock::screw(n, true, &mut g);
+    assert_clean(&t, "screw, parallel", &["regular", "single", "gimbal_lock"]);
+    let t = near_lock::screw(n, false, &mut g);
+    assert_clean(&t, "screw, general", &["regular", "single", "gimbal_lock"]);
+    let t = near_lock::three_c(n, &mut g);
+    assert_clean(&t, "3C", &["regular", "single", "gimbal_lock"]);
+}
+
+/// The issue's screw example: angles (2.1, 1e-9, 0.8), slides (0, -2, 0), answered unreachable
+/// with residual 4.0 before.
+#[test]
+fn issue_screw_example() {
+    let line = |d: [f64; 3], p: [f64; 3]| Line::new(Vector3::from(d), Vector3::from(p)).unwrap();
+    let lines = [
+        line([0., 0., 1.], [0., -1., -3.]),
+        line([1., 0., 0.], [-1., 0., 1.]),
+        line([0., 0., 1.], [0., 2., 1.]),
+    ];
+    let solver = GeneralizedDualSolver::new(lines).unwrap();
+    let known = [
+        Screw::new(2.1, 0.0),
+        Screw::new(1e-9, -2.0),
+        Screw::new(0.8, 0.0),
+    ];
+    let t = solver.compose(known);
+    let out = solver.decompose(&t);
+    assert!(
+        matches!(out.kind(), Kind::Regular | Kind::Single),
+        "{out:?}"
+    );
+    for s in out.sets() {
+        assert!(
+            solver.is_exact(motion_residual(&solver.compose(*s), &t), &t),
+            "{s:?}"
+        );
+    }
+    // The generating solution: the well-determined combinations match.
+    assert!(
+        out.sets().iter().any(|s| (s[1].angle - 1e-9).abs() < 1e-12
+            && (s[1].slide + 2.0).abs() < 1e-6
+            && (s[0].angle + s[2].angle - 2.9).abs() < 1e-9
+            && (s[0].slide + s[2].slide).abs() < 1e-6),
+        "{out:?}"
+    );
+}
+
+/// The issue's 3C robot: links (20, 0), (20, 20), (60, 0) deg at theta = (120, 180 - e, 140) deg,
+/// d = (0, -10, -20): unreachable (residual 29.3) at e = 1e-6 deg and a wrong `singular_slides`
+/// at 1e-5 deg before; now exact, with the generating solution.
+#[test]
+fn issue_three_c_robot() {
+    let d = f64::to_radians;
+    let robot = ThreeC::new([
+        Link::new(d(20.), 0.),
+        Link::new(d(20.), 20.),
+        Link::new(d(60.), 0.),
+    ])
+    .unwrap();
+    for e in [0.0, 1e-8, 1e-6, 1e-5, 1e-3] {
+        let j = Joints {
+            angles: [d(120.), d(180. - e), d(140.)],
+            slides: [0., -10., -20.],
+        };
+        let pose = robot.forward(&j);
+        let ik = robot.inverse(&pose);
+        let out = &ik.outcome;
+        assert!(out.kind().is_exact(), "e = {e}: {out:?}");
+        for s in out.sets() {
+            let jj = Joints {
+                angles: s.map(|x| x.angle),
+                slides: s.map(|x| x.slide),
+            };
+            let res = motion_residual(&robot.forward(&jj), &pose);
+            assert!(
+                robot.is_exact(res, &pose),
+                "e = {e}: residual {res:e} of {s:?}"
+            );
+        }
+        // Next to the lock the split of d1 + d3 moves the pose only to second order in the
+        // distance: d1, d3 and d2 are determined to about eps * scale / distance^2.
+        let delta = d(e).max(1e-300);
+        let slide_tol = 1e-6 + 1e-13 / (delta * delta);
+        let close = |s: &[Screw<f64>; 3]| {
+            let da = |a: f64, b: f64| {
+                (a - b + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI
+            };
+            da(s[1].angle, j.angles[1]).abs() < 1e-9
+                && (s[1].slide - j.slides[1]).abs() < slide_tol
+                // Axes 1 and 3 point the same way: theta1 + theta3 and d1 + d3 are determined.
+                && da(s[0].angle + s[2].angle, j.angles[0] + j.angles[2]).abs() < 1e-9
+                && (s[0].slide + s[2].slide - j.slides[0] - j.slides[2]).abs() < 1e-6 + 1e-12 / delta
+        };
+        let found = out.sets().iter().any(close)
+            || matches!(out, GeneralizedDual::GimbalLock(l) if l.sets.iter().any(close));
+        assert!(found, "e = {e}: generating solution missing from {out:?}");
+    }
+}
+
+/// The issue's Davenport example, R_z(0.3) R_x(1e-8) R_z(-0.7): two sets, differing by pi,
+/// as the standard ZXZ decomposition gives (was a `double_root` with one set).
+#[test]
+fn issue_davenport_example() {
+    #[rustfmt::skip]
+    let m = Matrix3::new(
+        0.9210609940028851, 0.3894183423086504, 2.9552020666133954e-09,
+        -0.3894183423086504, 0.9210609940028851, -9.55336489125606e-09,
+        -6.442176872376911e-09, 7.648421872844885e-09, 1.0,
+    );
+    let solver = DavenportSolver::<f64>::new([Vector3::z(), Vector3::x(), Vector3::z()]).unwrap();
+    let d = solver.decompose_matrix(&m).unwrap();
+    let Davenport::Regular { sets } = d else {
+        panic!("regular expected: {d:?}")
+    };
+    for s in sets {
+        let res = dual_euler::rotation::residual(solver.compose(s).matrix(), &m);
+        assert!(solver.is_exact(res) && res < 1e-15, "{s:?}: {res:e}");
+    }
+    assert!((sets[0][0] - sets[1][0]).abs() > 3.0f64, "{sets:?}");
+}
