@@ -3,10 +3,10 @@ each family (fixed seed), against the 50-digit reference (mpmath)."""
 import pathlib
 import sys
 
-import pytest
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "scripts"))
-accuracy = pytest.importorskip("accuracy")
+# Imported, not importorskip: a moved or broken study must fail the tests, not skip them.
+import accuracy  # noqa: E402
 
 # Largest composition residual promised per operation and family (ACCURACY.md): lengths up to
 # 10, slides up to 10 in the constructed cases.

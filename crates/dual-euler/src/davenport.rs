@@ -187,8 +187,28 @@ pub struct DavenportSolver<T: RealField + Copy> {
     min_sine: T,
 }
 
-/// See [`DavenportSolver`]'s `ill_conditioned`.
+/// See [`DavenportSolver`]'s `ill_conditioned`: below `|n_a x n_b| = 0.05` the closed form's
+/// rounding, amplified by `1 / |n_a x n_b|`, exceeds 20 eps, and the sets are polished.
 const ILL_CONDITIONED: f64 = 0.05;
+
+/// Below `sin^2 g1 = 1/4` (`g1` within 30 degrees of a lock) the phases `beta_1`, `delta_1` lose
+/// up to a factor 2 to cancellation, and `a3` is refitted from the whole matrix.
+const NEAR_LOCK_SIN_SQ: f64 = 0.25;
+
+/// Below `sin^2 g1 = 0.01` the refitted set is also polished (the refit alone leaves an error
+/// of about `eps / sin g1` in `a1`, over 10 eps there).
+const POLISH_SIN_SQ: f64 = 0.01;
+
+/// Gauss-Newton budget of an ordinary polish: the closed form is accurate to a few hundred eps,
+/// which quadratic convergence removes in two steps.
+const POLISH_STEPS: usize = 4;
+
+/// Gauss-Newton budget of the least-squares set and of a refined lock: from the closed form's
+/// `sqrt(eps)`-accurate start at the fold (linear convergence, halving) 48 steps suffice.
+const POLISH_STEPS_NEAREST: usize = 48;
+
+/// Gauss-Newton budget of the last refinement of a double root (linear convergence at the fold).
+const POLISH_STEPS_FOLD: usize = 64;
 
 #[inline(always)]
 fn cmul<T: RealField + Copy>(a: (T, T), b: (T, T)) -> (T, T) {
@@ -367,8 +387,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let c1 = r_n3.dot(&self.n1);
         let s1_sq = a02 * a02 + a12 * a12;
         let w = c1 - self.c2c3;
-        let quarter: T = nalgebra::convert(0.25);
-        let near_lock = s1_sq < quarter;
+        let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
         let tol = &self.tol;
         // D = |n1 x n2|^2 |n2 x n3|^2 - W^2 = 1 - c1^2 - c2^2 - c3^2 + 2 c1 c2 c3 (= Y^2), and the
         // X_k. Very close to a lock (sin^2 g1 < sqrt(eps), where 1 - c1 has lost half its digits) they
@@ -425,7 +444,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         if fold < -tol.boundary {
             return self.unreachable(m, w, margin);
         }
-        let polish_below: T = nalgebra::convert(0.01);
+        let polish_below: T = nalgebra::convert(POLISH_SIN_SQ);
         let finish = |(z1, z2, z3): ((T, T), (T, T), (T, T))| {
             if near_lock {
                 let a3 = unit(self.fit_third(m, unit(z1), unit(z2)));
@@ -446,7 +465,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // no longer exists: keep whichever of the merged root and the polished
             // least-squares set of the unreachable case composes back better.
             let merged = finish(solve(y));
-            let ls = self.order(self.polish_steps(m, self.nearest(m, w), 48));
+            let ls = self.order(self.polish_steps(m, self.nearest(m, w), POLISH_STEPS_NEAREST));
             let res = |set: [T; 3]| residual(self.compose(set).matrix(), m);
             let (set, r) = if res(ls) < res(merged) {
                 (ls, res(ls))
@@ -459,7 +478,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             if self.is_exact(r) {
                 return Davenport::DoubleRoot { set };
             }
-            let polished = self.order(self.polish_steps(m, self.unorder(set), 64));
+            let polished = self.order(self.polish_steps(m, self.unorder(set), POLISH_STEPS_FOLD));
             let r = res(polished);
             if self.is_exact(r) {
                 Davenport::DoubleRoot { set: polished }
@@ -491,7 +510,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// the least-squares, minimum-norm sense (the system is nearly rank two next to a lock).
     /// Only used next to a lock or on the boundary, where the closed form loses digits.
     fn polish(&self, m: &Matrix3<T>, a: [T; 3]) -> [T; 3] {
-        self.polish_steps(m, a, 4)
+        self.polish_steps(m, a, POLISH_STEPS)
     }
 
     /// Up to `steps` Gauss-Newton steps while the residual keeps falling. At a double root the
@@ -578,7 +597,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         if self.is_exact(res) {
             return lock.into();
         }
-        let polished = self.polish_steps(m, rep, 48);
+        let polished = self.polish_steps(m, rep, POLISH_STEPS_NEAREST);
         let s: T = combination.sign();
         let value_p = wrap(polished[0] + s * polished[2]);
         let rebuilt = [value_p, polished[1], T::zero()];
@@ -639,7 +658,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             // Just outside, maybe by rounding only (the fold of the boundary makes the
             // closed-form nearest set accurate to about sqrt(|margin|) alone): polish it, and
             // call it a double root when it then composes back to rounding.
-            angles = self.polish_steps(m, angles, 48);
+            angles = self.polish_steps(m, angles, POLISH_STEPS_NEAREST);
             let res = residual(self.compose_p(angles).matrix(), m);
             if self.is_exact(res) {
                 return Davenport::DoubleRoot {

@@ -282,6 +282,16 @@ const B_SWITCH: f64 = 0.125;
 /// the fold) can no longer tell them apart.
 const SET_GAP: f64 = 1e-6;
 
+/// The Jacobian's columns are equilibrated when their max-abs norms span more than this: with
+/// long slides the moment columns dwarf the others and a relative SVD cut would drop the
+/// rotation's directions; at an ordinary double root the unscaled steps converge better
+/// (measured in ACCURACY.md's boundary family).
+const EQUILIBRATE_SPREAD: f64 = 1e4;
+
+/// The largest angle change of one refinement step (an eighth of a turn): a polish corrects,
+/// it does not jump, and near a singular Jacobian the raw step can be enormous.
+const STEP_CAP: f64 = core::f64::consts::FRAC_PI_4;
+
 /// Gauss-Newton budget of an ordinary refinement (quadratic convergence: a few steps reach
 /// rounding from the closed form's error).
 const POLISH_STEPS: usize = 10;
@@ -569,7 +579,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             // A polish corrects, it does not jump: near a singular Jacobian the raw step can be
             // enormous. Cap the angle change at an eighth of a turn, keeping the direction.
             let big = (0..3).fold(T::zero(), |acc, i| acc.max(step[i].abs()));
-            let cap: T = nalgebra::convert(core::f64::consts::FRAC_PI_4);
+            let cap: T = nalgebra::convert(STEP_CAP);
             if big > cap {
                 step *= cap / big;
             }
@@ -644,7 +654,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             (T::max_value().unwrap_or(T::one()), T::zero()),
             |(lo, hi), n| (if *n > T::zero() { lo.min(*n) } else { lo }, hi.max(*n)),
         );
-        let spread: T = nalgebra::convert(1e4);
+        let spread: T = nalgebra::convert(EQUILIBRATE_SPREAD);
         let scale = norms.map(|n| {
             if hi > spread * lo && n > T::zero() {
                 T::one() / n

@@ -112,10 +112,10 @@ pub fn angle_rates<T: RealField + Copy>(
     let w = axes_at(axes, frame, angles);
     let m = Matrix3::from_columns(&w);
     let Some(svd) = m.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER) else {
-        return singular_nan_free();
+        return singular_nan_free(&omega_s);
     };
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return singular_nan_free();
+        return singular_nan_free(&omega_s);
     };
     let s = svd.singular_values;
     let cut = tol * s[0];
@@ -139,12 +139,14 @@ pub fn angle_rates<T: RealField + Copy>(
 }
 
 #[cold]
-fn singular_nan_free<T: RealField + Copy>() -> AngleRates<T> {
+fn singular_nan_free<T: RealField + Copy>(omega: &Vector3<T>) -> AngleRates<T> {
     // The SVD of a 3x3 matrix of unit columns always converges; this keeps the function total.
+    // Zero rates leave the whole angular velocity unexplained: that is the residual, never a
+    // claim of an exact answer.
     AngleRates::Singular {
         rates: [T::zero(); 3],
         free: [T::zero(), T::zero(), T::one()],
-        residual: T::zero(),
+        residual: omega.norm(),
     }
 }
 
@@ -228,10 +230,11 @@ pub fn joint_rates<T: RealField + Copy>(
     let rhs = Vector6::new(omega.x, omega.y, omega.z, v.x, v.y, v.z);
     let svd = jac.try_svd(true, true, T::default_epsilon(), SVD_MAX_ITER);
     let Some((Some(u), Some(v_t), s)) = svd.map(|svd| (svd.u, svd.v_t, svd.singular_values)) else {
+        // A failed solve explains nothing: the residual is the whole twist.
         return JointRates::Singular {
             rates: [Screw::new(T::zero(), T::zero()); 3],
             free: [Screw::new(T::zero(), T::zero()); 3],
-            residual: T::zero(),
+            residual: rhs.norm(),
         };
     };
     // The squared conditioning of W: cut at tol^2 relative.

@@ -3,7 +3,11 @@
 use crate::error::{Error, Result};
 use nalgebra::RealField;
 
-/// The tolerances every check and every case distinction of the crate uses.
+/// The tolerances of the input checks and of the case distinctions a user may want to change,
+/// and the exactness bound every returned solution meets. The other case distinctions are
+/// numerical switches (where the closed form hands over to a refinement, refinement budgets):
+/// named constants in their modules, each documented with the reason for its value; none of
+/// them decides what kind an answer is.
 ///
 /// [`Tolerances::default`] gives values that depend only on the scalar type's machine epsilon
 /// `eps` (`2.2e-16` for `f64`, `1.2e-7` for `f32`):
@@ -33,6 +37,8 @@ pub struct Tolerances<T> {
     /// A quaternion is a unit quaternion only if `| |q| - 1 | <= unit_norm`.
     pub unit_norm: T,
     /// Consecutive axes with `|n_a x n_b| <= parallel` (unit axes) are rejected as parallel.
+    /// It is also, still, the rank cut of the slide systems' SVD, the dual ZXZ lock test and the
+    /// 3C rate singularity test; those numerical switches are to get names of their own.
     pub parallel: T,
     /// Gimbal lock is reported when the sine of the middle angle's distance to its singular
     /// value (`sin gamma_1` in the paper's notation) is at most `gimbal_lock`.

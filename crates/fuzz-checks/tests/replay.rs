@@ -15,19 +15,12 @@ const TARGETS: [(&str, Check); 5] = [
 #[test]
 fn kept_corpora_replay() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/kept");
-    let mut replayed = 0;
     for (name, check) in TARGETS {
-        let dir = root.join(name);
-        let Ok(entries) = std::fs::read_dir(&dir) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            let data = std::fs::read(e.path()).unwrap();
-            check(&data);
-            replayed += 1;
-        }
+        // Every target has a kept corpus: a moved or emptied folder fails, it is not skipped.
+        let n = replay_dir(&root.join(name), check);
+        assert!(n >= 100, "{name}: only {n} kept inputs replayed");
+        println!("{name}: replayed {n} corpus inputs");
     }
-    println!("replayed {replayed} corpus inputs");
 }
 
 #[test]
@@ -69,11 +62,23 @@ fn regressions_replay() {
     // Inputs that once failed a property, kept after the fix.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions");
     for (name, check) in TARGETS {
-        let Ok(entries) = std::fs::read_dir(root.join(name)) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            check(&std::fs::read(e.path()).unwrap());
+        let n = replay_dir(&root.join(name), check);
+        // The targets with findings so far; the others have no folder.
+        if matches!(name, "davenport" | "screw" | "three_c") {
+            assert!(n > 0, "{name}: no regression replayed");
         }
     }
+}
+
+/// Runs `check` on every file of `dir` (none if it does not exist); returns how many.
+fn replay_dir(dir: &Path, check: Check) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut n = 0;
+    for e in entries.flatten() {
+        check(&std::fs::read(e.path()).unwrap());
+        n += 1;
+    }
+    n
 }
