@@ -377,7 +377,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     pub fn decompose(&self, t: &Isometry3<T>) -> GeneralizedDual<T> {
         let r = t.rotation.to_rotation_matrix();
         let out = match self.rot.decompose(&r) {
-            Davenport::Regular { sets } => self.regular(t, &r, sets),
+            Davenport::Regular { sets } => return self.regular(t, &r, sets),
             Davenport::DoubleRoot { set } => self.singular(t, set),
             Davenport::GimbalLock(lock) => self.gimbal_lock(t, &r, lock),
             Davenport::Unreachable { nearest, .. } => return self.unreachable(t, nearest),
@@ -421,8 +421,8 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let z1 = first_set(dual_zxz_parts(&a1_rot, &a1_tr, &self.tol));
         let g1 = z1[1].angle.sin_cos();
         let with = |a: &[T; 3], d: &[T; 3]| core::array::from_fn(|i| Screw::new(a[i], d[i]));
-        let exact = |set: &[Screw<T>; 3]| self.is_exact(motion_residual(&self.compose(*set), t), t);
         let mut out = [[Screw::new(T::zero(), T::zero()); 3]; 2];
+        let mut res = [T::zero(); 2];
         for (k, a) in sets.iter().enumerate() {
             let set = match self.transference(&z1, g1, a) {
                 Some(d) => with(a, &d),
@@ -470,14 +470,26 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                     }
                 }
             };
-            out[k] = if exact(&set) && !self.rot.is_ill_conditioned() {
-                set
+            let r = motion_residual(&self.compose(set), t);
+            (out[k], res[k]) = if self.is_exact(r, t) && !self.rot.is_ill_conditioned() {
+                (set, r)
             } else {
                 // Nearly parallel lines: long slides amplify the rounding of the closed form.
-                self.polish(t, set, POLISH_STEPS)
+                let p = self.polish(t, set, POLISH_STEPS);
+                (p, motion_residual(&self.compose(p), t))
             };
         }
-        GeneralizedDual::Regular { sets: out }
+        // Judged here, each residual computed once (not again in `decompose`).
+        let cached = |set: &[Screw<T>; 3]| {
+            if *set == out[0] {
+                res[0]
+            } else if *set == out[1] {
+                res[1]
+            } else {
+                motion_residual(&self.compose(*set), t)
+            }
+        };
+        GeneralizedDual::Regular { sets: out }.judged(cached, |r| self.is_exact(r, t))
     }
 
     /// Equation (6), or `None` when `|b|` is too small to divide by.
