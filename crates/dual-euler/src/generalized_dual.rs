@@ -459,12 +459,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                                 // removes it.
                                 self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS)
                             });
-                            let res = starts.map(|s| motion_residual(&self.compose(s), t));
-                            out[k] = if res[1] < res[0] {
-                                starts[1]
-                            } else {
-                                starts[0]
-                            };
+                            let r = starts.map(|s| motion_residual(&self.compose(s), t));
+                            let best = usize::from(r[1] < r[0]);
+                            (out[k], res[k]) = (starts[best], r[best]);
                             continue;
                         }
                     }

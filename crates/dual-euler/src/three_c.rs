@@ -403,16 +403,11 @@ impl<T: RealField + Copy> ThreeC<T> {
         }
         // Every solution is judged on its own through the forward kinematics in the pose's own
         // frame, against the robot's scale: one that does not reproduce the pose is not exact.
-        // Two regular sets were judged by the solver in its frame, which differs from the pose's by
-        // a rigid motion (residuals agree to rounding); every other kind is judged again here.
-        let outcome = if matches!(outcome, GeneralizedDual::Regular { .. }) {
-            outcome
-        } else {
-            outcome.judged(
-                |set| crate::screw::motion_residual(&self.forward(&Joints::from_screws(set)), pose),
-                |res| self.is_exact(res, pose),
-            )
-        };
+        // Every solution is judged again in the pose's frame, at the robot's scale.
+        let outcome = outcome.judged(
+            |set| crate::screw::motion_residual(&self.forward(&Joints::from_screws(set)), pose),
+            |res| self.is_exact(res, pose),
+        );
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
             *slot = Some(self.check(&Joints::from_screws(set)));
