@@ -7,6 +7,7 @@ pub mod angle;
 pub mod batch;
 pub mod continuity;
 pub mod davenport;
+pub mod elementary;
 pub mod error;
 pub mod euler;
 pub mod generalized_dual;

@@ -1,0 +1,454 @@
+//! The library's own `atan2`, in `f64` and `f32`: branch-free, so that a loop over lanes
+//! vectorizes, and bit-identical on every instruction set.
+//!
+//! Both functions are `#[inline(always)]` and have no early return, no branch with side effects
+//! and no call into libm: the quadrant, the range reduction and the special values are all
+//! selects of values (`if c { a } else { b }`, which LLVM turns into `select`), `abs`, `copysign`
+//! and sign-bit tests. A loop such as `for k in 0..8 { out[k] = atan2(y[k], x[k]) }` inside a
+//! function compiled with `#[target_feature(enable = "avx2,fma")]` (or `avx512f`) becomes vector
+//! code on 4 (or 8) `f64` lanes, and `f32` on twice as many (BENCHMARKS.md, "The library's own
+//! `atan2`").
+//!
+//! **No fused multiply-add.** The code never calls `mul_add`, and Rust never contracts `a * b + c`
+//! into an FMA on its own, so every operation is one IEEE-754 operation rounded to nearest and
+//! the result is the same bit pattern on baseline x86-64 (SSE2), with AVX2+FMA or AVX-512, on
+//! aarch64, scalar or in vector lanes.
+//!
+//! **Accuracy** (ACCURACY.md, "Elementary functions"; measured by the workspace member
+//! `crates/elementary-accuracy` against `atan2l`, the x87 80-bit `fpatan`, for `f64`, and against
+//! `f64` libm for `f32`, on 10^8 inputs per input family plus the special values): see each
+//! function. The test command checks 10^6 inputs per function and every special value against
+//! the same reference, with a bound of 2 ulps.
+
+// The method, shared by both precisions.
+//
+// 1. `num = min(|y|, |x|)`, `den = max(|y|, |x|)`, so that `t = num / den` is in `[0, 1]`; the
+//    special pairs are mapped onto ordinary ones (both infinite: `1 / 1`; both zero: `0 / 1`).
+//    Huge operands are scaled down by a power of two (exact, and the ratio is unchanged; what
+//    underflows then had a ratio far below the smallest subnormal).
+// 2. `atan(t) = A + atan(u)` with fdlibm's breakpoints: `t < 7/16`: `A = 0`, `u = num / den`;
+//    `7/16 <= t < 11/16`: `A = atan(1/2)`, `u = (2 num - den) / (2 den + num)`; `t >= 11/16`:
+//    `A = pi/4`, `u = (num - den) / (num + den)`. The numerators are exact (Sterbenz), so each
+//    region costs one division and `|u| <= 7/16`.
+// 3. `atan(u) = u + u z P(z)`, `z = u^2`, with `P` a polynomial fitted to
+//    `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]` (Chebyshev fit by mpmath, see
+//    `crates/elementary-accuracy/fit.py`).
+// 4. The quadrant: the result is `K + s atan(u)` with `K = base + s A` (`base` 0, `pi/2` or `pi`,
+//    `s = +-1`), and `K` is carried as a double-word `K_hi + K_lo` (one fast two-sum), so the
+//    constants add no rounding of their own; the sign of `y` is copied last.
+
+/// `f64` coefficients of `P`, lowest degree first: `atan(u) ~ u + u z P(z)` on `|u| <= 7/16`,
+/// relative error 2^-55.4 after rounding the coefficients (`fit.py`).
+const P64: [f64; 11] = [
+    -0.333_333_333_333_333_26,
+    0.199_999_999_999_877_7,
+    -0.142_857_142_831_486_4,
+    0.111_111_109_005_604_75,
+    -0.090_909_001_955_601_48,
+    0.076_920_873_487_671_68,
+    -0.066_632_392_991_071_36,
+    0.058_477_247_206_451_06,
+    -0.050_339_427_764_858_48,
+    0.037_825_218_661_067_12,
+    -0.017_547_235_157_290_005,
+];
+
+/// `f32` coefficients of `P`, lowest degree first, relative error 2^-27.4 after rounding to `f32`.
+const P32: [f32; 5] = [
+    -0.333_333_3,
+    0.199_993_15,
+    -0.142_565_76,
+    0.106_683_86,
+    -0.062_158_115,
+];
+
+/// `2^-200` and `2^200`, `2^-64` and `2^64`: the scalings of step 1 (huge operands scaled down
+/// lose only what lies far below the result's last place).
+const SCALE_DOWN: f64 = f64::from_bits(0x3370_0000_0000_0000);
+const SCALE_UP: f64 = f64::from_bits(0x4C70_0000_0000_0000);
+const SCALE_DOWN_F: f32 = f32::from_bits(0x1F80_0000);
+const SCALE_UP_F: f32 = f32::from_bits(0x5F80_0000);
+
+// Double-word constants `hi + lo` (hi = the value rounded to nearest, as in `core::consts`;
+// lo = the rest, rounded).
+const ATAN_HALF_HI: f64 = 0.463_647_609_000_806_1;
+const ATAN_HALF_LO: f64 = 2.269_877_745_296_168_7e-17;
+const PI_4_HI: f64 = core::f64::consts::FRAC_PI_4;
+const PI_4_LO: f64 = 3.061_616_997_868_383e-17;
+const PI_2_HI: f64 = core::f64::consts::FRAC_PI_2;
+const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+const PI_HI: f64 = core::f64::consts::PI;
+const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+
+const ATAN_HALF_HI_F: f32 = 0.463_647_6;
+const ATAN_HALF_LO_F: f32 = 5.012_158_7e-9;
+const PI_4_HI_F: f32 = core::f32::consts::FRAC_PI_4;
+const PI_4_LO_F: f32 = -2.185_569_4e-8;
+const PI_2_HI_F: f32 = core::f32::consts::FRAC_PI_2;
+const PI_2_LO_F: f32 = -4.371_139e-8;
+const PI_HI_F: f32 = core::f32::consts::PI;
+const PI_LO_F: f32 = -8.742_278e-8;
+
+/// `atan2(y, x)` in `f64`: the angle `theta` in `[-pi, pi]` with `(x, y) = r (cos theta, sin theta)`
+/// for some `r >= 0`, i.e. `atan(y / x)` moved to the quadrant of `(x, y)`.
+///
+/// **Method**: reduction to `t = min(|x|, |y|) / max(|x|, |y|)` in `[0, 1]`; then
+/// `atan(t) = A + atan(u)` with fdlibm's breakpoints (`A` = 0, `atan(1/2)` or `pi/4` for
+/// `t < 7/16`, `< 11/16`, `<= 1`; `u = num/den`, `(2 num - den)/(2 den + num)` or
+/// `(num - den)/(num + den)`, one division, `|u| <= 7/16`); `atan(u) = u + u z P(z)`, `z = u^2`,
+/// with `P` of degree 10, our own Chebyshev fit (mpmath `chebyfit` of
+/// `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]`, relative error 2^-55.4 with the
+/// coefficients rounded; `crates/elementary-accuracy/fit.py`); the quadrant
+/// (`pi/2 - ..`, `pi - ..`) added with double-word constants; the sign of `y` copied last.
+/// Branch-free and without FMA: the same bits on every instruction set ([module docs](self)).
+///
+/// **Special values** as C99 Annex F (and glibc): `atan2(+-0, +0) = +-0`, `atan2(+-0, -0) = +-pi`,
+/// `atan2(+-0, x < 0) = +-pi`, `atan2(+-y, +-0) = +-pi/2` for `y > 0`,
+/// `atan2(+-inf, +inf) = +-pi/4`, `atan2(+-inf, -inf) = +-3pi/4`, `atan2(+-y, -inf) = +-pi`,
+/// `atan2(+-y, +inf) = +-0` for finite `y > 0`, `atan2(+-inf, x) = +-pi/2` for finite `x`, NaN if
+/// either input is NaN; subnormal inputs and results are computed, not flushed.
+///
+/// **Accuracy**: at most 1 ulp from the correctly rounded result; largest error measured 0.9
+/// ulp, on 5 x 10^8 inputs (ACCURACY.md, "Elementary functions":
+/// `cargo run --release -p elementary-accuracy -- 100000000`).
+///
+/// ```
+/// use dual_euler::elementary::atan2;
+/// use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+///
+/// assert_eq!(atan2(1.0, 1.0), FRAC_PI_4);
+/// assert_eq!(atan2(1.0, 0.0), FRAC_PI_2);
+/// assert_eq!(atan2(0.0, -1.0), PI);
+/// assert_eq!(atan2(-0.0, -0.0), -PI);
+/// assert_eq!(atan2(0.5, 1.0), 0.463_647_609_000_806_1); // atan(1/2), correctly rounded
+/// assert_eq!(atan2(1e-310, 1.0), 1e-310);                // subnormal
+/// assert!(atan2(f64::NAN, 1.0).is_nan());
+/// ```
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let num = if swap { ax } else { ay };
+    let den = if swap { ay } else { ax };
+    // Both infinite: the diagonal, as 1 / 1. Both zero: 0 / 1 (the quadrant gives 0 or pi).
+    let both_inf = num == f64::INFINITY;
+    let den_inf = den == f64::INFINITY;
+    let num = if both_inf {
+        1.0
+    } else if den_inf {
+        0.0
+    } else {
+        num
+    };
+    let den = if den_inf || den == 0.0 { 1.0 } else { den };
+    // Scale by a power of two (exact; the ratio is unchanged) so that `2 den + num` cannot
+    // overflow and nothing below is rounded in the subnormal range.
+    let scale = if den > 1e270 {
+        SCALE_DOWN
+    } else if den < 1e-270 {
+        SCALE_UP
+    } else {
+        1.0
+    };
+    let (num, den) = (num * scale, den * scale);
+
+    let half = num > 0.4375 * den;
+    let one = num > 0.6875 * den;
+    // n = c - e exactly (Sterbenz), d = a + b rounded; d_err = (a + b) - d exactly.
+    let twice = half && !one;
+    let c = if twice { 2.0 * num } else { num };
+    let a = if twice { 2.0 * den } else { den };
+    let e = if half { den } else { 0.0 };
+    let b = if half { num } else { 0.0 };
+    let n = c - e;
+    let d = a + b;
+    let d_err = b - (d - a);
+    let u = n / d;
+    // The rounding of the division and of d, as a correction du to u: the exact quotient is
+    // u + (rem - u d_err) / d with rem = n - u d, computed without FMA by splitting u and d at
+    // half their bits (masks), and 1 / d from an integer estimate and one Newton step.
+    let split = |v: f64| {
+        let hi = f64::from_bits(v.to_bits() & 0xFFFF_FFFF_F800_0000);
+        (hi, v - hi)
+    };
+    let ((uh, ul), (dh, dl)) = (split(u), split(d));
+    let rem = (((n - uh * dh) - uh * dl) - ul * dh) - ul * dl;
+    let inv = f64::from_bits(0x7FDE_6238_22FC_16E6_u64.wrapping_sub(d.to_bits()));
+    let inv = inv * (2.0 - d * inv);
+    let du = (rem - u * d_err) * inv;
+    // Below this, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
+    // above) the split products cannot underflow above it.
+    let du = if u.abs() < 1e-12 { 0.0 } else { du };
+    let z = u * u;
+    let mut p = P64[10];
+    let mut k = 10;
+    while k > 0 {
+        k -= 1;
+        p = p * z + P64[k];
+    }
+    let tail = u * (z * p);
+
+    // result = K + s atan(u), K = base + s A, s = -1 iff exactly one of (swap, x < 0).
+    let x_neg = x.is_sign_negative();
+    let s = if swap != x_neg { -1.0 } else { 1.0 };
+    let a_hi = if one {
+        PI_4_HI
+    } else if half {
+        ATAN_HALF_HI
+    } else {
+        0.0
+    };
+    let a_lo = if one {
+        PI_4_LO
+    } else if half {
+        ATAN_HALF_LO
+    } else {
+        0.0
+    };
+    let base_hi = if swap {
+        PI_2_HI
+    } else if x_neg {
+        PI_HI
+    } else {
+        0.0
+    };
+    let base_lo = if swap {
+        PI_2_LO
+    } else if x_neg {
+        PI_LO
+    } else {
+        0.0
+    };
+    // Fast two-sum (|base| >= |A| or base = 0): k_hi + k_err = base_hi + s a_hi exactly.
+    let sa = s * a_hi;
+    let k_hi = base_hi + sa;
+    let k_err = sa - (k_hi - base_hi);
+    let k_lo = k_err + (base_lo + s * a_lo);
+    let r = k_hi + (s * u + (s * (tail + du) + k_lo));
+    let r = r.copysign(y);
+    if x.is_nan() || y.is_nan() { x + y } else { r }
+}
+
+/// `atan2(y, x)` in `f32`, evaluated in `f32` throughout (so that `f32` vector lanes are twice
+/// as many as `f64`): the angle in `[-pi, pi]` of the point `(x, y)`.
+///
+/// **Method**: that of [`atan2`] (fdlibm's breakpoints 7/16 and 11/16, one division, the
+/// quadrant with double-word `f32` constants), with `P` of degree 4, our own Chebyshev fit
+/// (relative error 2^-27.4 with the coefficients rounded to `f32`;
+/// `crates/elementary-accuracy/fit.py`). Branch-free, no FMA, no libm; the special values of
+/// [`atan2`].
+///
+/// **Accuracy**: at most 1 ulp (of `f32`) from the correctly rounded result; largest error
+/// measured 0.9 ulp on 5 x 10^8 inputs against `f64` libm `atan2` (ACCURACY.md, "Elementary
+/// functions": `cargo run --release -p elementary-accuracy -- 100000000`).
+///
+/// ```
+/// use dual_euler::elementary::atan2f;
+/// use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+///
+/// assert_eq!(atan2f(1.0, 1.0), FRAC_PI_4);
+/// assert_eq!(atan2f(-1.0, 0.0), -FRAC_PI_2);
+/// assert_eq!(atan2f(0.0, -0.0), PI);
+/// assert_eq!(atan2f(0.5, 1.0), 0.463_647_6); // atan(1/2), correctly rounded
+/// assert_eq!(atan2f(1e-40, 1.0), 1e-40);      // subnormal
+/// assert!(atan2f(1.0, f32::NAN).is_nan());
+/// ```
+#[inline(always)]
+pub fn atan2f(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let num = if swap { ax } else { ay };
+    let den = if swap { ay } else { ax };
+    let both_inf = num == f32::INFINITY;
+    let den_inf = den == f32::INFINITY;
+    let num = if both_inf {
+        1.0
+    } else if den_inf {
+        0.0
+    } else {
+        num
+    };
+    let den = if den_inf || den == 0.0 { 1.0 } else { den };
+    let scale = if den > 1e30 {
+        SCALE_DOWN_F
+    } else if den < 1e-18 {
+        SCALE_UP_F
+    } else {
+        1.0
+    };
+    let (num, den) = (num * scale, den * scale);
+
+    let half = num > 0.4375 * den;
+    let one = num > 0.6875 * den;
+    // n = c - e exactly (Sterbenz), d = a + b rounded; d_err = (a + b) - d exactly.
+    let twice = half && !one;
+    let c = if twice { 2.0 * num } else { num };
+    let a = if twice { 2.0 * den } else { den };
+    let e = if half { den } else { 0.0 };
+    let b = if half { num } else { 0.0 };
+    let n = c - e;
+    let d = a + b;
+    let d_err = b - (d - a);
+    let u = n / d;
+    // The rounding of the division and of d, as a correction du to u: the exact quotient is
+    // u + (rem - u d_err) / d with rem = n - u d, computed without FMA by splitting u and d at
+    // half their bits (masks), and 1 / d from an integer estimate and one Newton step.
+    let split = |v: f32| {
+        let hi = f32::from_bits(v.to_bits() & 0xFFFF_F000);
+        (hi, v - hi)
+    };
+    let ((uh, ul), (dh, dl)) = (split(u), split(d));
+    let rem = (((n - uh * dh) - uh * dl) - ul * dh) - ul * dl;
+    let inv = f32::from_bits(0x7EF3_11C7_u32.wrapping_sub(d.to_bits()));
+    let inv = inv * (2.0 - d * inv);
+    let du = (rem - u * d_err) * inv;
+    // Below this, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
+    // above) the split products cannot underflow above it.
+    let du = if u.abs() < 1e-4 { 0.0 } else { du };
+    let z = u * u;
+    let p = (((P32[4] * z + P32[3]) * z + P32[2]) * z + P32[1]) * z + P32[0];
+    let tail = u * (z * p);
+
+    let x_neg = x.is_sign_negative();
+    let s = if swap != x_neg { -1.0 } else { 1.0 };
+    let a_hi = if one {
+        PI_4_HI_F
+    } else if half {
+        ATAN_HALF_HI_F
+    } else {
+        0.0
+    };
+    let a_lo = if one {
+        PI_4_LO_F
+    } else if half {
+        ATAN_HALF_LO_F
+    } else {
+        0.0
+    };
+    let base_hi = if swap {
+        PI_2_HI_F
+    } else if x_neg {
+        PI_HI_F
+    } else {
+        0.0
+    };
+    let base_lo = if swap {
+        PI_2_LO_F
+    } else if x_neg {
+        PI_LO_F
+    } else {
+        0.0
+    };
+    let sa = s * a_hi;
+    let k_hi = base_hi + sa;
+    let k_err = sa - (k_hi - base_hi);
+    let k_lo = k_err + (base_lo + s * a_lo);
+    let r = k_hi + (s * u + (s * (tail + du) + k_lo));
+    let r = r.copysign(y);
+    if x.is_nan() || y.is_nan() { x + y } else { r }
+}
+
+/// `atan2` for the library's generic scalar: [`atan2`] for `f64`, [`atan2f`] for `f32`, and
+/// `RealField::atan2` for any other `T`. The choice is by type (`core::any::Any`), fixed at
+/// monomorphization, so for `f64` and `f32` this compiles to the direct call.
+// Not called yet: the scalar paths keep libm's `atan2` until the accuracy study is re-run with
+// these (issue 16); the tests below hold it.
+#[allow(dead_code)]
+#[inline(always)]
+pub(crate) fn atan2_real<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
+    use core::any::Any;
+    let (dy, dx) = (&y as &dyn Any, &x as &dyn Any);
+    if let (Some(&y), Some(&x)) = (dy.downcast_ref::<f64>(), dx.downcast_ref::<f64>()) {
+        return nalgebra::convert(atan2(y, x));
+    }
+    if let (Some(&y), Some(&x)) = (dy.downcast_ref::<f32>(), dx.downcast_ref::<f32>()) {
+        return T::from_subset(&atan2f(y, x));
+    }
+    y.atan2(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dispatch_by_type() {
+        // Bit-identical to the concrete functions, not to libm.
+        let (y, x) = (0.3f64, -0.7f64);
+        assert_eq!(atan2_real(y, x).to_bits(), atan2(y, x).to_bits());
+        assert_eq!(
+            atan2_real(y as f32, x as f32).to_bits(),
+            atan2f(y as f32, x as f32).to_bits()
+        );
+    }
+
+    #[test]
+    fn special_values_f64() {
+        use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+        let inf = f64::INFINITY;
+        let cases = [
+            (0.0, 0.0, 0.0),
+            (-0.0, 0.0, -0.0),
+            (0.0, -0.0, PI),
+            (-0.0, -0.0, -PI),
+            (0.0, -1.0, PI),
+            (-0.0, -1.0, -PI),
+            (0.0, 1.0, 0.0),
+            (-0.0, 1.0, -0.0),
+            (1.0, 0.0, FRAC_PI_2),
+            (1.0, -0.0, FRAC_PI_2),
+            (-1.0, 0.0, -FRAC_PI_2),
+            (inf, inf, FRAC_PI_4),
+            (-inf, inf, -FRAC_PI_4),
+            (inf, -inf, 3.0 * FRAC_PI_4),
+            (-inf, -inf, -3.0 * FRAC_PI_4),
+            (1.0, -inf, PI),
+            (-1.0, -inf, -PI),
+            (1.0, inf, 0.0),
+            (-1.0, inf, -0.0),
+            (inf, 1.0, FRAC_PI_2),
+            (-inf, -1.0, -FRAC_PI_2),
+            (f64::MAX, f64::MAX, FRAC_PI_4),
+            (5e-324, 5e-324, FRAC_PI_4),
+            (-f64::MAX, -f64::MAX, -3.0 * FRAC_PI_4),
+        ];
+        for (y, x, want) in cases {
+            let got = atan2(y, x);
+            assert_eq!(
+                got.to_bits(),
+                want.to_bits(),
+                "atan2({y:e}, {x:e}) = {got:e}"
+            );
+        }
+        assert!(atan2(f64::NAN, 0.0).is_nan() && atan2(0.0, f64::NAN).is_nan());
+        assert!(atan2(inf, f64::NAN).is_nan() && atan2(f64::NAN, inf).is_nan());
+    }
+
+    #[test]
+    fn special_values_f32() {
+        use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+        let inf = f32::INFINITY;
+        let cases = [
+            (0.0, 0.0, 0.0),
+            (-0.0, 0.0, -0.0),
+            (0.0, -0.0, PI),
+            (-0.0, -0.0, -PI),
+            (-0.0, -1.0, -PI),
+            (1.0, 0.0, FRAC_PI_2),
+            (inf, inf, FRAC_PI_4),
+            (inf, -inf, 3.0 * FRAC_PI_4),
+            (-1.0, -inf, -PI),
+            (-1.0, inf, -0.0),
+            (f32::MAX, f32::MAX, FRAC_PI_4),
+        ];
+        for (y, x, want) in cases {
+            let got = atan2f(y, x);
+            assert_eq!(
+                got.to_bits(),
+                want.to_bits(),
+                "atan2f({y:e}, {x:e}) = {got:e}"
+            );
+        }
+        assert!(atan2f(f32::NAN, 0.0).is_nan() && atan2f(0.0, f32::NAN).is_nan());
+    }
+}
