@@ -67,19 +67,114 @@ __all__ = [
     "JointRatesResult",
     "FollowResult",
     "FollowScrewResult",
+    "PoseFitResult",
+    "Tolerances",
+    "nearest_in_pose",
     "KINDS",
     "STATUSES",
     "MAX_WORKERS",
 ]
 
 #: The library's kinds of answer (``Kind::name``), in the order of its kind codes.
-KINDS: tuple[str, ...] = tuple(_native.KIND_NAMES[:-1])
+KINDS: tuple[str, ...] = tuple(k for k in _native.KIND_NAMES if k != "invalid")
 #: Every status a decomposition reports: the kinds, then ``"invalid"`` (an item that could not
 #: be answered: non-finite, not a rotation or not a rigid motion).
 STATUSES: tuple[str, ...] = tuple(_native.KIND_NAMES)
 #: The most threads a call uses: the cores available to this process (larger ``workers``
 #: values are capped to it).
 MAX_WORKERS: int = int(_native.MAX_WORKERS)
+
+
+
+class Tolerances:
+    """The library's tolerances (``dual_euler::Tolerances``): the input checks, the case
+    distinctions a user may change and the exactness bound. A field not given keeps the
+    library's default for the call's float type (it depends on the machine epsilon ``eps``:
+    ``orthonormality``, ``determinant``, ``unit_norm`` ``max(1e-6, 1024 eps)``; ``parallel``,
+    ``rank``, ``dual_gimbal_lock`` ``sqrt(eps)``; ``gimbal_lock``, ``boundary`` ``16 eps``;
+    ``exact`` ``4096 eps``). Values are checked by the library (finite, non-negative) when the
+    object is made. Pass it as ``tolerances=`` to any decomposition, rate inversion or
+    trajectory function, or to :class:`ThreeC`; it pickles, compares and hashes by value.
+
+    >>> import dual_euler
+    >>> tol = dual_euler.Tolerances(gimbal_lock=1e-7)
+    >>> tol
+    Tolerances(gimbal_lock=1e-07)
+    >>> tol.values()["gimbal_lock"], tol.values()["exact"]  # given, and the float64 default
+    (1e-07, 9.094947017729282e-13)
+    >>> dual_euler.Tolerances(rank=-1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: tolerances: tolerance rank = -1 must be finite and non-negative
+    """
+
+    #: The fields, in the library's order.
+    FIELDS: tuple[str, ...] = tuple(_native.TOLERANCE_FIELDS)
+    __slots__ = ("_given",)
+
+    def __init__(self, **fields: float) -> None:
+        unknown = set(fields) - set(self.FIELDS)
+        if unknown:
+            raise TypeError(f"Tolerances: unknown fields {sorted(unknown)}")
+        given = {k: float(fields[k]) for k in self.FIELDS if fields.get(k) is not None}
+        object.__setattr__(self, "_given", given)
+        _native.resolve_tolerances(self._fields(), "float64")  # the library's check
+
+    @classmethod
+    def scipy(cls) -> "Tolerances":
+        """SciPy's gimbal-lock threshold (``sin(1e-7)`` on the middle angle), so that results
+        near a lock match ``Rotation.as_euler`` (the library's ``Tolerances::scipy``).
+
+        >>> import dual_euler
+        >>> dual_euler.Tolerances.scipy()
+        Tolerances(gimbal_lock=9.999999999999982e-08)
+        """
+        g = _native.scipy_tolerances()[cls.FIELDS.index("gimbal_lock")]
+        return cls(gimbal_lock=g)
+
+    def _fields(self) -> list:
+        return [self._given.get(k) for k in self.FIELDS]
+
+    def given(self) -> dict:
+        """The fields given (the others are the defaults of the call's float type)."""
+        return dict(self._given)
+
+    def values(self, dtype: Any = np.float64) -> dict:
+        """Every field as the library uses it for ``dtype`` (float64 or float32)."""
+        name = np.dtype(dtype).name
+        return dict(zip(self.FIELDS, _native.resolve_tolerances(self._fields(), name)))
+
+    def __getattr__(self, name: str) -> float:
+        if name in Tolerances.FIELDS:
+            return self.values()[name]
+        raise AttributeError(name)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Tolerances are immutable; make a new one")
+
+    def __reduce__(self) -> tuple:
+        return (_tolerances_from, (self.given(),))
+
+    def __eq__(self, other: Any) -> bool:
+        return isinstance(other, Tolerances) and other._given == self._given
+
+    def __hash__(self) -> int:
+        return hash(tuple(sorted(self._given.items())))
+
+    def __repr__(self) -> str:
+        return "Tolerances(" + ", ".join(f"{k}={v!r}" for k, v in self._given.items()) + ")"
+
+
+def _tolerances_from(given: dict) -> Tolerances:
+    return Tolerances(**given)
+
+
+def _tol(tolerances: Any) -> Any:
+    if tolerances is None:
+        return None
+    if not isinstance(tolerances, Tolerances):
+        raise TypeError(f"tolerances: expected a dual_euler.Tolerances, got {type(tolerances).__name__}")
+    return tolerances._fields()
 
 _STATUS_ARRAY = np.array(STATUSES)
 _RATE_ARRAY = np.array(_native.RATE_NAMES)
@@ -207,32 +302,98 @@ class JointRatesResult(NamedTuple):
 
 
 class FollowResult(NamedTuple):
-    """Angles along trajectories ``(..., T, 3)``, unwrapped, and the status of each frame."""
+    """Angles along trajectories ``(..., T, 3)``, unwrapped, and the status of each frame.
+    ``carry`` ``(..., 3)`` is each trajectory's state after its last frame (the last kept
+    answer, in radians; NaN when none): pass it as ``seed=`` to continue the trajectories
+    with their next frames, exactly as if both parts had been followed in one call."""
 
     angles: np.ndarray
     status: Any
+    carry: np.ndarray
 
 
 class FollowScrewResult(NamedTuple):
     """Angles and slides along trajectories ``(..., T, 3)`` each, the status of each frame
-    and, for a 3C robot, whether a solution within the joint limits was ``found``."""
+    and, for a 3C robot, whether a solution within the joint limits was ``found``. ``carry``
+    is each trajectory's state after its last frame, to pass as ``seed=`` (as in
+    :class:`FollowResult`)."""
 
     angles: np.ndarray
     slides: np.ndarray
     status: Any
     found: Any
+    carry: np.ndarray
+
+
+class PoseFitResult(NamedTuple):
+    """The nearest solution in the pose metric ``d^2 = |R_a - R_b|_F^2 + |t_a - t_b|^2 / L^2``
+    (the library's ``PoseFit``): ``angles`` and ``slides`` ``(..., 3)`` (for the 3C robot the
+    joint values), ``status`` the kind of the orientation-first answer (:func:`screw_angles`,
+    :meth:`ThreeC.inverse`; the fit runs only when it is ``"unreachable"``) or ``"invalid"``,
+    the metric ``distance`` of the solution's motion from the target and its
+    ``residual`` (largest entry of the difference of the 4x4 matrices), whether it is
+    ``exact``, whether a slide sits ``at_slide_bound`` (longer slides would come nearer), the
+    ``orientation_first_distance`` (never smaller than ``distance``) and the metric's
+    ``length`` ``L``."""
+
+    angles: np.ndarray
+    slides: np.ndarray
+    status: Any
+    distance: Any
+    residual: Any
+    exact: Any
+    at_slide_bound: Any
+    orientation_first_distance: Any
+    length: Any
+
+
+def _pose_fit_result(rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> PoseFitResult:
+    return PoseFitResult(
+        rec[:, :3].reshape(lead + (3,)),
+        rec[:, 3:6].reshape(lead + (3,)),
+        _status(codes, lead),
+        _scalar(rec[:, 6], lead),
+        _scalar(rec[:, 7], lead),
+        _flag(rec[:, 8], lead),
+        _flag(rec[:, 9], lead),
+        _scalar(rec[:, 10], lead),
+        _scalar(rec[:, 11], lead),
+    )
+
+
+def _optional_positive(x: Any, name: str) -> Any:
+    if x is None:
+        return None
+    if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: expected a number, got {x!r}")
+    return float(x)
 
 
 # --- arguments ------------------------------------------------------------------------------
 
 
-def _float_array(x: Any, name: str) -> np.ndarray:
+def _float_array(x: Any, name: str, keep_float32: bool = False) -> np.ndarray:
     a = np.asarray(x)
     # Signed and unsigned integers and floats; not bool, complex, strings or objects.
     if a.dtype.kind not in "iuf":
         raise TypeError(f"{name}: expected an array of real numbers, got dtype {a.dtype}")
+    dtype = np.float32 if keep_float32 and a.dtype == np.float32 else np.float64
     # asarray with order="C" keeps 0-d arrays 0-d (ascontiguousarray would make them 1-d).
-    return np.asarray(a, dtype=np.float64, order="C")
+    return np.asarray(a, dtype=dtype, order="C")
+
+
+def _data(x: Any, name: str) -> np.ndarray:
+    """A per-item argument: float32 stays float32 (the library's ``f32`` path), every other
+    real dtype becomes float64."""
+    return _float_array(x, name, keep_float32=True)
+
+
+def _unify(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The per-item arguments of one call in one float type: float32 when all are float32
+    (as numpy's promotion would give), else float64."""
+    if all(a.dtype == np.float32 for a in arrays):
+        return arrays
+    return tuple(np.asarray(a, dtype=np.float64) for a in arrays)
 
 
 def _items(a: np.ndarray, name: str, tail: tuple[int, ...]) -> tuple[np.ndarray, tuple[int, ...]]:
@@ -250,7 +411,7 @@ def _rotations(x: Any, name: str, scalar_first: Any) -> tuple[np.ndarray, tuple[
     sf = bool(scalar_first)
     if hasattr(x, "as_quat") and callable(x.as_quat) and not isinstance(x, np.ndarray):
         x, sf = x.as_quat(), False
-    a = _float_array(x, name)
+    a = _data(x, name)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         flat, lead = _items(a, name, (3, 3))
     elif a.ndim >= 1 and a.shape[-1] == 4:
@@ -260,6 +421,14 @@ def _rotations(x: Any, name: str, scalar_first: Any) -> tuple[np.ndarray, tuple[
             f"{name}: expected shape (..., 3, 3) (matrices) or (..., 4) (quaternions), got {a.shape}"
         )
     return flat, lead, sf
+
+
+def _as_rotation(quaternions: np.ndarray) -> Any:
+    """A SciPy ``Rotation`` of quaternions in SciPy's order (SciPy imported here, not when the
+    package is)."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_quat(quaternions)
 
 
 def _workers(workers: Any) -> int:
@@ -283,10 +452,10 @@ def _raise_first(failure: Any, name: str, lead: tuple[int, ...]) -> None:
 def _call(fn: Any, name: str, lead: tuple[int, ...], errors: Any, *args: Any) -> Any:
     """Calls a native function; raises on the first invalid item with ``errors="raise"``."""
     raise_ = _errors(errors)
-    rec, codes, failure = fn(*args)
+    rec, codes, failure, *rest = fn(*args)
     if raise_ and failure is not None:
         _raise_first(failure, name, lead)
-    return rec, codes
+    return (rec, codes, *rest)
 
 
 def _status(codes: np.ndarray, lead: tuple[int, ...], names: np.ndarray = _STATUS_ARRAY) -> Any:
@@ -329,7 +498,7 @@ def _lines(lines: Any) -> tuple[np.ndarray, np.ndarray]:
 
 def _pair(a: Any, b: Any, na: str, nb: str) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
     """Two ``(..., 3)`` arguments of the same shape, flat."""
-    x, y = _float_array(a, na), _float_array(b, nb)
+    x, y = _unify(_data(a, na), _data(b, nb))
     if x.shape != y.shape:
         raise ValueError(f"{na} and {nb} differ in shape: {x.shape} and {y.shape}")
     fx, lead = _items(x, na, (3,))
@@ -344,6 +513,20 @@ def _start(start: Any, size: int) -> Any:
     if s.shape != (size,):
         raise ValueError(f"start: expected {size} values, got {s.size}")
     return s.reshape(1, size)
+
+
+def _seed(seed: Any, lead: tuple[int, ...], size: int) -> Any:
+    """A previous result's ``carry``, one row per trajectory."""
+    if seed is None:
+        return None
+    s = _float_array(seed, "seed")
+    if s.shape != lead[:-1] + (size,):
+        raise ValueError(f"seed: expected shape {lead[:-1] + (size,)} (a carry), got {s.shape}")
+    return s.reshape(-1, size)
+
+
+def _carry(carry: np.ndarray, lead: tuple[int, ...]) -> np.ndarray:
+    return carry.reshape(lead[:-1] + carry.shape[-1:])
 
 
 def _trajectory(lead: tuple[int, ...], name: str) -> int:
@@ -364,6 +547,7 @@ def euler_angles(
     degrees: bool = False,
     scalar_first: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
 ) -> np.ndarray:
     """Euler angles of rotations in one of the 24 conventions: a drop-in for SciPy's
     ``Rotation.as_euler``.
@@ -396,7 +580,7 @@ def euler_angles(
     width = 6 if both else 3
     rec, _ = _call(
         _native.euler, "rotations", lead, errors,
-        flat, sf, str(convention), width, bool(degrees), _workers(workers),
+        flat, sf, str(convention), width, bool(degrees), _workers(workers), _tol(tolerances)
     )
     return rec.reshape(lead + ((2, 3) if both else (3,)))
 
@@ -409,6 +593,7 @@ def euler_decomposition(
     degrees: bool = False,
     scalar_first: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
 ) -> EulerResult:
     """Euler angles with the kind of each answer: both sets, the status (``"regular"``,
     ``"gimbal_lock"``, ``"invalid"``), the lock's combination and value (see
@@ -425,7 +610,7 @@ def euler_decomposition(
     flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
     rec, codes = _call(
         _native.euler, "rotations", lead, errors,
-        flat, sf, str(convention), 9, bool(degrees), _workers(workers),
+        flat, sf, str(convention), 9, bool(degrees), _workers(workers), _tol(tolerances)
     )
     return EulerResult(
         rec[:, :6].reshape(lead + (2, 3)),
@@ -443,9 +628,10 @@ def from_euler_angles(
     degrees: bool = False,
     quaternion: bool = False,
     scalar_first: bool = False,
+    as_rotation: bool = False,
     workers: int = 1,
     errors: str = "nan",
-) -> np.ndarray:
+) -> Any:
     """Rotation matrices ``(..., 3, 3)`` of Euler angles ``(..., 3)``, or quaternions
     ``(..., 4)`` with ``quaternion=True`` (SciPy's order unless ``scalar_first``): SciPy's
     ``Rotation.from_euler(convention, angles).as_matrix()``. Non-finite angles give NaN.
@@ -457,15 +643,32 @@ def from_euler_angles(
            [ 0.,  1.,  0.]])
     >>> np.round(dual_euler.from_euler_angles([90, 0, 0], "xyz", degrees=True, quaternion=True), 12)
     array([0.70710678, 0.        , 0.        , 0.70710678])
+
+    With ``as_rotation=True`` the answer is a SciPy ``Rotation`` (made by
+    ``Rotation.from_quat`` from our quaternions; SciPy is imported only then), as
+    ``Rotation.from_euler(convention, angles)`` gives; a ``Rotation`` holds no NaN frame, so a
+    non-finite angle raises (as with ``errors="raise"``):
+
+    >>> from scipy.spatial.transform import Rotation
+    >>> r = dual_euler.from_euler_angles([[10, 20, 30], [40, 50, 60]], "ZXZ", degrees=True, as_rotation=True)
+    >>> type(r).__name__, len(r)
+    ('Rotation', 2)
+    >>> s = Rotation.from_euler("ZXZ", [[10, 20, 30], [40, 50, 60]], degrees=True)  # SciPy's own
+    >>> float(np.abs((r.inv() * s).magnitude()).max()) < 1e-15
+    True
     """
-    a = _float_array(angles, "angles")
+    a = _data(angles, "angles")
     flat, lead = _items(a, "angles", (3,))
+    quaternion = bool(quaternion) or bool(as_rotation)
+    if as_rotation and _errors(errors) is False:
+        errors = "raise"  # a Rotation holds no NaN frame: the first invalid one raises
     rec, _ = _call(
         _native.compose_euler, "angles", lead, errors,
-        flat, str(convention), bool(quaternion), bool(scalar_first), bool(degrees),
-        _workers(workers),
+        flat, str(convention), quaternion, bool(scalar_first) and not as_rotation,
+        bool(degrees), _workers(workers),
     )
-    return rec.reshape(lead + ((4,) if quaternion else (3, 3)))
+    out = rec.reshape(lead + ((4,) if quaternion else (3, 3)))
+    return _as_rotation(out) if as_rotation else out
 
 
 def davenport_angles(
@@ -477,6 +680,7 @@ def davenport_angles(
     degrees: bool = False,
     scalar_first: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
 ) -> DavenportResult:
     """Generalized Euler angles about three arbitrary axes, both solution sets.
 
@@ -503,7 +707,7 @@ def davenport_angles(
     ax = _three_vectors(axes, "axes")
     rec, codes = _call(
         _native.davenport, "rotations", lead, errors,
-        flat, sf, ax, bool(extrinsic), bool(degrees), _workers(workers),
+        flat, sf, ax, bool(extrinsic), bool(degrees), _workers(workers), _tol(tolerances)
     )
     return DavenportResult(
         rec[:, :6].reshape(lead + (2, 3)),
@@ -522,12 +726,14 @@ def from_davenport_angles(
     degrees: bool = False,
     quaternion: bool = False,
     scalar_first: bool = False,
+    as_rotation: bool = False,
     workers: int = 1,
     errors: str = "nan",
-) -> np.ndarray:
+) -> Any:
     """Rotations of Davenport angles about any three non-zero axes: matrices ``(..., 3, 3)``
-    (quaternions ``(..., 4)`` with ``quaternion=True``). SciPy:
-    ``Rotation.from_davenport(axes, order, angles)``.
+    (quaternions ``(..., 4)`` with ``quaternion=True``, a SciPy ``Rotation`` with
+    ``as_rotation=True``). SciPy: ``Rotation.from_davenport(axes, order, angles)`` (orthogonal
+    consecutive axes only).
 
     >>> import numpy as np, dual_euler
     >>> r = dual_euler.from_davenport_angles([90, 0, 0], [[1, 0, 0], [0, 1, 0], [0, 0, 1]], degrees=True)
@@ -536,21 +742,25 @@ def from_davenport_angles(
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
-    a = _float_array(angles, "angles")
+    a = _data(angles, "angles")
     flat, lead = _items(a, "angles", (3,))
+    quaternion = bool(quaternion) or bool(as_rotation)
+    if as_rotation and _errors(errors) is False:
+        errors = "raise"  # a Rotation holds no NaN frame: the first invalid one raises
     rec, _ = _call(
         _native.compose_davenport, "angles", lead, errors,
-        flat, _three_vectors(axes, "axes"), bool(extrinsic), bool(quaternion),
-        bool(scalar_first), bool(degrees), _workers(workers),
+        flat, _three_vectors(axes, "axes"), bool(extrinsic), quaternion,
+        bool(scalar_first) and not as_rotation, bool(degrees), _workers(workers),
     )
-    return rec.reshape(lead + ((4,) if quaternion else (3, 3)))
+    out = rec.reshape(lead + ((4,) if quaternion else (3, 3)))
+    return _as_rotation(out) if as_rotation else out
 
 
 # --- rigid motions ----------------------------------------------------------------------------
 
 
 def dual_zxz_angles(
-    transforms: Any, *, degrees: bool = False, workers: int = 1, errors: str = "nan"
+    transforms: Any, *, degrees: bool = False, workers: int = 1, errors: str = "nan", tolerances: Any = None
 ) -> DualZxzResult:
     """Dual ZXZ Euler angles ``T = Z(b, sb) X(g, sg) Z(d, sd)`` of rigid motions
     ``(..., 4, 4)`` (see :class:`DualZxzResult`).
@@ -561,10 +771,10 @@ def dual_zxz_angles(
     >>> res.status, np.round(res.angles[0], 9), np.round(res.slides[0], 9)
     ('regular', array([10., 20., 30.]), array([1., 2., 3.]))
     """
-    a = _float_array(transforms, "transforms")
+    a = _data(transforms, "transforms")
     flat, lead = _items(a, "transforms", (4, 4))
     rec, codes = _call(
-        _native.dual_zxz, "transforms", lead, errors, flat, bool(degrees), _workers(workers)
+        _native.dual_zxz, "transforms", lead, errors, flat, bool(degrees), _workers(workers), _tol(tolerances)
     )
     return DualZxzResult(
         rec[:, :6].reshape(lead + (2, 3)),
@@ -620,6 +830,7 @@ def screw_angles(
     *,
     degrees: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
 ) -> ScrewResult:
     """Generalized dual Euler angles: three screws about three lines.
 
@@ -637,12 +848,12 @@ def screw_angles(
     >>> bool(np.allclose(dual_euler.from_screw_angles(res.angles, res.slides, lines), t))
     True
     """
-    a = _float_array(transforms, "transforms")
+    a = _data(transforms, "transforms")
     flat, lead = _items(a, "transforms", (4, 4))
     d, p = _lines(lines)
     rec, codes = _call(
         _native.screw_angles, "transforms", lead, errors,
-        flat, d, p, bool(degrees), _workers(workers),
+        flat, d, p, bool(degrees), _workers(workers), _tol(tolerances)
     )
     return ScrewResult(*_screw_result(rec, codes, lead))
 
@@ -671,6 +882,45 @@ def from_screw_angles(
         fa, fs, d, p, bool(degrees), _workers(workers),
     )
     return rec.reshape(lead + (4, 4))
+
+
+def nearest_in_pose(
+    transforms: Any,
+    lines: Any,
+    *,
+    length: Any = None,
+    max_slide: Any = None,
+    degrees: bool = False,
+    workers: int = 1,
+    errors: str = "nan",
+    tolerances: Any = None,
+) -> PoseFitResult:
+    """The screws about three lines whose motion is nearest each of ``transforms``
+    ``(..., 4, 4)`` in the pose metric (the library's ``GeneralizedDualSolver::
+    nearest_in_pose``): the exact solution when there is one, else the nearest fit with slides
+    at most ``max_slide`` long (see :class:`PoseFitResult`). ``length`` is the metric's ``L``
+    (default: ``1 +`` the problem's lengths, per motion); ``max_slide`` defaults to ``1024 L``.
+    :func:`screw_angles` answers an unreachable motion orientation first instead.
+
+    >>> import numpy as np, dual_euler
+    >>> lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 0], [0, 1, 0]), ([0, 1, 1], [1, 0, 0])]
+    >>> t = dual_euler.from_screw_angles([0.1, 0.2, 0.3], [1, 2, 3], lines)
+    >>> fit = dual_euler.nearest_in_pose(t, lines)
+    >>> fit.status, fit.exact, fit.distance < 1e-12
+    ('regular', True, True)
+    >>> bool(np.allclose(dual_euler.from_screw_angles(fit.angles, fit.slides, lines), t))
+    True
+    """
+    a = _data(transforms, "transforms")
+    flat, lead = _items(a, "transforms", (4, 4))
+    d, p = _lines(lines)
+    rec, codes = _call(
+        _native.screw_nearest_in_pose, "transforms", lead, errors,
+        flat, d, p, _optional_positive(length, "length"),
+        _optional_positive(max_slide, "max_slide"), bool(degrees), _workers(workers),
+        _tol(tolerances),
+    )
+    return _pose_fit_result(rec, codes, lead)
 
 
 # --- rates ------------------------------------------------------------------------------------
@@ -722,6 +972,7 @@ def angle_rates(
     degrees: bool = False,
     workers: int = 1,
     errors: str = "nan",
+    tolerances: Any = None,
 ) -> RatesResult:
     """Angle rates for angular velocities ``omega`` ``(..., 3)`` at ``angles`` ``(..., 3)``
     (the inverse of :func:`angular_velocity`; see :class:`RatesResult` for singular frames).
@@ -739,7 +990,7 @@ def angle_rates(
     conv, ax = _rate_axes(convention, axes)
     rec, codes = _call(
         _native.angle_rates, "angles", lead, errors,
-        fa, fw, conv, ax, bool(extrinsic), bool(body), bool(degrees), _workers(workers),
+        fa, fw, conv, ax, bool(extrinsic), bool(body), bool(degrees), _workers(workers), _tol(tolerances)
     )
     return RatesResult(
         rec[:, :3].reshape(lead + (3,)),
@@ -784,6 +1035,7 @@ def screw_twist(
     fra, frs, lead_r = _pair(angle_rates, slide_rates, "angle_rates", "slide_rates")
     if lead_r != lead:
         raise ValueError(f"joint values and rates differ in shape: {lead} and {lead_r}")
+    fa, fs, fra, frs = _unify(fa, fs, fra, frs)
     d, p = _lines(lines)
     rec, _ = _call(
         _native.screw_twist, "angles", lead, errors,
@@ -802,6 +1054,7 @@ def screw_joint_rates(
     degrees: bool = False,
     workers: int = 1,
     errors: str = "nan",
+    tolerances: Any = None,
 ) -> JointRatesResult:
     """Angle and slide rates of screws about three lines for twists ``(omega, velocity)``
     (the inverse of :func:`screw_twist`).
@@ -816,10 +1069,11 @@ def screw_joint_rates(
     fw, fv, lead_t = _pair(omega, velocity, "omega", "velocity")
     if lead_t != lead:
         raise ValueError(f"joint values and twists differ in shape: {lead} and {lead_t}")
+    fa, fs, fw, fv = _unify(fa, fs, fw, fv)
     d, p = _lines(lines)
     rec, codes = _call(
         _native.screw_joint_rates, "angles", lead, errors,
-        fa, fs, fw, fv, d, p, bool(degrees), _workers(workers),
+        fa, fs, fw, fv, d, p, bool(degrees), _workers(workers), _tol(tolerances)
     )
     return _joint_rates_result(rec, codes, lead)
 
@@ -835,6 +1089,8 @@ def follow_euler(
     degrees: bool = False,
     scalar_first: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
+    seed: Any = None,
 ) -> FollowResult:
     """Euler angles along trajectories ``(..., T, 3, 3)`` (or ``(..., T, 4)``, a ``Rotation``
     of ``T`` frames): each frame's set nearest the previous frame's, unwrapped (no ``2 pi``
@@ -850,11 +1106,12 @@ def follow_euler(
     """
     flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
     length = _trajectory(lead, "rotations")
-    rec, codes = _call(
+    rec, codes, carry = _call(
         _native.follow_euler_frames, "rotations", lead, errors,
-        flat, sf, str(convention), length, _start(start, 3), bool(degrees),
+        flat, sf, str(convention), length, _start(start, 3), bool(degrees), _tol(tolerances),
+        _seed(seed, lead, 3),
     )
-    return FollowResult(rec.reshape(lead + (3,)), _status(codes, lead))
+    return FollowResult(rec.reshape(lead + (3,)), _status(codes, lead), _carry(carry, lead))
 
 
 def follow_davenport(
@@ -866,6 +1123,8 @@ def follow_davenport(
     degrees: bool = False,
     scalar_first: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
+    seed: Any = None,
 ) -> FollowResult:
     """Davenport angles along trajectories, as :func:`follow_euler` (an unreachable frame
     gives its nearest set).
@@ -879,12 +1138,12 @@ def follow_davenport(
     """
     flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
     length = _trajectory(lead, "rotations")
-    rec, codes = _call(
+    rec, codes, carry = _call(
         _native.follow_davenport_frames, "rotations", lead, errors,
         flat, sf, _three_vectors(axes, "axes"), bool(extrinsic), length, _start(start, 3),
-        bool(degrees),
+        bool(degrees), _tol(tolerances), _seed(seed, lead, 3),
     )
-    return FollowResult(rec.reshape(lead + (3,)), _status(codes, lead))
+    return FollowResult(rec.reshape(lead + (3,)), _status(codes, lead), _carry(carry, lead))
 
 
 def _joint_start(start: Any) -> Any:
@@ -904,6 +1163,8 @@ def follow_screws(
     *,
     degrees: bool = False,
     errors: str = "nan",
+    tolerances: Any = None,
+    seed: Any = None,
 ) -> FollowScrewResult:
     """Screws about three lines along trajectories ``(..., T, 4, 4)``: angles nearest the
     previous frame's, unwrapped; undetermined slides (double root, lock) nearest the previous
@@ -917,19 +1178,21 @@ def follow_screws(
     >>> bool(np.allclose(res.angles, a) and np.allclose(res.slides, s))
     True
     """
-    x = _float_array(transforms, "transforms")
+    x = _data(transforms, "transforms")
     flat, lead = _items(x, "transforms", (4, 4))
     length = _trajectory(lead, "transforms")
     d, p = _lines(lines)
-    rec, codes = _call(
+    rec, codes, carry = _call(
         _native.follow_screw_frames, "transforms", lead, errors,
-        flat, d, p, length, _joint_start(start), bool(degrees),
+        flat, d, p, length, _joint_start(start), bool(degrees), _tol(tolerances),
+        _seed(seed, lead, 6),
     )
     return FollowScrewResult(
         rec[:, :3].reshape(lead + (3,)),
         rec[:, 3:6].reshape(lead + (3,)),
         _status(codes, lead),
         np.ones(lead, dtype=bool) if lead else True,
+        _carry(carry, lead),
     )
 
 
@@ -938,8 +1201,8 @@ def follow_screws(
 _DESCRIPTION_KEYS = {"degrees", "links", "base", "tool", "offsets", "limits"}
 
 
-def _three_c_from_description(description: dict) -> "ThreeC":
-    return ThreeC.from_description(description)
+def _three_c_from_description(description: dict, tolerances: Any = None) -> "ThreeC":
+    return ThreeC.from_description(description, tolerances=tolerances)
 
 
 class ThreeC:
@@ -981,6 +1244,8 @@ class ThreeC:
         offsets: Any = None,
         limits: Any = None,
         degrees: bool = False,
+        *,
+        tolerances: Any = None,
     ) -> None:
         lk = _float_array(links, "links")
         if lk.shape != (3, 2):
@@ -1014,7 +1279,8 @@ class ThreeC:
                             raise ValueError(f"limits[{i}].{key}: expected (min, max)")
                         lim[i, 2 * j : 2 * j + 2] = r
         self._parts = (lk, b, t, off, lim, bool(degrees))
-        self._native = _native.NativeThreeC(lk, b, t, off, lim, bool(degrees))
+        self._tolerances = tolerances
+        self._native = _native.NativeThreeC(lk, b, t, off, lim, bool(degrees), _tol(tolerances))
 
     # -- descriptions and pickling
 
@@ -1045,7 +1311,7 @@ class ThreeC:
         return d
 
     @classmethod
-    def from_description(cls, description: dict) -> "ThreeC":
+    def from_description(cls, description: dict, *, tolerances: Any = None) -> "ThreeC":
         """A robot from a description (a dict of the robot-file form: ``links`` as
         ``{"alpha", "a"}`` dicts, optional ``degrees``, ``base``, ``tool``, ``offsets``,
         ``limits``); unknown keys are refused, as the CLI refuses them.
@@ -1070,22 +1336,36 @@ class ThreeC:
             offsets=description.get("offsets"),
             limits=description.get("limits"),
             degrees=bool(description.get("degrees", False)),
+            tolerances=tolerances,
         )
 
     @classmethod
-    def from_file(cls, path: Any) -> "ThreeC":
-        """A robot from a TOML (Python 3.11 or later) or JSON robot file, as the CLI reads."""
+    def from_file(cls, path: Any, *, tolerances: Any = None) -> "ThreeC":
+        """A robot from a TOML (Python 3.11 or later) or JSON robot file, as the CLI reads.
+
+        >>> import json, os, tempfile, dual_euler
+        >>> path = os.path.join(tempfile.mkdtemp(), "robot.json")
+        >>> with open(path, "w") as f:
+        ...     json.dump({"links": [{"alpha": 0.5, "a": 1}, {"alpha": 0.2, "a": 2}, {"alpha": 0, "a": 0}]}, f)
+        >>> dual_euler.ThreeC.from_file(path).forward([0, 0, 0], [0, 0, 0])[:3, 3]
+        array([3., 0., 0.])
+        """
         path = os.fspath(path)
         if str(path).endswith(".json"):
             with open(path, encoding="utf-8") as f:
-                return cls.from_description(json.load(f))
+                return cls.from_description(json.load(f), tolerances=tolerances)
         import tomllib  # Python 3.11+
 
         with open(path, "rb") as f:
-            return cls.from_description(tomllib.load(f))
+            return cls.from_description(tomllib.load(f), tolerances=tolerances)
+
+    @property
+    def tolerances(self) -> Any:
+        """The :class:`Tolerances` the robot was made with (``None``: the defaults)."""
+        return self._tolerances
 
     def __reduce__(self) -> tuple:
-        return (_three_c_from_description, (self.description(),))
+        return (_three_c_from_description, (self.description(), self._tolerances))
 
     def __repr__(self) -> str:
         return f"ThreeC.from_description({self.description()!r})"
@@ -1124,7 +1404,7 @@ class ThreeC:
         >>> ik.reasons[1]  # doctest: +ELLIPSIS
         'theta1 = -97.70... deg is outside [0, 90] deg'
         """
-        x = _float_array(poses, "poses")
+        x = _data(poses, "poses")
         flat, lead = _items(x, "poses", (4, 4))
         raise_ = _errors(errors)
         (rec, codes, failure), dropped = self._native.inverse(flat, bool(degrees), _workers(workers))
@@ -1138,6 +1418,41 @@ class ThreeC:
             (rec[:, 19:21] == 1.0).reshape(lead + (2,)),
             reasons.reshape(lead + (2,)),
         )
+
+    def nearest_in_pose(
+        self,
+        poses: Any,
+        *,
+        length: Any = None,
+        max_slide: Any = None,
+        degrees: bool = False,
+        workers: int = 1,
+        errors: str = "nan",
+    ) -> PoseFitResult:
+        """The joint values whose pose is nearest each of ``poses`` ``(..., 4, 4)`` in the pose
+        metric (the library's ``ThreeC::nearest_in_pose``; joint limits are not applied), as
+        :func:`nearest_in_pose`. For the robot with links ``(0.1, 1), (0.2, 1), (0.3, 1)`` the
+        identity pose is unreachable: orientation first it is off by 1.0 in the translation,
+        in the pose metric by less than 1e-6.
+
+        >>> import numpy as np, dual_euler
+        >>> robot = dual_euler.ThreeC([[0.1, 1], [0.2, 1], [0.3, 1]])
+        >>> fit = robot.nearest_in_pose(np.eye(4))
+        >>> fit.status, fit.exact, fit.at_slide_bound
+        ('unreachable', False, True)
+        >>> bool(fit.distance < 1e-6 < 0.2 < fit.orientation_first_distance), float(fit.length)
+        (True, 4.0)
+        >>> bool(np.abs(robot.forward(fit.angles, fit.slides) - np.eye(4)).max() < 1e-6)
+        True
+        """
+        x = _data(poses, "poses")
+        flat, lead = _items(x, "poses", (4, 4))
+        rec, codes = _call(
+            self._native.nearest_in_pose, "poses", lead, errors,
+            flat, _optional_positive(length, "length"),
+            _optional_positive(max_slide, "max_slide"), bool(degrees), _workers(workers),
+        )
+        return _pose_fit_result(rec, codes, lead)
 
     def twist(
         self,
@@ -1155,6 +1470,7 @@ class ThreeC:
         fra, frs, lead_r = _pair(angle_rates, slide_rates, "angle_rates", "slide_rates")
         if lead_r != lead:
             raise ValueError(f"joint values and rates differ in shape: {lead} and {lead_r}")
+        fa, fs, fra, frs = _unify(fa, fs, fra, frs)
         rec, _ = _call(
             self._native.twist, "angles", lead, errors,
             fa, fs, fra, frs, bool(degrees), _workers(workers),
@@ -1185,6 +1501,7 @@ class ThreeC:
         fw, fv, lead_t = _pair(omega, velocity, "omega", "velocity")
         if lead_t != lead:
             raise ValueError(f"joint values and twists differ in shape: {lead} and {lead_t}")
+        fa, fs, fw, fv = _unify(fa, fs, fw, fv)
         rec, codes = _call(
             self._native.joint_rates, "angles", lead, errors,
             fa, fs, fw, fv, bool(degrees), _workers(workers),
@@ -1192,7 +1509,13 @@ class ThreeC:
         return _joint_rates_result(rec, codes, lead)
 
     def follow(
-        self, poses: Any, start: Any = None, *, degrees: bool = False, errors: str = "nan"
+        self,
+        poses: Any,
+        start: Any = None,
+        *,
+        degrees: bool = False,
+        errors: str = "nan",
+        seed: Any = None,
     ) -> FollowScrewResult:
         """Joint values along trajectories of poses ``(..., T, 4, 4)``: the solution nearest
         the previous frame's within the joint limits, unwrapped (``found`` is False, and the
@@ -1207,16 +1530,17 @@ class ThreeC:
         >>> bool(np.allclose(res.angles, a) and np.allclose(res.slides, s)), bool(res.found.all())
         (True, True)
         """
-        x = _float_array(poses, "poses")
+        x = _data(poses, "poses")
         flat, lead = _items(x, "poses", (4, 4))
         length = _trajectory(lead, "poses")
-        rec, codes = _call(
+        rec, codes, carry = _call(
             self._native.follow, "poses", lead, errors,
-            flat, length, _joint_start(start), bool(degrees),
+            flat, length, _joint_start(start), bool(degrees), _seed(seed, lead, 7),
         )
         return FollowScrewResult(
             rec[:, :3].reshape(lead + (3,)),
             rec[:, 3:6].reshape(lead + (3,)),
             _status(codes, lead),
             (rec[:, 6] == 1.0).reshape(lead),
+            _carry(carry, lead),
         )

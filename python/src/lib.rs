@@ -1,4 +1,5 @@
-//! The native half of the Python package `dual_euler`: flat, contiguous float64 arrays in, numpy
+//! The native half of the Python package `dual_euler`: flat, contiguous float64 or float32
+//! arrays in (the library's `f64` or `f32` instantiation), numpy
 //! arrays out, through the core library's entry points with the GIL released. Shapes, dtypes,
 //! SciPy objects and the result objects are handled by the Python half
 //! (`dual_euler/__init__.py`).
@@ -8,9 +9,9 @@
 
 use dual_euler::euler::Combination;
 use dual_euler::screw::Line;
-use dual_euler::{Error, Kind};
-use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, Unit, Vector3};
-use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use dual_euler::{Error, Kind, Tolerances};
+use nalgebra::{Matrix3, Matrix4, Quaternion, RealField, Rotation3, Unit, Vector3};
+use numpy::{PyArrayDescrMethods, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -19,15 +20,62 @@ mod robot;
 mod rotations;
 mod run;
 
+/// The scalar types the package computes in: `f64`, and `f32` through the library's `f32`
+/// instantiation (float32 in, float32 out).
+pub trait Real: RealField + Copy + numpy::Element + bytemuck::Pod + Send + Sync {
+    /// The value in float64 (exact).
+    fn f64(self) -> f64;
+}
+impl Real for f32 {
+    fn f64(self) -> f64 {
+        f64::from(self)
+    }
+}
+impl Real for f64 {
+    fn f64(self) -> f64 {
+        self
+    }
+}
+
+/// `x` (a parameter given in float64: an axis, a line, a start, a tolerance) in `T`.
+fn cv<T: Real>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// Whether a per-item array is float32 (the Python half passes float32 or float64 only).
+fn is_f32(a: &Bound<'_, PyAny>) -> PyResult<bool> {
+    let arr = a
+        .cast::<PyUntypedArray>()
+        .map_err(|_| PyValueError::new_err("internal: expected a numpy array"))?;
+    Ok(arr.dtype().is_equiv_to(&numpy::dtype::<f32>(a.py())))
+}
+
+/// Calls `$f::<f32>` or `$f::<f64>` after the dtype of the per-item array `$a`.
+macro_rules! by_dtype {
+    ($a:expr, $f:ident ( $($x:expr),* $(,)? )) => {
+        if crate::is_f32(&$a)? { $f::<f32>($($x),*) } else { $f::<f64>($($x),*) }
+    };
+}
+pub(crate) use by_dtype;
+
+/// A per-item array in the scalar type of the call.
+fn typed<'py, T: Real>(a: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyArray2<'py, T>> {
+    a.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "internal: {what}: expected a 2-d array of the call's float type"
+        ))
+    })
+}
+
 fn value_error(what: &str, e: Error) -> PyErr {
     PyValueError::new_err(format!("{what}: {e}"))
 }
 
-/// A contiguous (N, K) float64 array as N items of K values.
-fn rows<'a, const K: usize>(
-    a: &'a PyReadonlyArray2<'_, f64>,
+/// A contiguous (N, K) array as N items of K values.
+fn rows<'a, T: Real, const K: usize>(
+    a: &'a PyReadonlyArray2<'_, T>,
     what: &str,
-) -> PyResult<&'a [[f64; K]]> {
+) -> PyResult<&'a [[T; K]]> {
     if a.shape()[1] != K {
         return Err(PyValueError::new_err(format!(
             "{what}: expected {K} values per item"
@@ -50,29 +98,106 @@ fn same_len(a: usize, b: usize, what: &str) -> PyResult<()> {
     }
 }
 
-fn three_vectors(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<[Vector3<f64>; 3]> {
-    let r = rows::<3>(a, what)?;
+fn three_vectors<T: Real>(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<[Vector3<T>; 3]> {
+    let r = rows::<f64, 3>(a, what)?;
     if r.len() != 3 {
         return Err(PyValueError::new_err(format!(
             "{what}: expected 3 vectors, got {}",
             r.len()
         )));
     }
-    Ok([0, 1, 2].map(|i| Vector3::from(r[i])))
+    Ok([0, 1, 2].map(|i| Vector3::from(r[i].map(cv::<T>))))
 }
 
 /// Three lines from their directions and points.
-fn lines(
+fn lines<T: Real>(
     directions: &PyReadonlyArray2<'_, f64>,
     points: &PyReadonlyArray2<'_, f64>,
-) -> PyResult<[Line<f64>; 3]> {
-    let d = three_vectors(directions, "lines")?;
-    let p = three_vectors(points, "lines")?;
+) -> PyResult<[Line<T>; 3]> {
+    let d = three_vectors::<T>(directions, "lines")?;
+    let p = three_vectors::<T>(points, "lines")?;
     let mut lines = [Line::z_axis(); 3];
     for i in 0..3 {
         lines[i] = Line::new(d[i], p[i]).map_err(|e| value_error(&format!("lines[{i}]"), e))?;
     }
     Ok(lines)
+}
+
+/// The tolerance fields, in the order the Python half passes them.
+pub const TOLERANCE_FIELDS: [&str; 9] = [
+    "orthonormality",
+    "determinant",
+    "unit_norm",
+    "parallel",
+    "rank",
+    "dual_gimbal_lock",
+    "gimbal_lock",
+    "boundary",
+    "exact",
+];
+
+/// The library's `Tolerances<T>`: its defaults for `T`, with the fields given (in
+/// [`TOLERANCE_FIELDS`] order, `None` for the default) replaced, validated by the library.
+fn tolerances<T: Real>(given: &Option<Vec<Option<f64>>>) -> PyResult<Tolerances<T>> {
+    let mut t = Tolerances::<T>::default();
+    let Some(g) = given else { return Ok(t) };
+    if g.len() != TOLERANCE_FIELDS.len() {
+        return Err(PyValueError::new_err("internal: tolerance fields"));
+    }
+    let fields = [
+        &mut t.orthonormality,
+        &mut t.determinant,
+        &mut t.unit_norm,
+        &mut t.parallel,
+        &mut t.rank,
+        &mut t.dual_gimbal_lock,
+        &mut t.gimbal_lock,
+        &mut t.boundary,
+        &mut t.exact,
+    ];
+    for (f, v) in fields.into_iter().zip(g) {
+        if let Some(v) = v {
+            *f = cv(*v);
+        }
+    }
+    t.validate().map_err(|e| value_error("tolerances", e))
+}
+
+fn tolerance_values<T: Real>(t: &Tolerances<T>) -> Vec<f64> {
+    [
+        t.orthonormality,
+        t.determinant,
+        t.unit_norm,
+        t.parallel,
+        t.rank,
+        t.dual_gimbal_lock,
+        t.gimbal_lock,
+        t.boundary,
+        t.exact,
+    ]
+    .iter()
+    .map(|x| x.f64())
+    .collect()
+}
+
+/// The tolerances in effect for `given` (defaults of `dtype` "float32" or "float64" for the
+/// fields not given), after the library's validation; raises `ValueError` when invalid.
+#[pyfunction]
+#[pyo3(signature = (given, dtype = "float64"))]
+fn resolve_tolerances(given: Option<Vec<Option<f64>>>, dtype: &str) -> PyResult<Vec<f64>> {
+    match dtype {
+        "float64" => Ok(tolerance_values(&tolerances::<f64>(&given)?)),
+        "float32" => Ok(tolerance_values(&tolerances::<f32>(&given)?)),
+        d => Err(PyValueError::new_err(format!(
+            "dtype: expected 'float32' or 'float64', got {d:?}"
+        ))),
+    }
+}
+
+/// `Tolerances::scipy()` (SciPy's gimbal-lock threshold), in float64.
+#[pyfunction]
+fn scipy_tolerances() -> Vec<f64> {
+    tolerance_values(&Tolerances::<f64>::scipy())
 }
 
 /// Angles in and out: radians, or degrees with `degrees = true`.
@@ -82,19 +207,27 @@ struct Units {
 }
 
 impl Units {
-    fn out(self, x: f64) -> f64 {
-        if self.degrees { x.to_degrees() } else { x }
+    fn out<T: Real>(self, x: T) -> T {
+        if self.degrees {
+            x * cv::<T>(180.0 / core::f64::consts::PI)
+        } else {
+            x
+        }
     }
-    fn inp(self, x: f64) -> f64 {
-        if self.degrees { x.to_radians() } else { x }
+    fn inp<T: Real>(self, x: T) -> T {
+        if self.degrees {
+            x * cv::<T>(core::f64::consts::PI / 180.0)
+        } else {
+            x
+        }
     }
-    fn inp3(self, a: &[f64; 3]) -> [f64; 3] {
+    fn inp3<T: Real>(self, a: &[T; 3]) -> [T; 3] {
         a.map(|x| self.inp(x))
     }
 }
 
 /// `Error::NonFinite` for the first non-finite value.
-fn finite(values: &[f64], what: &'static str) -> Result<(), Error> {
+fn finite<T: Real>(values: &[T], what: &'static str) -> Result<(), Error> {
     match values.iter().position(|x| !x.is_finite()) {
         Some(index) => Err(Error::NonFinite { what, index }),
         None => Ok(()),
@@ -104,17 +237,17 @@ fn finite(values: &[f64], what: &'static str) -> Result<(), Error> {
 /// Rotations given as row-major matrices `(N, 9)` or quaternions `(N, 4)` (SciPy's `[x, y, z,
 /// w]`, or `[w, x, y, z]` with `scalar_first`).
 #[derive(Clone, Copy)]
-enum Rotations<'a> {
-    Matrices(&'a [[f64; 9]]),
-    Quaternions(&'a [[f64; 4]], bool),
+enum Rotations<'a, T> {
+    Matrices(&'a [[T; 9]]),
+    Quaternions(&'a [[T; 4]], bool),
 }
 
-impl<'a> Rotations<'a> {
-    fn new(a: &'a PyReadonlyArray2<'_, f64>, scalar_first: bool) -> PyResult<Self> {
+impl<'a, T: Real> Rotations<'a, T> {
+    fn new(a: &'a PyReadonlyArray2<'_, T>, scalar_first: bool) -> PyResult<Self> {
         match a.shape()[1] {
-            9 => Ok(Rotations::Matrices(rows::<9>(a, "rotations")?)),
+            9 => Ok(Rotations::Matrices(rows::<T, 9>(a, "rotations")?)),
             4 => Ok(Rotations::Quaternions(
-                rows::<4>(a, "rotations")?,
+                rows::<T, 4>(a, "rotations")?,
                 scalar_first,
             )),
             k => Err(PyValueError::new_err(format!(
@@ -130,11 +263,11 @@ impl<'a> Rotations<'a> {
         }
     }
 
-    fn matrix(m: &[f64; 9]) -> Matrix3<f64> {
+    fn matrix(m: &[T; 9]) -> Matrix3<T> {
         Matrix3::from_row_slice(m)
     }
 
-    fn quaternion(q: &[f64; 4], scalar_first: bool) -> Quaternion<f64> {
+    fn quaternion(q: &[T; 4], scalar_first: bool) -> Quaternion<T> {
         if scalar_first {
             Quaternion::new(q[0], q[1], q[2], q[3])
         } else {
@@ -143,11 +276,7 @@ impl<'a> Rotations<'a> {
     }
 
     /// Item `i` checked (matrix: a rotation within the tolerances; quaternion: of unit norm).
-    fn rotation(
-        &self,
-        i: usize,
-        tol: &dual_euler::Tolerances<f64>,
-    ) -> Result<Rotation3<f64>, Error> {
+    fn rotation(&self, i: usize, tol: &Tolerances<T>) -> Result<Rotation3<T>, Error> {
         match self {
             Rotations::Matrices(m) => {
                 dual_euler::rotation::check_rotation(&Self::matrix(&m[i]), tol)
@@ -160,27 +289,36 @@ impl<'a> Rotations<'a> {
     }
 }
 
-fn matrix4(m: &[f64; 16]) -> Matrix4<f64> {
+fn matrix4<T: Real>(m: &[T; 16]) -> Matrix4<T> {
     Matrix4::from_row_slice(m)
 }
 
-fn store_matrix4(h: &Matrix4<f64>, rec: &mut [f64]) {
+fn store_matrix4<T: Real>(h: &Matrix4<T>, rec: &mut [T]) {
     for (k, v) in rec.iter_mut().enumerate().take(16) {
         *v = h[(k / 4, k % 4)];
     }
 }
 
 /// The lock's combination as a record value: `0` none, `1` sum, `2` difference.
-fn combination_code(c: Option<Combination>) -> f64 {
+fn combination_code<T: Real>(c: Option<Combination>) -> T {
     match c {
-        None => 0.0,
-        Some(Combination::Sum) => 1.0,
-        Some(Combination::Difference) => 2.0,
+        None => T::zero(),
+        Some(Combination::Sum) => T::one(),
+        Some(Combination::Difference) => cv(2.0),
     }
 }
 
+/// A flag as a record value.
+fn flag<T: Real>(b: bool) -> T {
+    if b { T::one() } else { T::zero() }
+}
+
+fn nan<T: Real>() -> T {
+    T::zero() / T::zero()
+}
+
 /// Unit vectors of three axes (any non-zero length).
-fn unit_axes(axes: &[Vector3<f64>; 3]) -> PyResult<[Unit<Vector3<f64>>; 3]> {
+fn unit_axes<T: Real>(axes: &[Vector3<T>; 3]) -> PyResult<[Unit<Vector3<T>>; 3]> {
     let mut out = [Vector3::x_axis(); 3];
     for (i, a) in axes.iter().enumerate() {
         out[i] = dual_euler::rotation::unit_axis(a, i).map_err(|e| value_error("axes", e))?;
@@ -188,11 +326,13 @@ fn unit_axes(axes: &[Vector3<f64>; 3]) -> PyResult<[Unit<Vector3<f64>>; 3]> {
     Ok(out)
 }
 
-/// The kinds, indexed by the kind codes the functions return (the library's order), then
-/// `invalid`.
+/// The kinds, indexed by the kind codes the functions return (the library's order), with
+/// `invalid` at the code of failed items (the library's own `invalid` kind when it has one).
 fn kind_names() -> Vec<&'static str> {
     let mut names: Vec<&'static str> = Kind::ALL.iter().map(|k| k.name()).collect();
-    names.push("invalid");
+    if !names.contains(&"invalid") {
+        names.push("invalid");
+    }
     names
 }
 
@@ -201,9 +341,12 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rotations::register(m)?;
     motions::register(m)?;
     m.add_class::<robot::NativeThreeC>()?;
+    m.add_function(wrap_pyfunction!(resolve_tolerances, m)?)?;
+    m.add_function(wrap_pyfunction!(scipy_tolerances, m)?)?;
+    m.add("TOLERANCE_FIELDS", TOLERANCE_FIELDS.to_vec())?;
     m.add("KIND_NAMES", kind_names())?;
-    m.add("INVALID", run::INVALID)?;
-    m.add("RATE_NAMES", rotations::RATE_NAMES.to_vec())?;
+    m.add("INVALID", run::invalid())?;
+    m.add("RATE_NAMES", rotations::rate_names())?;
     m.add("MAX_WORKERS", run::max_workers())?;
     Ok(())
 }

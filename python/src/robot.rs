@@ -1,17 +1,23 @@
-//! The 3C robot (the Python class `ThreeC` wraps it): built from its description (the one the
-//! CLI reads from robot files), forward and inverse kinematics with the limits' dropped
-//! solutions and their reasons, rates both ways and trajectory following.
+//! The 3C robot (the Python class `ThreeC` wraps it): built from the parts of its description
+//! (the one the CLI reads from robot files), forward and inverse kinematics with the limits'
+//! dropped solutions and their reasons, rates both ways, trajectory following and the nearest
+//! joint values in the pose metric. The robot is built in `f64` and in `f32` (float32 calls).
 
-use crate::motions::{DUAL, dual_record, joint_rates_record, start6, twist_record};
-use crate::rotations::follow_frames;
-use crate::run::{Out, compute, threads};
-use crate::{Units, matrix4, rows, same_len, store_matrix4, value_error};
-use dual_euler::continuity::follow_three_c;
-use dual_euler::three_c::{
-    Checked, JointLimit, Joints, Link, RobotDescription, ThreeC as Robot, Variable,
+use crate::motions::{
+    DUAL, FIT, Metric, Tol, dual_record, fit_record, joint_rates_record, start6, twist_record,
 };
+use crate::rotations::{FollowOut, follow_frames};
+use crate::run::{Out, compute, threads};
+use crate::{
+    Real, Units, by_dtype, cv, flag, matrix4, nan, rows, same_len, store_matrix4, tolerances,
+    typed, value_error,
+};
+use dual_euler::continuity::follow_three_c;
+use dual_euler::nearest::PoseMetric;
+use dual_euler::screw::check_rigid;
+use dual_euler::three_c::{Checked, JointLimit, Joints, Link, ThreeC as Robot, Variable};
 use dual_euler::{Error, Tolerances};
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Matrix4, Vector3};
 use numpy::PyReadonlyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -26,9 +32,40 @@ const INVERSE: usize = DUAL + 12;
 /// One dropped solution: flat index, solution slot and the library's reason.
 type Reason = (usize, usize, String);
 
+/// The parts of a robot's description, in float64 (`limits` NaN pairs are no limit).
+struct Parts {
+    links: [[f64; 2]; 3],
+    base: Option<[[f64; 4]; 4]>,
+    tool: Option<[[f64; 4]; 4]>,
+    offsets: Option<[[f64; 3]; 2]>,
+    limits: Option<[[f64; 4]; 3]>,
+    degrees: bool,
+}
+
 #[pyclass(name = "NativeThreeC", module = "dual_euler._native", frozen)]
 pub struct NativeThreeC {
     robot: Robot<f64>,
+    /// The same robot in `f32`, or why it cannot be built there (its tolerances are looser).
+    robot32: Result<Robot<f32>, String>,
+}
+
+/// The robot of a scalar type.
+pub trait Scalar: Real {
+    fn robot(n: &NativeThreeC) -> PyResult<&Robot<Self>>;
+}
+
+impl Scalar for f64 {
+    fn robot(n: &NativeThreeC) -> PyResult<&Robot<f64>> {
+        Ok(&n.robot)
+    }
+}
+
+impl Scalar for f32 {
+    fn robot(n: &NativeThreeC) -> PyResult<&Robot<f32>> {
+        n.robot32
+            .as_ref()
+            .map_err(|e| PyValueError::new_err(format!("float32: {e}")))
+    }
 }
 
 fn matrix_rows(
@@ -36,148 +73,165 @@ fn matrix_rows(
     what: &str,
 ) -> PyResult<Option<[[f64; 4]; 4]>> {
     let Some(m) = m else { return Ok(None) };
-    let r = rows::<4>(&m, what)?;
+    let r = rows::<f64, 4>(&m, what)?;
     if r.len() != 4 {
         return Err(PyValueError::new_err(format!(
             "{what}: expected a 4x4 matrix"
         )));
     }
-    let rows = [r[0], r[1], r[2], r[3]];
-    let h = nalgebra::Matrix4::from_fn(|i, j| rows[i][j]);
-    dual_euler::screw::check_rigid(&h, &Tolerances::default()).map_err(|e| value_error(what, e))?;
-    Ok(Some(rows))
+    Ok(Some([r[0], r[1], r[2], r[3]]))
 }
 
-fn joints(a: [f64; 3], s: [f64; 3]) -> Joints<f64> {
+fn isometry<T: Real>(m: &[[f64; 4]; 4], tol: &Tolerances<T>, what: &str) -> PyResult<Isometry3<T>> {
+    let h = Matrix4::from_fn(|i, j| cv::<T>(m[i][j]));
+    check_rigid(&h, tol).map_err(|e| value_error(what, e))
+}
+
+/// The robot of `parts` in `T`, as `RobotDescription::build` builds it (angles in degrees
+/// converted to radians) but with the given tolerances; each part checked in turn.
+fn build<T: Real>(p: &Parts, tol: &Tolerances<T>) -> PyResult<Robot<T>> {
+    let k = if p.degrees {
+        core::f64::consts::PI / 180.0
+    } else {
+        1.0
+    };
+    let links = p.links.map(|l| Link::new(cv::<T>(l[0] * k), cv::<T>(l[1])));
+    let mut robot = Robot::with_tolerances(links, tol)
+        .map_err(|e| value_error("links", e))?
+        .with_degrees(p.degrees);
+    if let Some(b) = &p.base {
+        robot = robot
+            .with_base(isometry(b, tol, "base")?)
+            .map_err(|e| value_error("base", e))?;
+    }
+    if let Some(t) = &p.tool {
+        robot = robot
+            .with_tool(isometry(t, tol, "tool")?)
+            .map_err(|e| value_error("tool", e))?;
+    }
+    if let Some(o) = &p.offsets {
+        robot = robot
+            .with_offsets(Joints {
+                angles: o[0].map(|a| cv::<T>(a * k)),
+                slides: o[1].map(cv::<T>),
+            })
+            .map_err(|e| value_error("offsets", e))?;
+    }
+    if let Some(lim) = &p.limits {
+        let pair = |a: f64, b: f64, k: f64| {
+            (!(a.is_nan() && b.is_nan())).then_some([cv::<T>(a * k), cv::<T>(b * k)])
+        };
+        robot = robot
+            .with_limits(lim.map(|l| JointLimit {
+                angle: pair(l[0], l[1], k),
+                slide: pair(l[2], l[3], 1.0),
+            }))
+            .map_err(|e| value_error("limits", e))?;
+    }
+    Ok(robot)
+}
+
+fn joints<T: Real>(a: [T; 3], s: [T; 3]) -> Joints<T> {
     Joints {
         angles: a,
         slides: s,
     }
 }
 
-fn check_joint_values(a: &[f64; 3], s: &[f64; 3]) -> Result<(), Error> {
+fn check_joint_values<T: Real>(a: &[T; 3], s: &[T; 3]) -> Result<(), Error> {
     crate::finite(a, "joint angles")?;
     crate::finite(s, "joint slides")
 }
 
-#[pymethods]
-impl NativeThreeC {
-    /// A robot from the parts of its description: `links` `(3, 2)` of `(alpha, a)`, optional
-    /// `base` and `tool` `(4, 4)`, `offsets` `(2, 3)` (angles, slides), `limits` `(3, 4)` (angle
-    /// min, max, slide min, max per joint; a NaN pair is no limit) and `degrees` (alpha, angle
-    /// offsets and limits in degrees, as in a robot file). Each part is checked in turn.
-    #[new]
-    #[pyo3(signature = (links, base=None, tool=None, offsets=None, limits=None, degrees=false))]
-    fn new(
-        links: PyReadonlyArray2<'_, f64>,
-        base: Option<PyReadonlyArray2<'_, f64>>,
-        tool: Option<PyReadonlyArray2<'_, f64>>,
-        offsets: Option<PyReadonlyArray2<'_, f64>>,
-        limits: Option<PyReadonlyArray2<'_, f64>>,
-        degrees: bool,
-    ) -> PyResult<Self> {
-        let l = rows::<2>(&links, "links")?;
-        if l.len() != 3 {
-            return Err(PyValueError::new_err(format!(
-                "links: expected 3 links (alpha, a), got {}",
-                l.len()
-            )));
-        }
-        let mut d = RobotDescription {
-            degrees,
-            links: [0, 1, 2].map(|i| Link::new(l[i][0], l[i][1])),
-            base: None,
-            tool: None,
-            offsets: None,
-            limits: None,
-        };
-        let mut robot = d.build().map_err(|e| value_error("links", e))?;
-        d.base = matrix_rows(base, "base")?;
-        d.tool = matrix_rows(tool, "tool")?;
-        if d.base.is_some() || d.tool.is_some() {
-            robot = d.build().map_err(|e| value_error("base/tool", e))?;
-        }
-        if let Some(o) = offsets {
-            let o = rows::<3>(&o, "offsets")?;
-            if o.len() != 2 {
-                return Err(PyValueError::new_err(
-                    "offsets: expected (angles, slides), shape (2, 3)",
-                ));
-            }
-            d.offsets = Some(joints(o[0], o[1]));
-            robot = d.build().map_err(|e| value_error("offsets", e))?;
-        }
-        if let Some(lim) = limits {
-            let lim = rows::<4>(&lim, "limits")?;
-            if lim.len() != 3 {
-                return Err(PyValueError::new_err(
-                    "limits: expected one (angle min, max, slide min, max) per joint, shape (3, 4)",
-                ));
-            }
-            let pair = |a: f64, b: f64| (!(a.is_nan() && b.is_nan())).then_some([a, b]);
-            d.limits = Some([0, 1, 2].map(|i| JointLimit {
-                angle: pair(lim[i][0], lim[i][1]),
-                slide: pair(lim[i][2], lim[i][3]),
-            }));
-            robot = d.build().map_err(|e| value_error("limits", e))?;
-        }
-        Ok(Self { robot })
+/// Four per-item `(N, 3)` arrays of equal length (joint values and rates or twists).
+fn four<'a, T: Real>(
+    arrays: &'a [PyReadonlyArray2<'_, T>; 4],
+    names: [&str; 4],
+) -> PyResult<[&'a [[T; 3]]; 4]> {
+    let r = [
+        rows::<T, 3>(&arrays[0], names[0])?,
+        rows::<T, 3>(&arrays[1], names[1])?,
+        rows::<T, 3>(&arrays[2], names[2])?,
+        rows::<T, 3>(&arrays[3], names[3])?,
+    ];
+    for k in 1..4 {
+        same_len(
+            r[0].len(),
+            r[k].len(),
+            &format!("{} and {}", names[0], names[k]),
+        )?;
     }
+    Ok(r)
+}
 
-    /// Forward kinematics: row-major poses (16).
-    fn forward<'py>(
-        &self,
-        py: Python<'py>,
-        angles: PyReadonlyArray2<'py, f64>,
-        slides: PyReadonlyArray2<'py, f64>,
-        degrees: bool,
-        workers: i64,
-    ) -> PyResult<Out<'py>> {
-        let a = rows::<3>(&angles, "angles")?;
-        let s = rows::<3>(&slides, "slides")?;
-        same_len(a.len(), s.len(), "angles and slides")?;
-        let u = Units { degrees };
-        let robot = &self.robot;
-        compute(py, threads(workers)?, a.len(), 16, |i, rec| {
-            check_joint_values(&a[i], &s[i])?;
-            let h = robot.forward(&joints(u.inp3(&a[i]), s[i])).to_homogeneous();
-            store_matrix4(&h, rec);
-            Ok(0)
-        })
-    }
+fn typed4<'py, T: Real>(
+    a: [&Bound<'py, PyAny>; 4],
+    names: [&str; 4],
+) -> PyResult<[PyReadonlyArray2<'py, T>; 4]> {
+    Ok([
+        typed::<T>(a[0], names[0])?,
+        typed::<T>(a[1], names[1])?,
+        typed::<T>(a[2], names[2])?,
+        typed::<T>(a[3], names[3])?,
+    ])
+}
 
-    /// Inverse kinematics: the inverse record (see `INVERSE`) and the dropped solutions'
-    /// reasons.
-    fn inverse<'py>(
-        &self,
-        py: Python<'py>,
-        poses: PyReadonlyArray2<'py, f64>,
-        degrees: bool,
-        workers: i64,
-    ) -> PyResult<(Out<'py>, Vec<Reason>)> {
-        let p = rows::<16>(&poses, "poses")?;
-        let u = Units { degrees };
-        let robot = &self.robot;
-        let reasons = Mutex::new(Vec::new());
-        let out = compute(py, threads(workers)?, p.len(), INVERSE, |i, rec| {
+fn forward_t<'py, T: Scalar>(
+    me: &NativeThreeC,
+    py: Python<'py>,
+    angles: &Bound<'py, PyAny>,
+    slides: &Bound<'py, PyAny>,
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    let robot = T::robot(me)?;
+    let angles = typed::<T>(angles, "angles")?;
+    let slides = typed::<T>(slides, "slides")?;
+    let a = rows::<T, 3>(&angles, "angles")?;
+    let s = rows::<T, 3>(&slides, "slides")?;
+    same_len(a.len(), s.len(), "angles and slides")?;
+    let u = Units { degrees };
+    compute(py, threads(workers)?, a.len(), 16, |i, rec: &mut [T]| {
+        check_joint_values(&a[i], &s[i])?;
+        let h = robot.forward(&joints(u.inp3(&a[i]), s[i])).to_homogeneous();
+        store_matrix4(&h, rec);
+        Ok(0)
+    })
+}
+
+fn inverse_t<'py, T: Scalar>(
+    me: &NativeThreeC,
+    py: Python<'py>,
+    poses: &Bound<'py, PyAny>,
+    degrees: bool,
+    workers: i64,
+) -> PyResult<(Out<'py>, Vec<Reason>)> {
+    let robot = T::robot(me)?;
+    let poses = typed::<T>(poses, "poses")?;
+    let p = rows::<T, 16>(&poses, "poses")?;
+    let u = Units { degrees };
+    let reasons = Mutex::new(Vec::new());
+    let out = compute(
+        py,
+        threads(workers)?,
+        p.len(),
+        INVERSE,
+        |i, rec: &mut [T]| {
             let ik = robot.inverse_matrix(&matrix4(&p[i]))?;
             dual_record(&mut rec[..DUAL], &ik.outcome_in_range(), u);
             let v = &mut rec[DUAL..];
-            v.fill(f64::NAN);
+            v.fill(nan());
             for k in 0..2 {
                 match &ik.checked[k] {
                     None => {}
-                    Some(Checked::Accepted(_)) => v[k] = 1.0,
+                    Some(Checked::Accepted(_)) => v[k] = T::one(),
                     Some(Checked::Dropped { violation, .. }) => {
-                        v[k] = 0.0;
-                        v[2 + k] = violation.joint as f64;
-                        v[4 + k] = match violation.variable {
-                            Variable::Angle => 0.0,
-                            Variable::Slide => 1.0,
-                        };
-                        v[6 + k] = violation.value;
-                        v[8 + 2 * k] = violation.range[0];
-                        v[9 + 2 * k] = violation.range[1];
+                        v[k] = T::zero();
+                        v[2 + k] = cv(violation.joint as f64);
+                        v[4 + k] = flag(matches!(violation.variable, Variable::Slide));
+                        v[6 + k] = cv(violation.value);
+                        v[8 + 2 * k] = cv(violation.range[0]);
+                        v[9 + 2 * k] = cv(violation.range[1]);
                         reasons.lock().unwrap_or_else(|e| e.into_inner()).push((
                             i,
                             k,
@@ -187,10 +241,221 @@ impl NativeThreeC {
                 }
             }
             Ok(ik.outcome.kind() as u8)
-        })?;
-        let mut reasons = reasons.into_inner().unwrap_or_else(|e| e.into_inner());
-        reasons.sort();
-        Ok((out, reasons))
+        },
+    )?;
+    let mut reasons = reasons.into_inner().unwrap_or_else(|e| e.into_inner());
+    reasons.sort();
+    Ok((out, reasons))
+}
+
+fn twist_t<'py, T: Scalar>(
+    me: &NativeThreeC,
+    py: Python<'py>,
+    arrays: [&Bound<'py, PyAny>; 4],
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    let robot = T::robot(me)?;
+    let names = ["angles", "slides", "angle_rates", "slide_rates"];
+    let arrays = typed4::<T>(arrays, names)?;
+    let [a, s, ar, sr] = four(&arrays, names)?;
+    let u = Units { degrees };
+    compute(py, threads(workers)?, a.len(), 6, |i, rec: &mut [T]| {
+        check_joint_values(&a[i], &s[i])?;
+        check_joint_values(&ar[i], &sr[i])?;
+        let j = joints(u.inp3(&a[i]), s[i]);
+        let r = joints(u.inp3(&ar[i]), sr[i]);
+        twist_record(rec, robot.twist(&j, &r), u);
+        Ok(0)
+    })
+}
+
+fn joint_rates_t<'py, T: Scalar>(
+    me: &NativeThreeC,
+    py: Python<'py>,
+    arrays: [&Bound<'py, PyAny>; 4],
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    let robot = T::robot(me)?;
+    let names = ["angles", "slides", "omega", "velocity"];
+    let arrays = typed4::<T>(arrays, names)?;
+    let [a, s, w, v] = four(&arrays, names)?;
+    let u = Units { degrees };
+    compute(py, threads(workers)?, a.len(), 13, |i, rec: &mut [T]| {
+        check_joint_values(&a[i], &s[i])?;
+        crate::finite(&w[i], "omega")?;
+        crate::finite(&v[i], "velocity")?;
+        let j = joints(u.inp3(&a[i]), s[i]);
+        let r = robot.joint_rates(&j, &Vector3::from(u.inp3(&w[i])), &Vector3::from(v[i]));
+        Ok(joint_rates_record(rec, &r, u))
+    })
+}
+
+fn follow_t<'py, T: Scalar>(
+    me: &NativeThreeC,
+    py: Python<'py>,
+    poses: &Bound<'py, PyAny>,
+    length: usize,
+    start: &Option<PyReadonlyArray2<'py, f64>>,
+    degrees: bool,
+    seed: &Option<PyReadonlyArray2<'py, f64>>,
+) -> PyResult<FollowOut<'py>> {
+    let robot = T::robot(me)?;
+    let poses = typed::<T>(poses, "poses")?;
+    let p = rows::<T, 16>(&poses, "poses")?;
+    let u = Units { degrees };
+    let one = T::one();
+    let start = start6::<T>(start, u)?.map(|s| [s[0], s[1], s[2], s[3], s[4], s[5], one]);
+    follow_frames(
+        py,
+        p.len(),
+        length,
+        start,
+        seed,
+        |i, prev: Option<[T; 7]>| {
+            let ik = robot.inverse_matrix(&matrix4(&p[i]))?;
+            let seed = match prev {
+                Some(q) => joints([q[0], q[1], q[2]], [q[3], q[4], q[5]]),
+                None => ik.accepted().next().copied().unwrap_or(Joints::zero()),
+            };
+            let kind = ik.outcome.kind() as u8;
+            Ok(match follow_three_c(robot, &seed, &ik) {
+                Some(j) => {
+                    let (a, s) = (j.angles, j.slides);
+                    ([a[0], a[1], a[2], s[0], s[1], s[2], one], kind, true)
+                }
+                None => {
+                    let mut none = [nan(); 7];
+                    none[6] = T::zero();
+                    (none, kind, false)
+                }
+            })
+        },
+        |q| {
+            let mut o = q;
+            for x in o.iter_mut().take(3) {
+                *x = u.out(*x);
+            }
+            o
+        },
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn nearest_t<'py, T: Scalar>(
+    me: &NativeThreeC,
+    py: Python<'py>,
+    poses: &Bound<'py, PyAny>,
+    length: Option<f64>,
+    max_slide: Option<f64>,
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    let robot = T::robot(me)?;
+    let metric = Metric::<T>::new(length, max_slide)?;
+    let poses = typed::<T>(poses, "poses")?;
+    let p = rows::<T, 16>(&poses, "poses")?;
+    let u = Units { degrees };
+    compute(py, threads(workers)?, p.len(), FIT, |i, rec| {
+        let pose = check_rigid(&matrix4(&p[i]), robot.tolerances())?;
+        let m = metric.at(|| PoseMetric::of_robot(robot, &pose))?;
+        let fit = robot.nearest_in_pose(&pose, &m);
+        let j = fit.solution;
+        Ok(fit_record(rec, j.angles, j.slides, &fit, m.length(), u))
+    })
+}
+
+#[pymethods]
+impl NativeThreeC {
+    /// A robot from the parts of its description: `links` `(3, 2)` of `(alpha, a)`, optional
+    /// `base` and `tool` `(4, 4)`, `offsets` `(2, 3)` (angles, slides), `limits` `(3, 4)` (angle
+    /// min, max, slide min, max per joint; a NaN pair is no limit), `degrees` (alpha, angle
+    /// offsets and limits in degrees, as in a robot file) and the tolerance fields given
+    /// (`tol`). Each part is checked in turn.
+    #[new]
+    #[pyo3(signature = (links, base=None, tool=None, offsets=None, limits=None, degrees=false, tol=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        links: PyReadonlyArray2<'_, f64>,
+        base: Option<PyReadonlyArray2<'_, f64>>,
+        tool: Option<PyReadonlyArray2<'_, f64>>,
+        offsets: Option<PyReadonlyArray2<'_, f64>>,
+        limits: Option<PyReadonlyArray2<'_, f64>>,
+        degrees: bool,
+        tol: Tol,
+    ) -> PyResult<Self> {
+        let l = rows::<f64, 2>(&links, "links")?;
+        if l.len() != 3 {
+            return Err(PyValueError::new_err(format!(
+                "links: expected 3 links (alpha, a), got {}",
+                l.len()
+            )));
+        }
+        let offsets = match offsets {
+            None => None,
+            Some(o) => {
+                let o = rows::<f64, 3>(&o, "offsets")?;
+                if o.len() != 2 {
+                    return Err(PyValueError::new_err(
+                        "offsets: expected (angles, slides), shape (2, 3)",
+                    ));
+                }
+                Some([o[0], o[1]])
+            }
+        };
+        let limits = match limits {
+            None => None,
+            Some(lim) => {
+                let lim = rows::<f64, 4>(&lim, "limits")?;
+                if lim.len() != 3 {
+                    return Err(PyValueError::new_err(
+                        "limits: expected one (angle min, max, slide min, max) per joint, shape (3, 4)",
+                    ));
+                }
+                Some([lim[0], lim[1], lim[2]])
+            }
+        };
+        let parts = Parts {
+            links: [l[0], l[1], l[2]],
+            base: matrix_rows(base, "base")?,
+            tool: matrix_rows(tool, "tool")?,
+            offsets,
+            limits,
+            degrees,
+        };
+        let robot = build::<f64>(&parts, &tolerances(&tol)?)?;
+        let robot32 = tolerances::<f32>(&tol)
+            .and_then(|t| build::<f32>(&parts, &t))
+            .map_err(|e| e.to_string());
+        Ok(Self { robot, robot32 })
+    }
+
+    /// Forward kinematics: row-major poses (16).
+    fn forward<'py>(
+        &self,
+        py: Python<'py>,
+        angles: Bound<'py, PyAny>,
+        slides: Bound<'py, PyAny>,
+        degrees: bool,
+        workers: i64,
+    ) -> PyResult<Out<'py>> {
+        by_dtype!(
+            angles,
+            forward_t(self, py, &angles, &slides, degrees, workers)
+        )
+    }
+
+    /// Inverse kinematics: the inverse record (see `INVERSE`) and the dropped solutions'
+    /// reasons.
+    fn inverse<'py>(
+        &self,
+        py: Python<'py>,
+        poses: Bound<'py, PyAny>,
+        degrees: bool,
+        workers: i64,
+    ) -> PyResult<(Out<'py>, Vec<Reason>)> {
+        by_dtype!(poses, inverse_t(self, py, &poses, degrees, workers))
     }
 
     /// End-effector twists `[omega, v]` for joint values and joint rates.
@@ -198,34 +463,23 @@ impl NativeThreeC {
     fn twist<'py>(
         &self,
         py: Python<'py>,
-        angles: PyReadonlyArray2<'py, f64>,
-        slides: PyReadonlyArray2<'py, f64>,
-        angle_rates: PyReadonlyArray2<'py, f64>,
-        slide_rates: PyReadonlyArray2<'py, f64>,
+        angles: Bound<'py, PyAny>,
+        slides: Bound<'py, PyAny>,
+        angle_rates: Bound<'py, PyAny>,
+        slide_rates: Bound<'py, PyAny>,
         degrees: bool,
         workers: i64,
     ) -> PyResult<Out<'py>> {
-        let a = rows::<3>(&angles, "angles")?;
-        let s = rows::<3>(&slides, "slides")?;
-        let ar = rows::<3>(&angle_rates, "angle_rates")?;
-        let sr = rows::<3>(&slide_rates, "slide_rates")?;
-        for (n, what) in [
-            (s.len(), "slides"),
-            (ar.len(), "angle_rates"),
-            (sr.len(), "slide_rates"),
-        ] {
-            same_len(a.len(), n, &format!("angles and {what}"))?;
-        }
-        let u = Units { degrees };
-        let robot = &self.robot;
-        compute(py, threads(workers)?, a.len(), 6, |i, rec| {
-            check_joint_values(&a[i], &s[i])?;
-            check_joint_values(&ar[i], &sr[i])?;
-            let j = joints(u.inp3(&a[i]), s[i]);
-            let r = joints(u.inp3(&ar[i]), sr[i]);
-            twist_record(rec, robot.twist(&j, &r), u);
-            Ok(0)
-        })
+        by_dtype!(
+            angles,
+            twist_t(
+                self,
+                py,
+                [&angles, &slides, &angle_rates, &slide_rates],
+                degrees,
+                workers
+            )
+        )
     }
 
     /// Joint rates for end-effector twists: the joint-rates record.
@@ -233,92 +487,61 @@ impl NativeThreeC {
     fn joint_rates<'py>(
         &self,
         py: Python<'py>,
-        angles: PyReadonlyArray2<'py, f64>,
-        slides: PyReadonlyArray2<'py, f64>,
-        omega: PyReadonlyArray2<'py, f64>,
-        velocity: PyReadonlyArray2<'py, f64>,
+        angles: Bound<'py, PyAny>,
+        slides: Bound<'py, PyAny>,
+        omega: Bound<'py, PyAny>,
+        velocity: Bound<'py, PyAny>,
         degrees: bool,
         workers: i64,
     ) -> PyResult<Out<'py>> {
-        let a = rows::<3>(&angles, "angles")?;
-        let s = rows::<3>(&slides, "slides")?;
-        let w = rows::<3>(&omega, "omega")?;
-        let v = rows::<3>(&velocity, "velocity")?;
-        for (n, what) in [
-            (s.len(), "slides"),
-            (w.len(), "omega"),
-            (v.len(), "velocity"),
-        ] {
-            same_len(a.len(), n, &format!("angles and {what}"))?;
-        }
-        let u = Units { degrees };
-        let robot = &self.robot;
-        compute(py, threads(workers)?, a.len(), 13, |i, rec| {
-            check_joint_values(&a[i], &s[i])?;
-            crate::finite(&w[i], "omega")?;
-            crate::finite(&v[i], "velocity")?;
-            let j = joints(u.inp3(&a[i]), s[i]);
-            let r = robot.joint_rates(&j, &Vector3::from(u.inp3(&w[i])), &Vector3::from(v[i]));
-            Ok(joint_rates_record(rec, &r, u))
-        })
+        by_dtype!(
+            angles,
+            joint_rates_t(
+                self,
+                py,
+                [&angles, &slides, &omega, &velocity],
+                degrees,
+                workers
+            )
+        )
     }
 
     /// Joint values along trajectories of `length` poses (`continuity::follow_three_c`):
     /// angles `[0..3]`, slides `[3..6]` and whether a solution within the limits was found
     /// `[6]` (NaN joint values when not). Without a start, a trajectory starts from the first
     /// pose's first accepted solution (from the zero joint values when it has none).
-    #[pyo3(signature = (poses, length, start, degrees))]
+    #[pyo3(signature = (poses, length, start, degrees, seed))]
     fn follow<'py>(
         &self,
         py: Python<'py>,
-        poses: PyReadonlyArray2<'py, f64>,
+        poses: Bound<'py, PyAny>,
         length: usize,
         start: Option<PyReadonlyArray2<'py, f64>>,
         degrees: bool,
+        seed: Option<PyReadonlyArray2<'py, f64>>,
+    ) -> PyResult<FollowOut<'py>> {
+        by_dtype!(
+            poses,
+            follow_t(self, py, &poses, length, &start, degrees, &seed)
+        )
+    }
+
+    /// The joint values nearest each pose in the pose metric (`ThreeC::nearest_in_pose`):
+    /// the pose-fit record (angles, slides, distance, residual, exact, at the slide bound,
+    /// orientation-first distance, length), coded by the orientation-first kind.
+    #[pyo3(signature = (poses, length, max_slide, degrees, workers))]
+    fn nearest_in_pose<'py>(
+        &self,
+        py: Python<'py>,
+        poses: Bound<'py, PyAny>,
+        length: Option<f64>,
+        max_slide: Option<f64>,
+        degrees: bool,
+        workers: i64,
     ) -> PyResult<Out<'py>> {
-        let p = rows::<16>(&poses, "poses")?;
-        let u = Units { degrees };
-        let start = start6(start, u)?.map(|s| [s[0], s[1], s[2], s[3], s[4], s[5], 1.0]);
-        let robot = &self.robot;
-        follow_frames(
-            py,
-            p.len(),
-            length,
-            start,
-            |i, prev: Option<[f64; 7]>| {
-                let ik = robot.inverse_matrix(&matrix4(&p[i]))?;
-                let seed = match prev {
-                    Some(q) => joints([q[0], q[1], q[2]], [q[3], q[4], q[5]]),
-                    None => ik.accepted().next().copied().unwrap_or(Joints::zero()),
-                };
-                let kind = ik.outcome.kind() as u8;
-                Ok(match follow_three_c(robot, &seed, &ik) {
-                    Some(j) => {
-                        let (a, s) = (j.angles, j.slides);
-                        ([a[0], a[1], a[2], s[0], s[1], s[2], 1.0], kind, true)
-                    }
-                    None => (
-                        [
-                            f64::NAN,
-                            f64::NAN,
-                            f64::NAN,
-                            f64::NAN,
-                            f64::NAN,
-                            f64::NAN,
-                            0.0,
-                        ],
-                        kind,
-                        false,
-                    ),
-                })
-            },
-            |q| {
-                let mut o = q;
-                for x in o.iter_mut().take(3) {
-                    *x = u.out(*x);
-                }
-                o
-            },
+        by_dtype!(
+            poses,
+            nearest_t(self, py, &poses, length, max_slide, degrees, workers)
         )
     }
 }

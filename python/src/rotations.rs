@@ -1,10 +1,11 @@
 //! Rotations: Euler and Davenport angles both ways, angle rates both ways, and trajectory
-//! following.
+//! following. Each function is generic over the scalar type (`f64` or `f32`, chosen by the
+//! dtype of its per-item arrays).
 
 use crate::run::{Out, compute, threads};
 use crate::{
-    Rotations, Units, combination_code, finite, rows, same_len, three_vectors, unit_axes,
-    value_error,
+    Real, Rotations, Units, by_dtype, combination_code, cv, finite, nan, rows, same_len,
+    three_vectors, tolerances, typed, unit_axes, value_error,
 };
 use dual_euler::continuity::{follow_davenport, follow_euler};
 use dual_euler::euler::{Combination, EulerAngles, Frame};
@@ -15,16 +16,17 @@ use numpy::PyReadonlyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// The status names of rate conversions, by code (`invalid` at the library kinds' end).
-/// The codes are `RateKind` in its order (0 regular, 1 singular), the names its `name()`.
-pub const RATE_NAMES: [&str; 6] = [
-    RateKind::Regular.name(),
-    RateKind::Singular.name(),
-    "",
-    "",
-    "",
-    "invalid",
-];
+/// The given tolerance fields (see `crate::tolerances`).
+type Tol = Option<Vec<Option<f64>>>;
+
+/// The status names of rate conversions, by code: `RateKind` in its order (0 regular, 1
+/// singular, its `name()`), then `invalid` at the code of failed items.
+pub fn rate_names() -> Vec<&'static str> {
+    let mut names: Vec<&'static str> = RateKind::ALL.iter().map(|k| k.name()).collect();
+    names.resize(usize::from(crate::run::invalid()), "");
+    names.push("invalid");
+    names
+}
 
 fn convention(name: &str) -> PyResult<Convention> {
     Convention::parse(name).map_err(|e| value_error("convention", e))
@@ -32,48 +34,53 @@ fn convention(name: &str) -> PyResult<Convention> {
 
 /// The angle record: both sets `[0..6]`, the lock's combination code `[6]` and value `[7]`
 /// (NaN without a lock), the residual `[8]`; the first `rec.len()` values are written.
-fn angle_record(
-    rec: &mut [f64],
-    sets: [[f64; 3]; 2],
-    lock: Option<(Combination, f64)>,
-    residual: f64,
+fn angle_record<T: Real>(
+    rec: &mut [T],
+    sets: [[T; 3]; 2],
+    lock: Option<(Combination, T)>,
+    residual: T,
     u: Units,
 ) {
-    let mut full = [0.0; 9];
+    let mut full = [T::zero(); 9];
     for s in 0..2 {
         for j in 0..3 {
             full[3 * s + j] = u.out(sets[s][j]);
         }
     }
     full[6] = combination_code(lock.map(|l| l.0));
-    full[7] = lock.map_or(f64::NAN, |l| u.out(l.1));
+    full[7] = lock.map_or(nan(), |l| u.out(l.1));
     full[8] = residual;
     let k = rec.len();
     rec.copy_from_slice(&full[..k]);
 }
 
-fn euler_parts(e: &EulerAngles<f64>) -> ([[f64; 3]; 2], Option<(Combination, f64)>) {
+type Parts<T> = ([[T; 3]; 2], Option<(Combination, T)>);
+
+fn euler_parts<T: Real>(e: &EulerAngles<T>) -> Parts<T> {
     match e {
         EulerAngles::Regular { primary, alternate } => ([*primary, *alternate], None),
         EulerAngles::GimbalLock(l) => ([l.representative; 2], Some((l.combination, l.value))),
     }
 }
 
-fn davenport_parts(d: &Davenport<f64>) -> ([[f64; 3]; 2], Option<(Combination, f64)>, f64) {
+fn davenport_parts<T: Real>(d: &Davenport<T>) -> (Parts<T>, T) {
     match d {
-        Davenport::Regular { sets } => (*sets, None, 0.0),
-        Davenport::DoubleRoot { set } => ([*set; 2], None, 0.0),
-        Davenport::GimbalLock(l) => ([l.representative; 2], Some((l.combination, l.value)), 0.0),
-        Davenport::Unreachable { nearest, residual } => ([*nearest; 2], None, *residual),
+        Davenport::Regular { sets } => ((*sets, None), T::zero()),
+        Davenport::DoubleRoot { set } => (([*set; 2], None), T::zero()),
+        Davenport::GimbalLock(l) => (
+            ([l.representative; 2], Some((l.combination, l.value))),
+            T::zero(),
+        ),
+        Davenport::Unreachable { nearest, residual } => (([*nearest; 2], None), *residual),
     }
 }
 
-fn decompose_euler(
+fn decompose_euler<T: Real>(
     conv: Convention,
-    rots: &Rotations<'_>,
+    rots: &Rotations<'_, T>,
     i: usize,
-    tol: &Tolerances<f64>,
-) -> Result<EulerAngles<f64>, Error> {
+    tol: &Tolerances<T>,
+) -> Result<EulerAngles<T>, Error> {
     match rots {
         Rotations::Matrices(m) => conv.decompose_matrix(&Rotations::matrix(&m[i]), tol),
         Rotations::Quaternions(q, sf) => {
@@ -85,26 +92,55 @@ fn decompose_euler(
 /// Euler angles: the angle record's first `width` values (3: the primary set, 6: both sets,
 /// 9: everything).
 #[pyfunction]
+#[allow(clippy::too_many_arguments)]
 fn euler<'py>(
     py: Python<'py>,
-    rotations: PyReadonlyArray2<'py, f64>,
+    rotations: Bound<'py, PyAny>,
     scalar_first: bool,
     convention_name: &str,
     width: usize,
     degrees: bool,
     workers: i64,
+    tol: Tol,
+) -> PyResult<Out<'py>> {
+    by_dtype!(
+        rotations,
+        euler_t(
+            py,
+            &rotations,
+            scalar_first,
+            convention_name,
+            width,
+            degrees,
+            workers,
+            &tol
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn euler_t<'py, T: Real>(
+    py: Python<'py>,
+    rotations: &Bound<'py, PyAny>,
+    scalar_first: bool,
+    convention_name: &str,
+    width: usize,
+    degrees: bool,
+    workers: i64,
+    tol: &Tol,
 ) -> PyResult<Out<'py>> {
     let conv = convention(convention_name)?;
+    let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     if !matches!(width, 3 | 6 | 9) {
         return Err(PyValueError::new_err("internal: width"));
     }
-    let tol = Tolerances::default();
+    let tol = tolerances::<T>(tol)?;
     let u = Units { degrees };
     compute(py, threads(workers)?, rots.len(), width, |i, rec| {
         let e = decompose_euler(conv, &rots, i, &tol)?;
         let (sets, lock) = euler_parts(&e);
-        angle_record(rec, sets, lock, 0.0, u);
+        angle_record(rec, sets, lock, T::zero(), u);
         Ok(e.kind() as u8)
     })
 }
@@ -113,7 +149,30 @@ fn euler<'py>(
 #[pyfunction]
 fn compose_euler<'py>(
     py: Python<'py>,
-    angles: PyReadonlyArray2<'py, f64>,
+    angles: Bound<'py, PyAny>,
+    convention_name: &str,
+    quaternion: bool,
+    scalar_first: bool,
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    by_dtype!(
+        angles,
+        compose_euler_t(
+            py,
+            &angles,
+            convention_name,
+            quaternion,
+            scalar_first,
+            degrees,
+            workers
+        )
+    )
+}
+
+fn compose_euler_t<'py, T: Real>(
+    py: Python<'py>,
+    angles: &Bound<'py, PyAny>,
     convention_name: &str,
     quaternion: bool,
     scalar_first: bool,
@@ -121,10 +180,11 @@ fn compose_euler<'py>(
     workers: i64,
 ) -> PyResult<Out<'py>> {
     let conv = convention(convention_name)?;
-    let a = rows::<3>(&angles, "angles")?;
+    let angles = typed::<T>(angles, "angles")?;
+    let a = rows::<T, 3>(&angles, "angles")?;
     let u = Units { degrees };
     let k = if quaternion { 4 } else { 9 };
-    compute(py, threads(workers)?, a.len(), k, |i, rec| {
+    compute(py, threads(workers)?, a.len(), k, |i, rec: &mut [T]| {
         finite(&a[i], "angles")?;
         let angles = u.inp3(&a[i]);
         if quaternion {
@@ -139,7 +199,7 @@ fn compose_euler<'py>(
     })
 }
 
-fn store_quaternion(q: &nalgebra::UnitQuaternion<f64>, scalar_first: bool, rec: &mut [f64]) {
+fn store_quaternion<T: Real>(q: &nalgebra::UnitQuaternion<T>, scalar_first: bool, rec: &mut [T]) {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
     let v = if scalar_first {
         [w, x, y, z]
@@ -149,21 +209,21 @@ fn store_quaternion(q: &nalgebra::UnitQuaternion<f64>, scalar_first: bool, rec: 
     rec.copy_from_slice(&v);
 }
 
-fn solver(axes: &PyReadonlyArray2<'_, f64>, extrinsic: bool) -> PyResult<DavenportSolver<f64>> {
-    let axes = three_vectors(axes, "axes")?;
-    if extrinsic {
-        DavenportSolver::extrinsic(axes)
-    } else {
-        DavenportSolver::new(axes)
-    }
-    .map_err(|e| value_error("axes", e))
+fn solver<T: Real>(
+    axes: &PyReadonlyArray2<'_, f64>,
+    extrinsic: bool,
+    tol: &Tolerances<T>,
+) -> PyResult<DavenportSolver<T>> {
+    let axes = three_vectors::<T>(axes, "axes")?;
+    DavenportSolver::with_tolerances(axes, frame_of(extrinsic), tol)
+        .map_err(|e| value_error("axes", e))
 }
 
-fn decompose_davenport(
-    s: &DavenportSolver<f64>,
-    rots: &Rotations<'_>,
+fn decompose_davenport<T: Real>(
+    s: &DavenportSolver<T>,
+    rots: &Rotations<'_, T>,
     i: usize,
-) -> Result<Davenport<f64>, Error> {
+) -> Result<Davenport<T>, Error> {
     match rots {
         Rotations::Matrices(m) => s.decompose_matrix(&Rotations::matrix(&m[i])),
         Rotations::Quaternions(..) => Ok(s.decompose(&rots.rotation(i, s.tolerances())?)),
@@ -172,21 +232,50 @@ fn decompose_davenport(
 
 /// Generalized (Davenport) Euler angles: the full angle record (9).
 #[pyfunction]
+#[allow(clippy::too_many_arguments)]
 fn davenport<'py>(
     py: Python<'py>,
-    rotations: PyReadonlyArray2<'py, f64>,
+    rotations: Bound<'py, PyAny>,
     scalar_first: bool,
     axes: PyReadonlyArray2<'py, f64>,
     extrinsic: bool,
     degrees: bool,
     workers: i64,
+    tol: Tol,
 ) -> PyResult<Out<'py>> {
-    let s = solver(&axes, extrinsic)?;
+    by_dtype!(
+        rotations,
+        davenport_t(
+            py,
+            &rotations,
+            scalar_first,
+            &axes,
+            extrinsic,
+            degrees,
+            workers,
+            &tol
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn davenport_t<'py, T: Real>(
+    py: Python<'py>,
+    rotations: &Bound<'py, PyAny>,
+    scalar_first: bool,
+    axes: &PyReadonlyArray2<'py, f64>,
+    extrinsic: bool,
+    degrees: bool,
+    workers: i64,
+    tol: &Tol,
+) -> PyResult<Out<'py>> {
+    let s = solver::<T>(axes, extrinsic, &tolerances(tol)?)?;
+    let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     let u = Units { degrees };
     compute(py, threads(workers)?, rots.len(), 9, |i, rec| {
         let d = decompose_davenport(&s, &rots, i)?;
-        let (sets, lock, residual) = davenport_parts(&d);
+        let ((sets, lock), residual) = davenport_parts(&d);
         angle_record(rec, sets, lock, residual, u);
         Ok(d.kind() as u8)
     })
@@ -198,7 +287,7 @@ fn davenport<'py>(
 #[allow(clippy::too_many_arguments)]
 fn compose_davenport<'py>(
     py: Python<'py>,
-    angles: PyReadonlyArray2<'py, f64>,
+    angles: Bound<'py, PyAny>,
     axes: PyReadonlyArray2<'py, f64>,
     extrinsic: bool,
     quaternion: bool,
@@ -206,12 +295,39 @@ fn compose_davenport<'py>(
     degrees: bool,
     workers: i64,
 ) -> PyResult<Out<'py>> {
-    let axes = unit_axes(&three_vectors(&axes, "axes")?)?;
+    by_dtype!(
+        angles,
+        compose_davenport_t(
+            py,
+            &angles,
+            &axes,
+            extrinsic,
+            quaternion,
+            scalar_first,
+            degrees,
+            workers
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn compose_davenport_t<'py, T: Real>(
+    py: Python<'py>,
+    angles: &Bound<'py, PyAny>,
+    axes: &PyReadonlyArray2<'py, f64>,
+    extrinsic: bool,
+    quaternion: bool,
+    scalar_first: bool,
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    let axes = unit_axes(&three_vectors::<T>(axes, "axes")?)?;
     let frame = frame_of(extrinsic);
-    let a = rows::<3>(&angles, "angles")?;
+    let angles = typed::<T>(angles, "angles")?;
+    let a = rows::<T, 3>(&angles, "angles")?;
     let u = Units { degrees };
     let k = if quaternion { 4 } else { 9 };
-    compute(py, threads(workers)?, a.len(), k, |i, rec| {
+    compute(py, threads(workers)?, a.len(), k, |i, rec: &mut [T]| {
         finite(&a[i], "angles")?;
         let r = dual_euler::davenport::compose(&axes, u.inp3(&a[i]), frame);
         if quaternion {
@@ -238,17 +354,20 @@ fn frame_of(extrinsic: bool) -> Frame {
 }
 
 /// The axes and frame of rates: a convention's, or three given axes.
-fn rate_axes(
+fn rate_axes<T: Real>(
     convention_name: Option<&str>,
-    axes: Option<PyReadonlyArray2<'_, f64>>,
+    axes: &Option<PyReadonlyArray2<'_, f64>>,
     extrinsic: bool,
-) -> PyResult<([Unit<Vector3<f64>>; 3], Frame)> {
+) -> PyResult<([Unit<Vector3<T>>; 3], Frame)> {
     match (convention_name, axes) {
         (Some(c), None) => {
             let c = convention(c)?;
             Ok((c.axes().map(|a| a.unit()), c.frame()))
         }
-        (None, Some(a)) => Ok((unit_axes(&three_vectors(&a, "axes")?)?, frame_of(extrinsic))),
+        (None, Some(a)) => Ok((
+            unit_axes(&three_vectors::<T>(a, "axes")?)?,
+            frame_of(extrinsic),
+        )),
         _ => Err(PyValueError::new_err(
             "expected either a convention or axes",
         )),
@@ -261,8 +380,8 @@ fn rate_axes(
 #[pyo3(signature = (angles, rates, convention_name, axes, extrinsic, body, degrees, workers))]
 fn angular_velocity<'py>(
     py: Python<'py>,
-    angles: PyReadonlyArray2<'py, f64>,
-    rates: PyReadonlyArray2<'py, f64>,
+    angles: Bound<'py, PyAny>,
+    rates: Bound<'py, PyAny>,
     convention_name: Option<&str>,
     axes: Option<PyReadonlyArray2<'py, f64>>,
     extrinsic: bool,
@@ -270,12 +389,42 @@ fn angular_velocity<'py>(
     degrees: bool,
     workers: i64,
 ) -> PyResult<Out<'py>> {
-    let (axes, frame) = rate_axes(convention_name, axes, extrinsic)?;
-    let a = rows::<3>(&angles, "angles")?;
-    let r = rows::<3>(&rates, "rates")?;
+    by_dtype!(
+        angles,
+        angular_velocity_t(
+            py,
+            &angles,
+            &rates,
+            convention_name,
+            &axes,
+            extrinsic,
+            body,
+            degrees,
+            workers
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn angular_velocity_t<'py, T: Real>(
+    py: Python<'py>,
+    angles: &Bound<'py, PyAny>,
+    rates: &Bound<'py, PyAny>,
+    convention_name: Option<&str>,
+    axes: &Option<PyReadonlyArray2<'py, f64>>,
+    extrinsic: bool,
+    body: bool,
+    degrees: bool,
+    workers: i64,
+) -> PyResult<Out<'py>> {
+    let (axes, frame) = rate_axes::<T>(convention_name, axes, extrinsic)?;
+    let angles = typed::<T>(angles, "angles")?;
+    let rates = typed::<T>(rates, "rates")?;
+    let a = rows::<T, 3>(&angles, "angles")?;
+    let r = rows::<T, 3>(&rates, "rates")?;
     same_len(a.len(), r.len(), "angles and rates")?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, a.len(), 3, |i, rec| {
+    compute(py, threads(workers)?, a.len(), 3, |i, rec: &mut [T]| {
         finite(&a[i], "angles")?;
         finite(&r[i], "rates")?;
         let w = lib_av(&axes, frame, u.inp3(&a[i]), u.inp3(&r[i]), body);
@@ -290,31 +439,64 @@ fn angular_velocity<'py>(
 /// regular) and the residual `[6]`; code 0 regular, 1 singular.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (angles, omega, convention_name, axes, extrinsic, body, degrees, workers))]
+#[pyo3(signature = (angles, omega, convention_name, axes, extrinsic, body, degrees, workers, tol))]
 fn angle_rates<'py>(
     py: Python<'py>,
-    angles: PyReadonlyArray2<'py, f64>,
-    omega: PyReadonlyArray2<'py, f64>,
+    angles: Bound<'py, PyAny>,
+    omega: Bound<'py, PyAny>,
     convention_name: Option<&str>,
     axes: Option<PyReadonlyArray2<'py, f64>>,
     extrinsic: bool,
     body: bool,
     degrees: bool,
     workers: i64,
+    tol: Tol,
 ) -> PyResult<Out<'py>> {
-    let (axes, frame) = rate_axes(convention_name, axes, extrinsic)?;
-    let a = rows::<3>(&angles, "angles")?;
-    let w = rows::<3>(&omega, "omega")?;
+    by_dtype!(
+        angles,
+        angle_rates_t(
+            py,
+            &angles,
+            &omega,
+            convention_name,
+            &axes,
+            extrinsic,
+            body,
+            degrees,
+            workers,
+            &tol
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn angle_rates_t<'py, T: Real>(
+    py: Python<'py>,
+    angles: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    convention_name: Option<&str>,
+    axes: &Option<PyReadonlyArray2<'py, f64>>,
+    extrinsic: bool,
+    body: bool,
+    degrees: bool,
+    workers: i64,
+    tol: &Tol,
+) -> PyResult<Out<'py>> {
+    let (axes, frame) = rate_axes::<T>(convention_name, axes, extrinsic)?;
+    let angles = typed::<T>(angles, "angles")?;
+    let omega = typed::<T>(omega, "omega")?;
+    let a = rows::<T, 3>(&angles, "angles")?;
+    let w = rows::<T, 3>(&omega, "omega")?;
     same_len(a.len(), w.len(), "angles and omega")?;
     let u = Units { degrees };
-    let rank = Tolerances::<f64>::default().rank;
-    compute(py, threads(workers)?, a.len(), 7, |i, rec| {
+    let rank = tolerances::<T>(tol)?.rank;
+    compute(py, threads(workers)?, a.len(), 7, |i, rec: &mut [T]| {
         finite(&a[i], "angles")?;
         finite(&w[i], "omega")?;
         let omega = Vector3::from(u.inp3(&w[i]));
         let (rates, free, residual, code) =
             match lib_angle_rates(&axes, frame, u.inp3(&a[i]), &omega, body, rank) {
-                AngleRates::Regular(r) => (r, [0.0; 3], 0.0, 0),
+                AngleRates::Regular(r) => (r, [T::zero(); 3], T::zero(), 0),
                 AngleRates::Singular {
                     rates,
                     free,
@@ -330,73 +512,154 @@ fn angle_rates<'py>(
     })
 }
 
-/// Parses an optional start `(3,)` given as a `(1, 3)` array.
-pub(crate) fn start3(
-    start: Option<PyReadonlyArray2<'_, f64>>,
+/// Parses an optional start `(3,)` given as a `(1, 3)` float64 array.
+pub(crate) fn start3<T: Real>(
+    start: &Option<PyReadonlyArray2<'_, f64>>,
     u: Units,
-) -> PyResult<Option<[f64; 3]>> {
+) -> PyResult<Option<[T; 3]>> {
     let Some(s) = start else { return Ok(None) };
-    let r = rows::<3>(&s, "start")?;
+    let r = rows::<f64, 3>(s, "start")?;
     if r.len() != 1 || r[0].iter().any(|x| !x.is_finite()) {
         return Err(PyValueError::new_err("start: expected three finite angles"));
     }
-    Ok(Some(u.inp3(&r[0])))
+    Ok(Some(u.inp3(&r[0].map(cv::<T>))))
+}
+
+/// What a following function returns: the frames' records and codes, the first failure,
+/// and per trajectory its carry `(n / length, K)`: the answer that would seed a next frame
+/// (the last kept one, in the library's units; NaN when none).
+pub type FollowOut<'py> = (
+    Bound<'py, PyAny>,
+    Bound<'py, numpy::PyArray1<u8>>,
+    crate::run::Failure,
+    Bound<'py, numpy::PyArray2<f64>>,
+);
+
+/// Per-trajectory seeds `(n / length, K)` in float64, in the library's units, NaN rows for
+/// none: each replaces `start` for its trajectory (the carry of a previous chunk).
+pub(crate) fn seeds<T: Real, const K: usize>(
+    seed: &Option<PyReadonlyArray2<'_, f64>>,
+    trajectories: usize,
+) -> PyResult<Option<Vec<Option<[T; K]>>>> {
+    let Some(s) = seed else { return Ok(None) };
+    let r = rows::<f64, K>(s, "seed")?;
+    if r.len() != trajectories {
+        return Err(PyValueError::new_err(format!(
+            "seed: expected one row per trajectory ({trajectories}), got {}",
+            r.len()
+        )));
+    }
+    Ok(Some(
+        r.iter()
+            .map(|row| (!row.iter().any(|x| x.is_nan())).then(|| row.map(cv::<T>)))
+            .collect(),
+    ))
 }
 
 /// Follows `n / length` trajectories of `length` frames each: `step(i, prev)` answers frame
 /// `i` from the previous frame's answer (`None` at the start, or before the first valid frame
 /// when no start is given), and says whether its answer seeds the next frame; a failing frame
-/// is NaN and `invalid`, and the next frame follows the last valid one.
-pub(crate) fn follow_frames<'py, const K: usize>(
+/// is NaN and `invalid`, and the next frame follows the last valid one. A trajectory starts
+/// from its `seed` when given, else from `start`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn follow_frames<'py, T: Real, const K: usize>(
     py: Python<'py>,
     n: usize,
     length: usize,
-    start: Option<[f64; K]>,
-    step: impl Fn(usize, Option<[f64; K]>) -> Result<([f64; K], u8, bool), Error> + Sync,
-    out_units: impl Fn([f64; K]) -> [f64; K] + Sync,
-) -> PyResult<Out<'py>> {
+    start: Option<[T; K]>,
+    seed: &Option<PyReadonlyArray2<'_, f64>>,
+    step: impl Fn(usize, Option<[T; K]>) -> Result<([T; K], u8, bool), Error> + Sync,
+    out_units: impl Fn([T; K]) -> [T; K] + Sync,
+) -> PyResult<FollowOut<'py>> {
     if length == 0 || !n.is_multiple_of(length) {
         return Err(PyValueError::new_err("internal: trajectory length"));
     }
+    let count = n / length;
+    let seeds = seeds::<T, K>(seed, count)?;
     let prev = std::sync::Mutex::new(start);
-    compute(py, 1, n, K, |i, rec| {
+    let carry = std::sync::Mutex::new(vec![None; count]);
+    let (rec, codes, failure) = compute(py, 1, n, K, |i, rec: &mut [T]| {
         let mut p = prev.lock().unwrap_or_else(|e| e.into_inner());
         if i % length == 0 {
-            *p = start;
+            *p = seeds.as_ref().map_or(start, |s| s[i / length].or(start));
         }
-        let (a, code, keep) = step(i, *p)?;
-        if keep {
-            *p = Some(a);
+        let answer = step(i, *p);
+        if let Ok((a, _, true)) = &answer {
+            *p = Some(*a);
         }
+        if i % length == length - 1 {
+            carry.lock().unwrap_or_else(|e| e.into_inner())[i / length] = *p;
+        }
+        let (a, code, _) = answer?;
         rec.copy_from_slice(&out_units(a));
         Ok(code)
-    })
+    })?;
+    let carry = carry.into_inner().unwrap_or_else(|e| e.into_inner());
+    let flat: Vec<Vec<f64>> = carry
+        .iter()
+        .map(|c| c.map_or(vec![f64::NAN; K], |a| a.iter().map(|x| x.f64()).collect()))
+        .collect();
+    let carry = numpy::PyArray2::from_vec2(py, &flat)
+        .map_err(|e| PyValueError::new_err(format!("internal: {e}")))?;
+    Ok((rec, codes, failure, carry))
 }
 
 /// Euler angles along trajectories: the set nearest the previous frame's, unwrapped, through
 /// locks (`continuity::follow_euler`).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (rotations, scalar_first, convention_name, length, start, degrees))]
+#[pyo3(signature = (rotations, scalar_first, convention_name, length, start, degrees, tol, seed))]
 fn follow_euler_frames<'py>(
     py: Python<'py>,
-    rotations: PyReadonlyArray2<'py, f64>,
+    rotations: Bound<'py, PyAny>,
     scalar_first: bool,
     convention_name: &str,
     length: usize,
     start: Option<PyReadonlyArray2<'py, f64>>,
     degrees: bool,
-) -> PyResult<Out<'py>> {
+    tol: Tol,
+    seed: Option<PyReadonlyArray2<'py, f64>>,
+) -> PyResult<FollowOut<'py>> {
+    by_dtype!(
+        rotations,
+        follow_euler_t(
+            py,
+            &rotations,
+            scalar_first,
+            convention_name,
+            length,
+            &start,
+            degrees,
+            &tol,
+            &seed
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn follow_euler_t<'py, T: Real>(
+    py: Python<'py>,
+    rotations: &Bound<'py, PyAny>,
+    scalar_first: bool,
+    convention_name: &str,
+    length: usize,
+    start: &Option<PyReadonlyArray2<'py, f64>>,
+    degrees: bool,
+    tol: &Tol,
+    seed: &Option<PyReadonlyArray2<'py, f64>>,
+) -> PyResult<FollowOut<'py>> {
     let conv = convention(convention_name)?;
+    let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     let u = Units { degrees };
-    let start = start3(start, u)?;
-    let tol = Tolerances::default();
+    let start = start3::<T>(start, u)?;
+    let tol = tolerances::<T>(tol)?;
     follow_frames(
         py,
         rots.len(),
         length,
         start,
+        seed,
         |i, prev| {
             let e = decompose_euler(conv, &rots, i, &tol)?;
             let a = match prev {
@@ -412,31 +675,65 @@ fn follow_euler_frames<'py>(
 /// Davenport angles along trajectories (`continuity::follow_davenport`).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (rotations, scalar_first, axes, extrinsic, length, start, degrees))]
+#[pyo3(signature = (rotations, scalar_first, axes, extrinsic, length, start, degrees, tol, seed))]
 fn follow_davenport_frames<'py>(
     py: Python<'py>,
-    rotations: PyReadonlyArray2<'py, f64>,
+    rotations: Bound<'py, PyAny>,
     scalar_first: bool,
     axes: PyReadonlyArray2<'py, f64>,
     extrinsic: bool,
     length: usize,
     start: Option<PyReadonlyArray2<'py, f64>>,
     degrees: bool,
-) -> PyResult<Out<'py>> {
-    let s = solver(&axes, extrinsic)?;
+    tol: Tol,
+    seed: Option<PyReadonlyArray2<'py, f64>>,
+) -> PyResult<FollowOut<'py>> {
+    by_dtype!(
+        rotations,
+        follow_davenport_t(
+            py,
+            &rotations,
+            scalar_first,
+            &axes,
+            extrinsic,
+            length,
+            &start,
+            degrees,
+            &tol,
+            &seed
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn follow_davenport_t<'py, T: Real>(
+    py: Python<'py>,
+    rotations: &Bound<'py, PyAny>,
+    scalar_first: bool,
+    axes: &PyReadonlyArray2<'py, f64>,
+    extrinsic: bool,
+    length: usize,
+    start: &Option<PyReadonlyArray2<'py, f64>>,
+    degrees: bool,
+    tol: &Tol,
+    seed: &Option<PyReadonlyArray2<'py, f64>>,
+) -> PyResult<FollowOut<'py>> {
+    let s = solver::<T>(axes, extrinsic, &tolerances(tol)?)?;
+    let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     let u = Units { degrees };
-    let start = start3(start, u)?;
+    let start = start3::<T>(start, u)?;
     follow_frames(
         py,
         rots.len(),
         length,
         start,
+        seed,
         |i, prev| {
             let d = decompose_davenport(&s, &rots, i)?;
             let a = match prev {
                 Some(p) => follow_davenport(p, &d),
-                None => davenport_parts(&d).0[0],
+                None => davenport_parts(&d).0.0[0],
             };
             Ok((a, d.kind() as u8, true))
         },

@@ -2,6 +2,7 @@
 //! its own, a failing item gives NaN and the status `invalid` (the others are untouched), and
 //! the first failure is reported to the Python half (which raises with `errors="raise"`).
 
+use crate::{Real, nan};
 use dual_euler::Error;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -10,8 +11,14 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// The status code of an item that could not be answered (after the library's kinds).
-pub const INVALID: u8 = dual_euler::Kind::ALL.len() as u8;
+/// The status code of an item that could not be answered: the library's kind named
+/// `invalid` when it has one, else the code after its kinds.
+pub fn invalid() -> u8 {
+    let all = dual_euler::Kind::ALL;
+    all.iter()
+        .position(|k| k.name() == "invalid")
+        .unwrap_or(all.len()) as u8
+}
 
 /// Items per parallel task.
 const CHUNK: usize = 4096;
@@ -58,21 +65,22 @@ fn pool(n: usize) -> PyResult<Arc<rayon::ThreadPool>> {
 /// The first failure of a call: the flat index of the item and the library's message.
 pub type Failure = Option<(usize, String)>;
 
-/// What every vectorized native function returns: the items' records `(N, K)`, their status
-/// codes `(N,)` and the first failure.
-pub type Out<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>, Failure);
+/// What every vectorized native function returns: the items' records `(N, K)` (float64 or
+/// float32, the call's type), their status codes `(N,)` and the first failure.
+pub type Out<'py> = (Bound<'py, PyAny>, Bound<'py, PyArray1<u8>>, Failure);
 
-fn sequential<F>(start: usize, k: usize, out: &mut [f64], codes: &mut [u8], f: &F) -> Failure
+fn sequential<T: Real, F>(start: usize, k: usize, out: &mut [T], codes: &mut [u8], f: &F) -> Failure
 where
-    F: Fn(usize, &mut [f64]) -> Result<u8, Error>,
+    F: Fn(usize, &mut [T]) -> Result<u8, Error>,
 {
     let mut first = None;
+    let invalid = invalid();
     for (j, (rec, code)) in out.chunks_exact_mut(k).zip(codes.iter_mut()).enumerate() {
         match f(start + j, rec) {
             Ok(c) => *code = c,
             Err(e) => {
-                rec.fill(f64::NAN);
-                *code = INVALID;
+                rec.fill(nan());
+                *code = invalid;
                 if first.is_none() {
                     first = Some((start + j, e.to_string()));
                 }
@@ -84,7 +92,7 @@ where
 
 /// Answers `n` items with `f(index, record)` into a fresh `(n, k)` array, with the GIL
 /// released, on `threads` threads (a cached pool).
-pub fn compute<'py, F>(
+pub fn compute<'py, T: Real, F>(
     py: Python<'py>,
     threads: usize,
     n: usize,
@@ -92,9 +100,9 @@ pub fn compute<'py, F>(
     f: F,
 ) -> PyResult<Out<'py>>
 where
-    F: Fn(usize, &mut [f64]) -> Result<u8, Error> + Sync,
+    F: Fn(usize, &mut [T]) -> Result<u8, Error> + Sync,
 {
-    let out = PyArray2::<f64>::zeros(py, [n, k], false);
+    let out = PyArray2::<T>::zeros(py, [n, k], false);
     let codes = PyArray1::<u8>::zeros(py, n, false);
     let pool = if threads > 1 && n > CHUNK {
         Some(pool(threads)?)
@@ -121,5 +129,5 @@ where
             }),
         })
     };
-    Ok((out, codes, failure))
+    Ok((out.into_any(), codes, failure))
 }
