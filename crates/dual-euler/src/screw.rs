@@ -233,6 +233,35 @@ pub fn dual_zxz_with<T: RealField + Copy>(t: &Isometry3<T>, tol: &Tolerances<T>)
     dual_zxz_parts(&t.rotation.to_rotation_matrix(), &t.translation.vector, tol)
 }
 
+/// The dual parts `(s_beta, s_gamma, s_delta)` of the dual ZXZ angles of a motion `(R, t)` away
+/// from a lock, from `w = R z` and `t` alone, and the unit common normal
+/// `u = R_z(beta) x = (cos beta, sin beta, 0)`.
+pub(crate) fn zxz_slides<T: RealField + Copy>(
+    rz: &Vector3<T>,
+    tr: &Vector3<T>,
+) -> (Vector3<T>, [T; 3]) {
+    // u = R_z(b) x = (z x w) / sin g is the unit common normal (w = R z), the same entries the
+    // Euler angle b was read from.
+    let s_sq = rz.x * rz.x + rz.y * rz.y;
+    let sin_g = s_sq.sqrt();
+    let u = Vector3::new(-rz.y / sin_g, rz.x / sin_g, T::zero());
+    let sg = u.dot(tr);
+    let rest = tr - u * sg; // = sb z + sd w
+    // Project on z + w and z - w (orthogonal): (sb + sd)(1 + cos g) and (sb - sd)(1 - cos g).
+    // The small one of 1 -+ cos g is formed as sin^2 g / (1 +- cos g), so the ill-conditioned
+    // combination carries the error, which the motion barely feels.
+    let wz = rz.z;
+    let (minus, plus) = if wz >= T::zero() {
+        (s_sq / (T::one() + wz), T::one() + wz)
+    } else {
+        (T::one() - wz, s_sq / (T::one() - wz))
+    };
+    let sum = (rz.x * rest.x + rz.y * rest.y + plus * rest.z) / plus;
+    let diff = (-rz.x * rest.x - rz.y * rest.y + minus * rest.z) / minus;
+    let half: T = nalgebra::convert(0.5);
+    (u, [(sum + diff) * half, sg, (sum - diff) * half])
+}
+
 /// [`dual_zxz_with`] of the motion `x -> r x + tr`.
 pub(crate) fn dual_zxz_parts<T: RealField + Copy>(
     r: &Rotation3<T>,
@@ -251,27 +280,7 @@ pub(crate) fn dual_zxz_parts<T: RealField + Copy>(
     match zxz.decompose_with(r, &lock_tol) {
         EulerAngles::Regular { primary, alternate } => {
             let [b, g, d] = primary;
-            // u = R_z(b) x = (z x w) / sin g is the unit common normal (w = R z), the same
-            // entries the Euler angle b was read from.
-            let s_sq = rz.x * rz.x + rz.y * rz.y;
-            let sin_g = s_sq.sqrt();
-            let u = Vector3::new(-rz.y / sin_g, rz.x / sin_g, T::zero());
-            let sg = u.dot(&tr);
-            let rest = tr - u * sg; // = sb z + sd w
-            // Project on z + w and z - w (orthogonal): (sb + sd)(1 + cos g) and
-            // (sb - sd)(1 - cos g). The small one of 1 -+ cos g is formed as sin^2 g / (1 +- cos g),
-            // so the ill-conditioned combination carries the error, which the motion barely feels.
-            let wz = rz.z;
-            let (minus, plus) = if wz >= T::zero() {
-                (s_sq / (T::one() + wz), T::one() + wz)
-            } else {
-                (T::one() - wz, s_sq / (T::one() - wz))
-            };
-            let sum = (rz.x * rest.x + rz.y * rest.y + plus * rest.z) / plus;
-            let diff = (-rz.x * rest.x - rz.y * rest.y + minus * rest.z) / minus;
-            let half: T = nalgebra::convert(0.5);
-            let sb = (sum + diff) * half;
-            let sd = (sum - diff) * half;
+            let (_, [sb, sg, sd]) = zxz_slides(&rz, &tr);
             let [b2, g2, d2] = alternate;
             DualZxz::Regular {
                 sets: [
@@ -343,7 +352,24 @@ pub(crate) fn parts_residual<T: RealField + Copy>(
     b: (&Matrix3<T>, &Vector3<T>),
 ) -> T {
     let (dr, dt) = (a.0 - b.0, a.1 - b.1);
-    dr.iter().chain(dt.iter()).fold(T::zero(), |acc, x| {
+    let d: [T; 12] = core::array::from_fn(|i| if i < 9 { dr[i] } else { dt[i - 9] });
+    max_abs(&d)
+}
+
+/// The largest absolute value of `d`, or a non-finite one (the last) when there is one.
+pub(crate) fn max_abs<T: RealField + Copy, const N: usize>(d: &[T; N]) -> T {
+    // The common case without a branch per entry: the sum of the sizes is finite exactly when
+    // every entry is (or it overflowed, and the careful fold below answers).
+    let (mut big, mut sum) = (T::zero(), T::zero());
+    for x in d {
+        let a = x.abs();
+        big = if a > big { a } else { big };
+        sum += a;
+    }
+    if sum.is_finite() {
+        return big;
+    }
+    d.iter().fold(T::zero(), |acc, x| {
         // `max` would drop a NaN: a non-finite entry is kept, and stays (NaN > x is false).
         if x.abs() > acc || !x.is_finite() {
             x.abs()

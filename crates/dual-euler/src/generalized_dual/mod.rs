@@ -118,7 +118,9 @@ use crate::euler::{Frame, GimbalLock, wrap};
 use crate::least_squares::{self, Cut, MinNorm};
 use crate::outcome::Kind;
 use crate::rotation::complete_basis;
-use crate::screw::{DualZxz, Line, Screw, check_rigid, dual_zxz_parts, motion_residual};
+use crate::screw::{
+    DualZxz, Line, Screw, check_rigid, dual_zxz_parts, motion_residual, zxz_slides,
+};
 use crate::tolerance::Tolerances;
 use nalgebra::{Isometry3, Matrix3, Matrix4, RealField, Rotation3, Vector3, Vector6};
 
@@ -270,6 +272,12 @@ impl<T: RealField + Copy> GeneralizedDual<T> {
 pub(crate) trait Judge<T: RealField + Copy> {
     /// The residual of `set` (a [`motion_residual`]).
     fn residual(&self, set: &[Screw<T>; 3]) -> T;
+    /// [`Judge::residual`] of `set` given `trig[i] = set[i].angle.sin_cos()`, which the regular
+    /// solve computes for its slides anyway: a judge that composes with them saves its own.
+    fn residual_trig(&self, set: &[Screw<T>; 3], trig: &Trig<T>) -> T {
+        let _ = trig;
+        self.residual(set)
+    }
     /// Whether `residual` is exact ([`Tolerances::is_exact`] at the problem's scale).
     fn is_exact(&self, residual: T) -> bool;
 
@@ -295,6 +303,14 @@ pub(crate) trait Judge<T: RealField + Copy> {
             r.map(|r| self.is_exact(r))
         }
     }
+}
+
+/// `(sin, cos)` of a set's three angles.
+pub(crate) type Trig<T> = [(T, T); 3];
+
+/// `(sin, cos)` of `a + b` from those of `a` and `b`.
+fn add_angles<T: RealField + Copy>((sa, ca): (T, T), (sb, cb): (T, T)) -> (T, T) {
+    (sa * cb + ca * sb, ca * cb - sa * sb)
 }
 
 /// The rounding of composing a set, in units of `eps` times its largest slide: the
@@ -332,6 +348,11 @@ pub struct GeneralizedDualSolver<T: RealField + Copy> {
     z3: [Screw<T>; 3],
     g2: (T, T),
     g3: (T, T),
+    /// `(sin, cos)` of `beta_2`, `delta_2 + beta_3` and `delta_3`: the constant parts of the
+    /// transference's `t1`, `t2` and `t3`, which are then sums of known sines and cosines.
+    beta2: (T, T),
+    delta2_beta3: (T, T),
+    delta3: (T, T),
 }
 
 /// Below this `|b| = |sin g1 sin g2 sin t1|` the slides come from the space-frame system:
@@ -414,6 +435,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             z3,
             g2: z2[1].angle.sin_cos(),
             g3: z3[1].angle.sin_cos(),
+            beta2: z2[0].angle.sin_cos(),
+            delta2_beta3: (z2[2].angle + z3[0].angle).sin_cos(),
+            delta3: z3[2].angle.sin_cos(),
         })
     }
 

@@ -26,58 +26,78 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let p1 = self.lines[0].point();
         let p3 = self.lines[2].point();
         let rt = r.matrix().transpose();
-        let a1_rot = Rotation3::from_matrix_unchecked(self.q3.tr_mul(&(rt * self.q1)));
+        let a1_rot = self.q3.tr_mul(&(rt * self.q1));
         let a1_tr = self.q3.tr_mul(&(rt * (p1 - t.translation.vector) - p3));
-        let z1 = first_set(dual_zxz_parts(&a1_rot, &a1_tr, &self.tol));
-        let g1 = z1[1].angle.sin_cos();
+        let z1 = self.first_triangle(&a1_rot, &a1_tr);
         let with = |a: &[T; 3], d: &[T; 3]| core::array::from_fn(|i| Screw::new(a[i], d[i]));
         let mut out = [[Screw::new(T::zero(), T::zero()); 3]; 2];
         let mut res = [T::zero(); 2];
         for (k, a) in sets.iter().enumerate() {
-            let set = match self.transference(&z1, g1, a) {
-                Some(d) => with(a, &d),
+            // Computed once per set: the slides (transference or slide system) and the judge's
+            // composition of the same angles use them; `None` once the angles are polished.
+            let trig = a.map(|x| x.sin_cos());
+            let (set, trig) = match self.transference(&z1, &trig) {
+                Some(d) => (with(a, &d), Some(trig)),
                 None => {
-                    let sys = self.slide_system(t, a);
-                    match solve_slides(&sys.m, &sys.r, self.tol.rank) {
-                        // Next to a lock (sin g1 < 1/8) the rotation fixes a1 and a3 only to
-                        // eps / sin g1: the LU slides carry that error along the near-null
-                        // direction while composing back within the bound; refine to rounding.
-                        (d, _, false) if g1.0.abs() < nalgebra::convert(B_SWITCH) => {
-                            self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS)
-                        }
-                        (d, _, false) => with(a, &[d.x, d.y, d.z]),
-                        // Coplanar joint axes: where the two roots are about to merge, a
-                        // double root.
-                        (_, _, true)
-                            if set_gap(&sets[0], &sets[1]) < nalgebra::convert(SET_GAP) =>
-                        {
-                            return self.singular(t, sets[k], judge);
-                        }
-                        // Otherwise two joint axes are nearly parallel: lines nearly parallel,
-                        // where the long slides along the near-null direction are part of the
-                        // answer (every singular value counts), or axes 1 and 3 next to a lock,
-                        // where the rotation fixes a1 and a3 only to eps / sin g1 and the
-                        // near-null direction would turn that error into slides of about
-                        // eps / sin^2 g1 (there the truncated solve is the start). Both starts
-                        // are refined on all six variables; the better one is kept.
-                        (_, _, true) => {
-                            let starts = [T::default_epsilon(), self.tol.rank].map(|cut| {
-                                let (d, _, _) = min_norm(&sys.m, &sys.r, cut);
-                                // Refined even when it already passes: along the near-null
-                                // direction a residual within the bound still allows a slide
-                                // error of the bound over sin g1, and refining to rounding
-                                // removes it.
-                                self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS)
-                            });
-                            let r = starts.map(|s| judge.residual(&s));
-                            let best = usize::from(r[1] < r[0]);
-                            (out[k], res[k]) = (starts[best], r[best]);
-                            continue;
+                    let far_from_lock = z1.g1.0.abs() >= nalgebra::convert(B_SWITCH);
+                    let quick = self.slide_system_trig(t, &trig);
+                    let lu = solve_slides(&quick.m, &quick.r, self.tol.rank);
+                    if let (d, _, false) = lu
+                        && far_from_lock
+                    {
+                        (with(a, &[d.x, d.y, d.z]), Some(trig))
+                    } else {
+                        // The refining branches below start Gauss-Newton next to a rank cut,
+                        // where a rounding difference in the system can change which
+                        // directions a step keeps (a near-lock case, 1e-10 away, converged
+                        // from one construction and not from the other): they keep the
+                        // composed system the accuracy figures were measured with.
+                        let sys = self.slide_system(t, a);
+                        match solve_slides(&sys.m, &sys.r, self.tol.rank) {
+                            // Next to a lock (sin g1 < 1/8) the rotation fixes a1 and a3 only to
+                            // eps / sin g1: the LU slides carry that error along the near-null
+                            // direction while composing back within the bound; refine to rounding.
+                            (d, _, false) if !far_from_lock => (
+                                self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS),
+                                None,
+                            ),
+                            (d, _, false) => (with(a, &[d.x, d.y, d.z]), None),
+                            // Coplanar joint axes: where the two roots are about to merge, a
+                            // double root.
+                            (_, _, true)
+                                if set_gap(&sets[0], &sets[1]) < nalgebra::convert(SET_GAP) =>
+                            {
+                                return self.singular(t, sets[k], judge);
+                            }
+                            // Otherwise two joint axes are nearly parallel: lines nearly parallel,
+                            // where the long slides along the near-null direction are part of the
+                            // answer (every singular value counts), or axes 1 and 3 next to a lock,
+                            // where the rotation fixes a1 and a3 only to eps / sin g1 and the
+                            // near-null direction would turn that error into slides of about
+                            // eps / sin^2 g1 (there the truncated solve is the start). Both starts
+                            // are refined on all six variables; the better one is kept.
+                            (_, _, true) => {
+                                let starts = [T::default_epsilon(), self.tol.rank].map(|cut| {
+                                    let (d, _, _) = min_norm(&sys.m, &sys.r, cut);
+                                    // Refined even when it already passes: along the near-null
+                                    // direction a residual within the bound still allows a slide
+                                    // error of the bound over sin g1, and refining to rounding
+                                    // removes it.
+                                    self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS)
+                                });
+                                let r = starts.map(|s| judge.residual(&s));
+                                let best = usize::from(r[1] < r[0]);
+                                (out[k], res[k]) = (starts[best], r[best]);
+                                continue;
+                            }
                         }
                     }
                 }
             };
-            let r = judge.residual(&set);
+            let r = match &trig {
+                Some(trig) => judge.residual_trig(&set, trig),
+                None => judge.residual(&set),
+            };
             (out[k], res[k]) = if judge.certifies(&set, r) && !self.rot.is_ill_conditioned() {
                 (set, r)
             } else {
@@ -89,26 +109,50 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         GeneralizedDual::pair(out, res, judge)
     }
 
-    /// Equation (6), or `None` when `|b|` is too small to divide by.
-    pub(super) fn transference(
-        &self,
-        z1: &[Screw<T>; 3],
-        g1: (T, T),
-        a: &[T; 3],
-    ) -> Option<[T; 3]> {
+    /// What the transference needs of the dual ZXZ angles `(beta_1, gamma_1, delta_1)` of
+    /// `A_1 = (rotation, translation)`, read from its entries without inverse trigonometry
+    /// (`A_1 = Z(beta) X(gamma) Z(delta)`: row 3 is `sin g (sin d, cos d, cos g)`, column 3
+    /// `(sin b sin g, -cos b sin g, cos g)`).
+    fn first_triangle(&self, rot: &Matrix3<T>, tr: &Vector3<T>) -> FirstTriangle<T> {
+        let (m20, m21) = (rot[(2, 0)], rot[(2, 1)]);
+        let sin_g = (m20 * m20 + m21 * m21).sqrt();
+        // Below B_SWITCH, |b| = |sin g1 sin g2 sin t1| is too: equation (6) is not used, and
+        // A_1 may be at its own lock, where beta_1 and delta_1 are not defined.
+        let far = (sin_g >= nalgebra::convert(B_SWITCH)).then(|| {
+            let (u, slides) = zxz_slides(&rot.column(2).into_owned(), tr);
+            let delta1 = (m20 / sin_g, m21 / sin_g);
+            let beta1 = (u.y, u.x);
+            Far {
+                delta1_beta2: add_angles(delta1, self.beta2),
+                delta3_beta1: add_angles(self.delta3, beta1),
+                slides,
+            }
+        });
+        FirstTriangle {
+            g1: (sin_g, rot[(2, 2)]),
+            far,
+        }
+    }
+
+    /// Equation (6), or `None` when `|b|` is too small to divide by. `trig` are the sines and
+    /// cosines of the angle set: `t_i` is the set's angle plus a constant, so its sine and
+    /// cosine follow by the addition theorem.
+    pub(super) fn transference(&self, z1: &FirstTriangle<T>, trig: &Trig<T>) -> Option<[T; 3]> {
+        let far = z1.far.as_ref()?;
         let (z2, z3) = (&self.z2, &self.z3);
-        let (s1, c1) = g1;
+        let (s1, c1) = z1.g1;
         let (s2, c2) = self.g2;
         let (s3, c3) = self.g3;
-        let (st1, ct1) = (z1[2].angle + a[0] + z2[0].angle).sin_cos();
-        let (st2, ct2) = (z2[2].angle + a[1] + z3[0].angle).sin_cos();
-        let (st3, ct3) = (z3[2].angle + a[2] + z1[0].angle).sin_cos();
+        let (st1, ct1) = add_angles(trig[0], far.delta1_beta2);
+        let (st2, ct2) = add_angles(trig[1], self.delta2_beta3);
+        let (st3, ct3) = add_angles(trig[2], far.delta3_beta1);
         let b = [s1 * s2 * st1, s3 * s2 * st2, s3 * s1 * st3];
         let switch: T = nalgebra::convert(B_SWITCH);
         if b.iter().any(|x| x.abs() < switch) {
             return None;
         }
-        let dg = [z1[1].slide, z2[1].slide, z3[1].slide];
+        let [sb1, sg1, sd1] = far.slides;
+        let dg = [sg1, z2[1].slide, z3[1].slide];
         let row = [
             [-s1 * c2 - c1 * s2 * ct1, -c1 * s2 - s1 * c2 * ct1, s3],
             [s1, -c3 * s2 - s3 * c2 * ct2, -s3 * c2 - c3 * s2 * ct2],
@@ -118,12 +162,13 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             -(row[i][0] * dg[0] + row[i][1] * dg[1] + row[i][2] * dg[2]) / b[i]
         });
         Some([
-            dt[0] - z1[2].slide - z2[0].slide,
+            dt[0] - sd1 - z2[0].slide,
             dt[1] - z2[2].slide - z3[0].slide,
-            dt[2] - z3[2].slide - z1[0].slide,
+            dt[2] - z3[2].slide - sb1,
         ])
     }
 
+    /// The slide system at angles `a`, by composing the rotations and motions about the lines.
     pub(super) fn slide_system(&self, t: &Isometry3<T>, a: &[T; 3]) -> SlideSystem<T> {
         let [l1, l2, l3] = &self.lines;
         let r1 = Rotation3::from_axis_angle(&l1.direction(), a[0]);
@@ -139,6 +184,42 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             r: t.translation.vector - zero.translation.vector,
         }
     }
+
+    /// The same system at angles with sines and cosines `trig`, without trigonometry: the
+    /// rotations about the lines by Rodrigues' formula, `c(a)` as `S_L1(S_L2(S_L3(0)))` with
+    /// `S_L(x) = R (x - p) + p`.
+    pub(super) fn slide_system_trig(&self, t: &Isometry3<T>, trig: &Trig<T>) -> SlideSystem<T> {
+        let n = self.lines.map(|l| l.direction().into_inner());
+        let p = self.lines.map(|l| l.point());
+        let rot = |i: usize, v: &Vector3<T>| {
+            let (s, c) = trig[i];
+            v * c + n[i].cross(v) * s + n[i] * (n[i].dot(v) * (T::one() - c))
+        };
+        let m = Matrix3::from_columns(&[n[0], rot(0, &n[1]), rot(0, &rot(1, &n[2]))]);
+        let c3 = p[2] - rot(2, &p[2]);
+        let c23 = rot(1, &(c3 - p[1])) + p[1];
+        let c = rot(0, &(c23 - p[0])) + p[0];
+        SlideSystem {
+            m,
+            r: t.translation.vector - c,
+        }
+    }
+}
+
+/// The first triangle's part of the transference ([`GeneralizedDualSolver::first_triangle`]).
+pub(super) struct FirstTriangle<T> {
+    /// `(sin, cos)` of `gamma_1`.
+    g1: (T, T),
+    /// The rest, only when `sin gamma_1 >= B_SWITCH`.
+    far: Option<Far<T>>,
+}
+
+struct Far<T> {
+    /// `(sin, cos)` of `delta_1 + beta_2` and `delta_3 + beta_1`: `t1 - a1` and `t3 - a3`.
+    delta1_beta2: (T, T),
+    delta3_beta1: (T, T),
+    /// The dual parts `(s_beta_1, s_gamma_1, s_delta_1)`.
+    slides: [T; 3],
 }
 
 /// The largest angle distance between two angle sets.

@@ -52,7 +52,7 @@
 
 use crate::error::{Error, Result};
 use crate::euler::wrap;
-use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver, Judge};
+use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver, Judge, Trig};
 use crate::screw::{Line, Screw, check_motion, check_rigid};
 use crate::to_f64;
 use crate::tolerance::Tolerances;
@@ -273,9 +273,11 @@ pub struct ThreeC<T: RealField + Copy> {
     degrees: bool,
     /// Rotation matrices of `base` and `tool`, and `(cos alpha_i, sin alpha_i)`, computed once:
     /// the forward kinematics judges every solution ([`ThreeC::inverse`]).
-    base_r: Matrix3<T>,
-    tool_r: Matrix3<T>,
+    base_r: Cols<T>,
+    tool_r: Cols<T>,
     alpha_cs: [(T, T); 3],
+    /// [`ThreeC::lengths`], kept up to date by the builders: every inverse needs the scale.
+    length: T,
 }
 
 fn link_motion<T: RealField + Copy>(l: &Link<T>) -> Isometry3<T> {
@@ -315,7 +317,7 @@ impl<T: RealField + Copy> ThreeC<T> {
         let line = |m: &Isometry3<T>| Line::new(m.rotation * z, m.translation.vector);
         let lines = [Line::z_axis(), line(&x1)?, line(&x12)?];
         let solver = GeneralizedDualSolver::with_tolerances(lines, tol)?;
-        Ok(Self {
+        let robot = Self {
             links,
             base: Isometry3::identity(),
             tool: Isometry3::identity(),
@@ -327,10 +329,18 @@ impl<T: RealField + Copy> ThreeC<T> {
             x3_inv: link_motion(&links[2]).inverse(),
             base_inv: Isometry3::identity(),
             right: link_motion(&links[2]).inverse() * x12.inverse(),
-            base_r: Matrix3::identity(),
-            tool_r: Matrix3::identity(),
+            base_r: cols(&Matrix3::identity()),
+            tool_r: cols(&Matrix3::identity()),
             alpha_cs: links.map(|l| (l.alpha.cos(), l.alpha.sin())),
-        })
+            length: T::zero(),
+        };
+        Ok(robot.with_lengths())
+    }
+
+    /// With [`ThreeC::lengths`] computed for the current parts.
+    fn with_lengths(mut self) -> Self {
+        self.length = self.lengths();
+        self
     }
 
     /// With a base transform, checked as every rigid motion is ([`check_motion`]).
@@ -338,8 +348,8 @@ impl<T: RealField + Copy> ThreeC<T> {
         let base = check_motion(&base, "base", self.solver.tolerances())?;
         self.base = base;
         self.base_inv = base.inverse();
-        self.base_r = base.rotation.to_rotation_matrix().into_inner();
-        Ok(self)
+        self.base_r = cols(base.rotation.to_rotation_matrix().matrix());
+        Ok(self.with_lengths())
     }
 
     /// With a tool transform, checked as every rigid motion is ([`check_motion`]).
@@ -347,8 +357,8 @@ impl<T: RealField + Copy> ThreeC<T> {
         let tool = check_motion(&tool, "tool", self.solver.tolerances())?;
         self.tool = tool;
         self.right = tool.inverse() * self.x3_inv * self.x12_inv;
-        self.tool_r = tool.rotation.to_rotation_matrix().into_inner();
-        Ok(self)
+        self.tool_r = cols(tool.rotation.to_rotation_matrix().matrix());
+        Ok(self.with_lengths())
     }
 
     /// With joint offsets: `theta_i = q_i + offsets.angles[i]`, `d_i = s_i + offsets.slides[i]`.
@@ -365,7 +375,7 @@ impl<T: RealField + Copy> ThreeC<T> {
             });
         }
         self.offsets = offsets;
-        Ok(self)
+        Ok(self.with_lengths())
     }
 
     /// With joint limits (on the user's joint values). Fails on non-finite bounds and
@@ -436,39 +446,57 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// Forward kinematics: the pose `E` of the chain for joint values `j`
     /// (`E = base Z_1 X_1 Z_2 X_2 Z_3 X_3 tool`, see [`ThreeC::frames`]).
     pub fn forward(&self, j: &Joints<T>) -> Isometry3<T> {
-        let (r, p) = self.forward_parts(j);
-        isometry(&r, &p)
+        let (r, p) = self.chain(&self.dh_trig(j), &self.dh_slides(j));
+        isometry(&to_matrix(&r), &Vector3::from(p))
     }
 
-    /// The forward kinematics as a rotation matrix and a translation: the chain walked with
-    /// rotation matrices, where a joint or a link mixes two columns (cheaper than products of
-    /// quaternion isometries, and what [`ThreeC::inverse`] judges every solution with).
-    fn forward_parts(&self, j: &Joints<T>) -> (Matrix3<T>, Vector3<T>) {
-        let (mut r, mut p) = (self.base_r, self.base.translation.vector);
+    /// `(sin theta_i, cos theta_i)` of the DH angles of `j` (offsets applied).
+    fn dh_trig(&self, j: &Joints<T>) -> Trig<T> {
+        core::array::from_fn(|i| (j.angles[i] + self.offsets.angles[i]).sin_cos())
+    }
+
+    /// The DH slides `d_i` of `j` (offsets applied).
+    fn dh_slides(&self, j: &Joints<T>) -> [T; 3] {
+        core::array::from_fn(|i| j.slides[i] + self.offsets.slides[i])
+    }
+
+    /// The forward kinematics from the sines and cosines of the DH angles and the DH slides, as
+    /// the columns of the rotation and the translation: the chain walked with rotation columns,
+    /// where a joint or a link mixes two of them (cheaper than products of quaternion
+    /// isometries). [`ThreeC::inverse`] judges every solution with it, on the sines and cosines
+    /// its solver computed for the same angles.
+    fn chain(&self, trig: &Trig<T>, d: &[T; 3]) -> (Cols<T>, [T; 3]) {
+        let (mut r, mut p) = (self.base_r, self.base.translation.vector.into());
         for i in 0..3 {
-            self.joint_step(&mut r, &mut p, j, i);
+            joint_step(&mut r, &mut p, trig[i], d[i]);
             self.link_step(&mut r, &mut p, i);
         }
-        (r * self.tool_r, p + r * self.tool.translation.vector)
-    }
-
-    /// `F <- F R_z(theta_i) T_z(d_i)`, offsets applied.
-    fn joint_step(&self, r: &mut Matrix3<T>, p: &mut Vector3<T>, j: &Joints<T>, i: usize) {
-        let (s, c) = (j.angles[i] + self.offsets.angles[i]).sin_cos();
-        let d = j.slides[i] + self.offsets.slides[i];
-        *p += r.column(2) * d;
-        let (x, y) = (r.column(0).into_owned(), r.column(1).into_owned());
-        r.set_column(0, &(x * c + y * s));
-        r.set_column(1, &(y * c - x * s));
+        self.tool_step(&r, &p)
     }
 
     /// `F <- F R_x(alpha_i) T_x(a_i)`.
-    fn link_step(&self, r: &mut Matrix3<T>, p: &mut Vector3<T>, i: usize) {
+    fn link_step(&self, r: &mut Cols<T>, p: &mut [T; 3], i: usize) {
         let (c, s) = self.alpha_cs[i];
-        *p += r.column(0) * self.links[i].a;
-        let (y, z) = (r.column(1).into_owned(), r.column(2).into_owned());
-        r.set_column(1, &(y * c + z * s));
-        r.set_column(2, &(z * c - y * s));
+        let a = self.links[i].a;
+        let [x, y, z] = *r;
+        for k in 0..3 {
+            p[k] += x[k] * a;
+            r[1][k] = y[k] * c + z[k] * s;
+            r[2][k] = z[k] * c - y[k] * s;
+        }
+    }
+
+    /// `E = F tool`: the rotation `R R_tool` and the translation `p + R t_tool`, each column
+    /// summed in the order of a matrix product.
+    fn tool_step(&self, r: &Cols<T>, p: &[T; 3]) -> (Cols<T>, [T; 3]) {
+        let times = |v: &[T; 3]| -> [T; 3] {
+            core::array::from_fn(|k| r[0][k] * v[0] + r[1][k] * v[1] + r[2][k] * v[2])
+        };
+        let t = times(&self.tool.translation.vector.into());
+        (
+            self.tool_r.map(|c| times(&c)),
+            core::array::from_fn(|k| p[k] + t[k]),
+        )
     }
 
     /// Every frame along the chain for joint values `j` (what a drawing of the robot needs):
@@ -476,20 +504,23 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// is the `z` axis of `F_(i-1)`, and also of `J_i`, whose origin has slid `d_i` along it.
     /// Walked as [`ThreeC::forward`] is, so `frames(j).tool == forward(j)`.
     pub fn frames(&self, j: &Joints<T>) -> Frames<T> {
-        let (mut r, mut p) = (self.base_r, self.base.translation.vector);
+        let (trig, d) = (self.dh_trig(j), self.dh_slides(j));
+        let (mut r, mut p) = (self.base_r, self.base.translation.vector.into());
+        let frame = |r: &Cols<T>, p: &[T; 3]| isometry(&to_matrix(r), &Vector3::from(*p));
         let mut joints = [self.base; 3];
         let mut links = [self.base; 3];
         for i in 0..3 {
-            self.joint_step(&mut r, &mut p, j, i);
-            joints[i] = isometry(&r, &p);
+            joint_step(&mut r, &mut p, trig[i], d[i]);
+            joints[i] = frame(&r, &p);
             self.link_step(&mut r, &mut p, i);
-            links[i] = isometry(&r, &p);
+            links[i] = frame(&r, &p);
         }
+        let (r, p) = self.tool_step(&r, &p);
         Frames {
             base: self.base,
             joints,
             links,
-            tool: isometry(&(r * self.tool_r), &(p + r * self.tool.translation.vector)),
+            tool: frame(&r, &p),
         }
     }
 
@@ -508,8 +539,8 @@ impl<T: RealField + Copy> ThreeC<T> {
         // makes a residual in the solver's frame differ from it.
         let judge = PoseJudge {
             robot: self,
-            pose,
-            pose_r: pose.rotation.to_rotation_matrix().into_inner(),
+            pose_r: cols(pose.rotation.to_rotation_matrix().matrix()),
+            pose_t: pose.translation.vector.into(),
             scale: self.scale(pose),
         };
         let outcome = self.remove_offsets(self.solver.decompose_judged(&target, &judge));
@@ -522,7 +553,7 @@ impl<T: RealField + Copy> ThreeC<T> {
 
     /// The lengths of the robot: link lengths, base and tool translations and slide offsets
     /// (max-abs sizes).
-    fn length(&self) -> T {
+    fn lengths(&self) -> T {
         self.links.iter().fold(
             self.base.translation.vector.amax()
                 + self.tool.translation.vector.amax()
@@ -539,7 +570,7 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// ([`crate::tolerance::motion_scale`]): the pose's translation and the robot's lengths
     /// (links, base, tool, slide offsets), over the smallest sine of adjacent joint axes.
     pub fn scale(&self, pose: &Isometry3<T>) -> T {
-        crate::tolerance::motion_scale(pose.translation.vector.amax() + self.length(), T::one())
+        crate::tolerance::motion_scale(pose.translation.vector.amax() + self.length, T::one())
             * self.solver.rotation_solver().scale()
     }
 
@@ -649,27 +680,57 @@ impl<T: RealField + Copy> ThreeC<T> {
 /// screws in the solver's frame rounds differently, by up to the bound itself next to a lock.
 struct PoseJudge<'a, T: RealField + Copy> {
     robot: &'a ThreeC<T>,
-    pose: &'a Isometry3<T>,
-    /// The pose's rotation matrix, computed once.
-    pose_r: Matrix3<T>,
+    /// The pose's rotation columns and translation, taken once.
+    pose_r: Cols<T>,
+    pose_t: [T; 3],
     scale: T,
 }
 
 impl<T: RealField + Copy> Judge<T> for PoseJudge<'_, T> {
     fn residual(&self, set: &[Screw<T>; 3]) -> T {
-        let r = self.robot;
-        let j = Joints {
-            angles: core::array::from_fn(|i| set[i].angle - r.offsets.angles[i]),
-            slides: core::array::from_fn(|i| set[i].slide - r.offsets.slides[i]),
-        };
-        let (rot, p) = r.forward_parts(&j);
-        crate::screw::parts_residual((&rot, &p), (&self.pose_r, &self.pose.translation.vector))
+        self.residual_trig(set, &set.map(|s| s.angle.sin_cos()))
+    }
+    fn residual_trig(&self, set: &[Screw<T>; 3], trig: &Trig<T>) -> T {
+        let (r, p) = self
+            .robot
+            .chain(trig, &[set[0].slide, set[1].slide, set[2].slide]);
+        // The entries in the order of `parts_residual` (rotation column by column, then the
+        // translation), so that a non-finite one is reported as there.
+        let mut d = [T::zero(); 12];
+        for c in 0..3 {
+            for k in 0..3 {
+                d[3 * c + k] = r[c][k] - self.pose_r[c][k];
+            }
+            d[9 + c] = p[c] - self.pose_t[c];
+        }
+        crate::screw::max_abs(&d)
     }
     fn is_exact(&self, residual: T) -> bool {
         self.robot
             .solver
             .tolerances()
             .is_exact(residual, self.scale)
+    }
+}
+
+/// A rotation matrix as its three columns: the forward kinematics mixes columns.
+type Cols<T> = [[T; 3]; 3];
+
+fn cols<T: RealField + Copy>(m: &Matrix3<T>) -> Cols<T> {
+    core::array::from_fn(|c| core::array::from_fn(|r| m[(r, c)]))
+}
+
+fn to_matrix<T: RealField + Copy>(c: &Cols<T>) -> Matrix3<T> {
+    Matrix3::from_fn(|r, k| c[k][r])
+}
+
+/// `F <- F R_z(theta) T_z(d)`, from `(sin theta, cos theta)`.
+fn joint_step<T: RealField + Copy>(r: &mut Cols<T>, p: &mut [T; 3], (s, c): (T, T), d: T) {
+    let [x, y, z] = *r;
+    for k in 0..3 {
+        p[k] += z[k] * d;
+        r[0][k] = x[k] * c + y[k] * s;
+        r[1][k] = y[k] * c - x[k] * s;
     }
 }
 
