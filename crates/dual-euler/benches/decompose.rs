@@ -4,8 +4,14 @@
 //! dual ZXZ angles, generalized dual Euler angles and 3C inverse kinematics on poses of the
 //! paper's robot, next to a Gauss-Newton solve on the forward kinematics.
 //!
+//! The `bulk` group is issue 16's: one million row-major matrices (and quaternions) through the
+//! per-item batch entry points on every instruction set the CPU has (forced through
+//! `batch::Kernels::new`), next to the scalar loop, glam's loop over the same array and a stream
+//! of the same bytes (the memory bound); Davenport's batch next to six libm `atan2` per rotation.
+//!
 //! ```text
 //! cargo bench -p dual-euler --bench decompose
+//! cargo bench -p dual-euler --bench decompose -- bulk
 //! ```
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use dual_euler::generalized_dual::GeneralizedDualSolver;
@@ -290,5 +296,125 @@ fn screws(c: &mut Criterion) {
     println!("solutions found on {N} poses: ours {ours}, Levenberg-Marquardt {found}");
 }
 
-criterion_group!(benches, standard, davenport, screws);
+/// Inputs per bulk measurement: about 72 MB of matrices, far beyond the caches.
+const BULK: usize = 1_000_000;
+
+fn bulk(c: &mut Criterion) {
+    use dual_euler::batch::{Isa, Kernels, Kind};
+    let mut g = StdRng::seed_from_u64(11);
+    let qs: Vec<[f64; 4]> = (0..BULK)
+        .map(|_| {
+            let q = UnitQuaternion::from_quaternion(Quaternion::new(
+                g.sample(StandardNormal),
+                g.sample(StandardNormal),
+                g.sample(StandardNormal),
+                g.sample(StandardNormal),
+            ));
+            [q.i, q.j, q.k, q.w]
+        })
+        .collect();
+    let ms: Vec<[f64; 9]> = qs
+        .iter()
+        .map(|q| {
+            let r = UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[0], q[1], q[2]))
+                .to_rotation_matrix();
+            std::array::from_fn(|k| r[(k / 3, k % 3)])
+        })
+        .collect();
+    let zxz: Convention = "ZXZ".parse().unwrap();
+    let tol = dual_euler::Tolerances::default();
+    let mut out = vec![[[0.0; 3]; 2]; BULK];
+    let mut kinds = vec![Kind::Regular; BULK];
+    let mut residuals = vec![0.0; BULK];
+    let mut group = c.benchmark_group("bulk");
+    group.throughput(Throughput::Elements(BULK as u64));
+    group.sample_size(10);
+    // The memory bound: read the same bytes, write as many bytes as the answers take.
+    group.bench_function("stream_same_bytes", |b| {
+        b.iter(|| {
+            for (m, o) in ms.iter().zip(out.iter_mut()) {
+                let s = m[0] + m[1] + m[2] + m[3] + m[4] + m[5] + m[6] + m[7] + m[8];
+                *o = [[s; 3]; 2];
+            }
+            black_box(&out);
+        })
+    });
+    for isa in Isa::ALL {
+        let Some(k) = Kernels::new(isa) else { continue };
+        group.bench_function(BenchmarkId::new("euler_ZXZ_matrix", isa.name()), |b| {
+            b.iter(|| k.euler_each(zxz, black_box(&ms), &tol, &mut out, &mut kinds))
+        });
+        group.bench_function(BenchmarkId::new("euler_ZXZ_quaternion", isa.name()), |b| {
+            b.iter(|| {
+                k.euler_quaternions_each(zxz, black_box(&qs), false, &tol, &mut out, &mut kinds)
+            })
+        });
+    }
+    group.bench_function(BenchmarkId::new("euler_ZXZ_matrix", "scalar_loop"), |b| {
+        b.iter(|| {
+            for (m, o) in ms.iter().zip(out.iter_mut()) {
+                let m = nalgebra::Matrix3::from_row_slice(black_box(m));
+                if let Ok(e) = zxz.decompose_matrix(&m, &tol) {
+                    *o = [e.primary(), e.alternate().unwrap_or([0.0; 3])];
+                }
+            }
+        })
+    });
+    group.bench_function(BenchmarkId::new("euler_ZXZ_matrix", "glam_loop"), |b| {
+        b.iter(|| {
+            for (m, o) in ms.iter().zip(out.iter_mut()) {
+                // Row-major in, so glam's columns are our rows: transpose.
+                let g = glam::DMat3::from_cols_array(black_box(m)).transpose();
+                let (a, b, c) = g.to_euler(glam::EulerRot::ZXZ);
+                o[0] = [a, b, c];
+            }
+        })
+    });
+    // SciPy's `as_davenport` axes (n1 _|_ n2 _|_ n3, n1 . n3 = 0.6: every rotation reachable)
+    // and the general axes of the `davenport` group (a part of the rotations is unreachable,
+    // answered by the scalar path's least squares).
+    let n1 = Vector3::new(0.0, 0.0, 1.0);
+    let n2 = Vector3::new(1.0, 0.0, 0.0);
+    let n3 = Vector3::new(0.0, 0.8, 0.6);
+    let general = [
+        Vector3::new(0.3, 0.2, 1.0),
+        Vector3::new(1.0, 0.4, -0.1),
+        Vector3::new(-0.2, 1.0, 0.5),
+    ];
+    for (name, axes) in [("scipy_axes", [n1, n2, n3]), ("general_axes", general)] {
+        let solver = DavenportSolver::new(axes).unwrap();
+        for isa in Isa::ALL {
+            let Some(k) = Kernels::new(isa) else { continue };
+            let id = BenchmarkId::new(format!("davenport_{name}"), isa.name());
+            group.bench_function(id, |b| {
+                b.iter(|| {
+                    k.davenport_each(
+                        &solver,
+                        black_box(&ms),
+                        &mut out,
+                        &mut kinds,
+                        &mut residuals,
+                    )
+                })
+            });
+        }
+    }
+    group.bench_function(
+        BenchmarkId::new("davenport_matrix", "floor_6_libm_atan2"),
+        |b| {
+            b.iter(|| {
+                for (m, o) in ms.iter().zip(out.iter_mut()) {
+                    let m = black_box(m);
+                    *o = [
+                        [m[2].atan2(m[5]), m[6].atan2(m[7]), m[1].atan2(m[4])],
+                        [m[3].atan2(m[0]), m[8].atan2(m[5]), m[0].atan2(m[6])],
+                    ];
+                }
+            })
+        },
+    );
+    group.finish();
+}
+
+criterion_group!(benches, standard, davenport, screws, bulk);
 criterion_main!(benches);

@@ -24,6 +24,16 @@ pub fn wrap<T: RealField + Copy>(x: T) -> T {
     }
 }
 
+/// [`wrap`] for `x` in `[-3 pi, 3 pi]` (a sum or difference of two wrapped angles), without
+/// the far branch: a select each way, so that the batch kernels can run it on many lanes. Equal
+/// to `wrap(x)` there.
+#[inline(always)]
+pub(crate) fn wrap_near<T: RealField + Copy>(x: T) -> T {
+    let pi = T::pi();
+    let up = if x < -pi { x + T::two_pi() } else { x };
+    if x > pi { x - T::two_pi() } else { up }
+}
+
 /// Far out (sums of many angles): reduce by whole turns, then by at most one more.
 #[cold]
 #[inline(never)]

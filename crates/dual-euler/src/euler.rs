@@ -44,6 +44,8 @@
 //! ```
 
 pub(crate) use crate::angle::wrap;
+use crate::angle::wrap_near;
+use crate::elementary::atan2_real as atan2;
 use crate::error::{ConventionName, Error, Result};
 use crate::outcome::Kind;
 pub use crate::outcome::{Combination, Frame, GimbalLock};
@@ -345,20 +347,38 @@ impl Convention {
         Ok(self.decompose_quaternion_with(&q, tol))
     }
 
+    /// The product axes `(i, j)` and whether the sequence is Tait-Bryan: what the closed forms
+    /// [`matrix_lane`] and [`quaternion_lane`] are specialized on.
+    pub(crate) fn lane_parameters(&self) -> (usize, usize, bool) {
+        let [p, q, _] = self.product_axes();
+        (p, q, !self.is_proper())
+    }
+
+    /// Regular angles of the product order as `[primary, alternate]` in the name's order,
+    /// without branches (a select per angle; see [`matrix_lane`]).
+    #[inline(always)]
+    pub(crate) fn regular_sets<T: RealField + Copy>(&self, angles: [T; 3]) -> [[T; 3]; 2] {
+        let [a, b, c] = if self.frame == Frame::Extrinsic {
+            [angles[2], angles[1], angles[0]]
+        } else {
+            angles
+        };
+        let pi = T::pi();
+        let middle = if self.is_proper() {
+            -b
+        } else {
+            wrap_near(pi - b)
+        };
+        [[a, b, c], [wrap_near(a + pi), middle, wrap_near(c + pi)]]
+    }
+
     /// Turns angles of the product order into angles of the name's order, adds the alternate set.
     fn finish<T: RealField + Copy>(&self, raw: Raw<T>) -> EulerAngles<T> {
         let extrinsic = self.frame == Frame::Extrinsic;
-        let order = |[a, b, c]: [T; 3]| if extrinsic { [c, b, a] } else { [a, b, c] };
         match raw.lock {
             None => {
-                let primary = order(raw.angles);
-                let [a, b, c] = primary;
-                let pi = T::pi();
-                let middle = if self.is_proper() { -b } else { wrap(pi - b) };
-                EulerAngles::Regular {
-                    primary,
-                    alternate: [wrap(a + pi), middle, wrap(c + pi)],
-                }
+                let [primary, alternate] = self.regular_sets(raw.angles);
+                EulerAngles::Regular { primary, alternate }
             }
             Some((combination, value)) => {
                 // Reversing the order turns a - c = v into c - a = v, i.e. a - c = -v.
@@ -458,61 +478,110 @@ fn from_matrix_ij<T: RealField + Copy, const I: usize, const J: usize>(
     tait_bryan: bool,
     lock_tol: T,
 ) -> Raw<T> {
+    let at = |row: usize, col: usize| r[(row, col)];
+    let (angles, lock) = if tait_bryan {
+        matrix_lane::<T, I, J, true>(at, lock_tol)
+    } else {
+        matrix_lane::<T, I, J, false>(at, lock_tol)
+    };
+    if !lock {
+        return Raw { angles, lock: None };
+    }
     let l = 3 - I - J;
     let e: T = parity(I, J);
-    // Tait-Bryan IJK reduces to proper IJI: with R_J(pi/2) e_K = e e_I,
-    // R R_J(pi/2) = R_I(a) R_J(b + pi/2) R_I(-e c). Only columns move, so this is exact.
-    let m = if tait_bryan {
-        let mut m = *r;
-        m.set_column(l, &(r.column(I) * e));
-        m.set_column(I, &(r.column(l) * -e));
-        m
+    let m = |row, col| reduced::<T, I, J>(at, tait_bryan, row, col);
+    let cb = m(I, I);
+    let (comb, v) = if cb > T::zero() {
+        let sum = atan2(e * (m(l, J) - m(J, l)), m(J, J) + m(l, l));
+        (Combination::Sum, sum)
     } else {
-        *r
+        let diff = atan2(e * (m(l, J) + m(J, l)), m(J, J) - m(l, l));
+        (Combination::Difference, diff)
     };
+    // Undo the Tait-Bryan reduction (see `matrix_lane`): a lock's combination flips when e = +1.
+    let comb = if tait_bryan && e > T::zero() {
+        comb.flipped()
+    } else {
+        comb
+    };
+    Raw {
+        angles: [v, angles[1], T::zero()],
+        lock: Some((comb, v)),
+    }
+}
+
+/// Entry `(row, col)` of the matrix whose proper `IJI` decomposition gives the Tait-Bryan `IJK`
+/// one: with `R_J(pi/2) e_K = e e_I`, `R R_J(pi/2) = R_I(a) R_J(b + pi/2) R_I(-e c)`. Only
+/// columns move (`l = K`: column `l` becomes `e` column `I`, column `I` becomes `-e` column
+/// `l`), so this is exact.
+#[inline(always)]
+fn reduced<T: RealField + Copy, const I: usize, const J: usize>(
+    at: impl Fn(usize, usize) -> T,
+    tait_bryan: bool,
+    row: usize,
+    col: usize,
+) -> T {
+    let l = 3 - I - J;
+    let e: T = parity(I, J);
+    if !tait_bryan {
+        at(row, col)
+    } else if col == l {
+        at(row, I) * e
+    } else if col == I {
+        at(row, l) * -e
+    } else {
+        at(row, col)
+    }
+}
+
+/// The regular closed form of `M = R_I(a) R_J(b) R_K(c)` (`K = I` proper, else Tait-Bryan,
+/// `TB`), entries read through `at(row, col)`: the angles in product order, and whether
+/// `sin b <= lock_tol` (a gimbal lock, where the angles are not the answer).
+///
+/// Written without branches (every case is a select) so that the batch kernels run it on many
+/// rotations at once; the scalar path runs the same code, so both give the same bits.
+#[inline(always)]
+pub(crate) fn matrix_lane<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+    at: impl Fn(usize, usize) -> T,
+    lock_tol: T,
+) -> ([T; 3], bool) {
+    let l = 3 - I - J;
+    let e: T = parity(I, J);
+    let m = |row, col| reduced::<T, I, J>(&at, TB, row, col);
     // Entries of a rotation are at most 1 in size: no overflow, and a sum of squares that
     // underflows is far inside the lock tolerance, so `sqrt` does what `hypot` would, cheaper.
-    let (p, q) = (m[(I, J)], m[(I, l)]);
+    let (p, q) = (m(I, J), m(I, l));
     let sb = (p * p + q * q).sqrt();
-    let cb = m[(I, I)];
-    let b = sb.atan2(cb);
-    let (a, c, lock) = if sb <= lock_tol {
-        let (comb, v) = if cb > T::zero() {
-            let sum = (e * (m[(l, J)] - m[(J, l)])).atan2(m[(J, J)] + m[(l, l)]);
-            (Combination::Sum, sum)
-        } else {
-            let diff = (e * (m[(l, J)] + m[(J, l)])).atan2(m[(J, J)] - m[(l, l)]);
-            (Combination::Difference, diff)
-        };
-        (v, T::zero(), Some((comb, v)))
+    let cb = m(I, I);
+    let b = atan2(sb, cb);
+    let a = atan2(m(J, I), -e * m(l, I));
+    // Far from b = 0 and pi, c comes from row I; near them only a + c (cb > 0) or a - c is well
+    // conditioned: then it is taken from the opposite 2x2 block.
+    let half: T = nalgebra::convert(0.5);
+    let direct = sb >= half;
+    let positive = cb > T::zero();
+    let (y, x) = if direct {
+        (m(I, J), e * m(I, l))
+    } else if positive {
+        (e * (m(l, J) - m(J, l)), m(J, J) + m(l, l))
     } else {
-        let a = m[(J, I)].atan2(-e * m[(l, I)]);
-        let half: T = nalgebra::convert(0.5);
-        let c = if sb >= half {
-            m[(I, J)].atan2(e * m[(I, l)])
-        } else if cb > T::zero() {
-            // Near b = 0 only a + c is well conditioned: take it from the 2x2 block.
-            let sum = (e * (m[(l, J)] - m[(J, l)])).atan2(m[(J, J)] + m[(l, l)]);
-            wrap(sum - a)
-        } else {
-            let diff = (e * (m[(l, J)] + m[(J, l)])).atan2(m[(J, J)] - m[(l, l)]);
-            wrap(a - diff)
-        };
-        (a, c, None)
+        (e * (m(l, J) + m(J, l)), m(J, J) - m(l, l))
     };
-    if tait_bryan {
-        // Undo the reduction: b = b' - pi/2, c = -e c'; a lock's combination flips when e = +1.
-        let lock = lock.map(|(comb, v)| (if e > T::zero() { comb.flipped() } else { comb }, v));
-        Raw {
-            angles: [a, b - T::frac_pi_2(), -e * c],
-            lock,
-        }
+    let t = atan2(y, x);
+    let c = if direct {
+        t
+    } else if positive {
+        wrap_near(t - a)
     } else {
-        Raw {
-            angles: [a, b, c],
-            lock,
-        }
-    }
+        wrap_near(a - t)
+    };
+    let angles = if TB {
+        // Undo the reduction: b = b' - pi/2, c = -e c'.
+        [a, b - T::frac_pi_2(), -e * c]
+    } else {
+        [a, b, c]
+    };
+    (angles, sb <= lock_tol)
 }
 
 /// Decomposes the rotation of `q` as `R_i(a) R_j(b) R_k(c)` by Bernardes and Viollet (2022).
@@ -523,14 +592,81 @@ fn from_quaternion<T: RealField + Copy>(
     tait_bryan: bool,
     lock_tol: T,
 ) -> Raw<T> {
+    // Monomorphize the index arithmetic, as for matrices.
+    let wxyz = [q.w, q.i, q.j, q.k];
+    match (i, j, tait_bryan) {
+        (0, 1, false) => from_quaternion_ij::<T, 0, 1, false>(wxyz, lock_tol),
+        (0, 2, false) => from_quaternion_ij::<T, 0, 2, false>(wxyz, lock_tol),
+        (1, 0, false) => from_quaternion_ij::<T, 1, 0, false>(wxyz, lock_tol),
+        (1, 2, false) => from_quaternion_ij::<T, 1, 2, false>(wxyz, lock_tol),
+        (2, 0, false) => from_quaternion_ij::<T, 2, 0, false>(wxyz, lock_tol),
+        (2, 1, false) => from_quaternion_ij::<T, 2, 1, false>(wxyz, lock_tol),
+        (0, 1, true) => from_quaternion_ij::<T, 0, 1, true>(wxyz, lock_tol),
+        (0, 2, true) => from_quaternion_ij::<T, 0, 2, true>(wxyz, lock_tol),
+        (1, 0, true) => from_quaternion_ij::<T, 1, 0, true>(wxyz, lock_tol),
+        (1, 2, true) => from_quaternion_ij::<T, 1, 2, true>(wxyz, lock_tol),
+        (2, 0, true) => from_quaternion_ij::<T, 2, 0, true>(wxyz, lock_tol),
+        _ => from_quaternion_ij::<T, 2, 1, true>(wxyz, lock_tol),
+    }
+}
+
+#[inline(always)]
+fn from_quaternion_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+    wxyz: [T; 4],
+    lock_tol: T,
+) -> Raw<T> {
+    let (angles, lock) = quaternion_lane::<T, I, J, TB>(wxyz, lock_tol);
+    if !lock {
+        return Raw { angles, lock: None };
+    }
+    let QuaternionParts {
+        plus,
+        minus,
+        mid,
+        sign,
+        ..
+    } = quaternion_parts::<T, I, J, TB>(wxyz);
+    let two: T = nalgebra::convert(2.0);
+    let lock = if mid < T::frac_pi_2() {
+        (Combination::Sum, wrap(two * plus))
+    } else {
+        (Combination::Difference, wrap(two * minus))
+    };
+    // a was scaled by `sign` (Tait-Bryan): a +- c = v becomes a -+ c = -v when sign = -1.
+    let lock = if TB && sign < T::zero() {
+        (lock.0.flipped(), -lock.1)
+    } else {
+        lock
+    };
+    Raw {
+        angles,
+        lock: Some(lock),
+    }
+}
+
+/// The half-angle sums of Bernardes and Viollet, before the Tait-Bryan shift.
+struct QuaternionParts<T> {
+    plus: T,
+    minus: T,
+    /// The middle angle of the proper sequence, and its sine.
+    mid: T,
+    sin_mid: T,
+    /// The parity of the extrinsic axes (`+-1`).
+    sign: T,
+}
+
+#[inline(always)]
+fn quaternion_terms<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+    [w, x, y, z]: [T; 4],
+) -> ((T, T, T, T), T) {
+    let (i, j, tait_bryan) = (I, J, TB);
     // Bernardes-Viollet is stated for the extrinsic sequence (first rotation rightmost):
     // R = R_i(a) R_j(b) R_k(c) is extrinsic k, j, i with angles (c, b, a).
     let (ei, ej) = if tait_bryan { (3 - i - j, j) } else { (i, j) };
     let ek = if tait_bryan { i } else { 3 - ei - ej };
-    let v = [q.i, q.j, q.k];
-    let w = q.w;
+    let v = [x, y, z];
     let sign: T = parity(ei, ej);
-    let (a, b, c, d) = if tait_bryan {
+    let terms = if tait_bryan {
         (
             w - v[ej],
             v[ei] + v[ek] * sign,
@@ -540,34 +676,56 @@ fn from_quaternion<T: RealField + Copy>(
     } else {
         (w, v[ei], v[ej], v[ek] * sign)
     };
+    (terms, sign)
+}
+
+#[inline(always)]
+fn quaternion_parts<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+    wxyz: [T; 4],
+) -> QuaternionParts<T> {
+    let ((a, b, c, d), sign) = quaternion_terms::<T, I, J, TB>(wxyz);
     // |a|, |b|, |c|, |d| <= 2: as for matrices, `sqrt` of the sum of squares is safe here.
     let h_cd = (c * c + d * d).sqrt();
     let h_ab = (a * a + b * b).sqrt();
     let two: T = nalgebra::convert(2.0);
-    let mut mid = two * h_cd.atan2(h_ab);
-    let plus = b.atan2(a);
-    let minus = d.atan2(c);
-    // sin(mid) = 2 sin(mid/2) cos(mid/2).
-    let sin_mid = two * h_cd * h_ab / (h_cd * h_cd + h_ab * h_ab);
+    QuaternionParts {
+        plus: atan2(b, a),
+        minus: atan2(d, c),
+        mid: two * atan2(h_cd, h_ab),
+        // sin(mid) = 2 sin(mid/2) cos(mid/2).
+        sin_mid: two * h_cd * h_ab / (h_cd * h_cd + h_ab * h_ab),
+        sign,
+    }
+}
+
+/// The regular case of [`from_quaternion`] for one quaternion `[w, x, y, z]`, without branches
+/// (see [`matrix_lane`]): the angles in product order and whether the middle angle's sine is at
+/// most `lock_tol` (a lock, where the angles are not the answer).
+#[inline(always)]
+pub(crate) fn quaternion_lane<
+    T: RealField + Copy,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
+    wxyz: [T; 4],
+    lock_tol: T,
+) -> ([T; 3], bool) {
+    let QuaternionParts {
+        plus,
+        minus,
+        mut mid,
+        sin_mid,
+        sign,
+    } = quaternion_parts::<T, I, J, TB>(wxyz);
     // Product order: a = theta_3 = plus + minus, c = theta_1 = plus - minus.
     let (mut a, c) = (plus + minus, plus - minus);
-    let mut lock = if sin_mid > lock_tol {
-        None
-    } else if mid < T::frac_pi_2() {
-        Some((Combination::Sum, wrap(two * plus)))
-    } else {
-        Some((Combination::Difference, wrap(two * minus)))
-    };
-    if tait_bryan {
-        // a was scaled by `sign`: a +- c = v becomes a -+ c = -v when sign = -1.
+    if TB {
         a *= sign;
         mid -= T::frac_pi_2();
-        if sign < T::zero() {
-            lock = lock.map(|(comb, v)| (comb.flipped(), -v));
-        }
     }
-    Raw {
-        angles: [wrap(a), mid, wrap(c)],
-        lock,
-    }
+    // Written `!(>)` so that NaN counts as a lock (the scalar path's test before the lanes).
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    let lock = !(sin_mid > lock_tol);
+    ([wrap_near(a), mid, wrap_near(c)], lock)
 }

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![cfg_attr(not(feature = "std"), no_std)]
-#![forbid(unsafe_code)]
+// `deny`, not `forbid`: `batch::dispatch` holds the one `unsafe` (its module docs say why it is sound).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod angle;

@@ -16,6 +16,7 @@ use nalgebra::RealField;
 /// | `double_root` | one set (the two roots coincide) | for screws and 3C, the free slide direction (coplanar joint axes) |
 /// | `gimbal_lock` | a one-parameter family | which combination is fixed, its value; for screws the members that meet the translation and the free slides |
 /// | `unreachable` | none | the nearest solution and its residual |
+/// | `invalid` | none | batch entry points only: the item failed its check (not finite, not a rotation); its outputs are NaN |
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -33,16 +34,21 @@ pub enum Kind {
     Unreachable = 3,
     /// One exact solution; the other root could not be met within the exactness bound.
     Single = 4,
+    /// The input failed its check (non-finite, not a rotation, not a unit quaternion), so there
+    /// is no answer: only the per-item batch entry points (`batch::*_each`) report it, with NaN
+    /// outputs; the single-item entry points return the [`crate::Error`] instead.
+    Invalid = 5,
 }
 
 impl Kind {
     /// Every kind, in the order of their codes.
-    pub const ALL: [Kind; 5] = [
+    pub const ALL: [Kind; 6] = [
         Kind::Regular,
         Kind::DoubleRoot,
         Kind::GimbalLock,
         Kind::Unreachable,
         Kind::Single,
+        Kind::Invalid,
     ];
 
     /// The name used by the CLI, the Python package and the docs.
@@ -53,12 +59,13 @@ impl Kind {
             Kind::GimbalLock => "gimbal_lock",
             Kind::Unreachable => "unreachable",
             Kind::Single => "single",
+            Kind::Invalid => "invalid",
         }
     }
 
     /// Whether the answer holds at least one exact solution.
     pub const fn is_exact(self) -> bool {
-        !matches!(self, Kind::Unreachable)
+        !matches!(self, Kind::Unreachable | Kind::Invalid)
     }
 }
 

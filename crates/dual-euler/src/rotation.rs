@@ -67,8 +67,7 @@ pub(crate) fn check_rotation_named<T: RealField + Copy>(
     // Accepted but not orthonormal to rounding: decompose its nearest rotation, so that answers
     // do not depend on which entries a formula reads (next to ill-conditioned axes they would,
     // amplified). The SVD runs only for such inputs.
-    let rounding: T = T::default_epsilon() * nalgebra::convert(ORTHONORMAL_ULPS);
-    if deviation > rounding {
+    if deviation > orthonormal_to_rounding() {
         return nearest_rotation(m);
     }
     Ok(Rotation3::from_matrix_unchecked(*m))
@@ -160,6 +159,11 @@ pub fn unit_axis<T: RealField + Copy>(v: &Vector3<T>, axis: AxisIndex) -> Result
 /// A matrix whose orthonormality deviation is at most this many `eps` is a rotation to rounding
 /// and is decomposed as given; beyond it (but within the tolerance) as its nearest rotation.
 const ORTHONORMAL_ULPS: f64 = 1024.0;
+
+/// `ORTHONORMAL_ULPS eps`: the deviation up to which a matrix is decomposed as given.
+pub(crate) fn orthonormal_to_rounding<T: RealField + Copy>() -> T {
+    T::default_epsilon() * nalgebra::convert(ORTHONORMAL_ULPS)
+}
 
 /// The iteration cap of every SVD in the crate: a non-finite or pathological matrix makes the
 /// SVD fail (an answer of the caller's kind) instead of iterating forever.

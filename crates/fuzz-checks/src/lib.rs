@@ -12,6 +12,7 @@
 //!   `4 sqrt(eps)`, see the docs of `dual_euler::screw`); away from them the residual is
 //!   rounding.
 
+use dual_euler::batch::{Isa, Kernels, Kind};
 use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
 use dual_euler::rotation::{orthonormality_deviation, residual};
 use dual_euler::screw::{
@@ -151,6 +152,14 @@ pub fn euler(data: &[u8]) {
     } else {
         r.rotation()
     };
+    let expected = conv
+        .decompose_matrix(&m, &tol)
+        .map_or(Kind::Invalid, |e| e.kind());
+    same_in_every_kernel("euler", &m, expected, |k, rows, out, kinds| {
+        let residuals = vec![0.0; rows.len()];
+        k.euler_each(conv, rows, &tol, out, kinds).unwrap();
+        residuals
+    });
     if let Ok(e) = conv.decompose_matrix(&m, &tol) {
         let sets: Vec<[f64; 3]> = [Some(e.primary()), e.alternate()]
             .into_iter()
@@ -167,6 +176,64 @@ pub fn euler(data: &[u8]) {
         assert!(
             res <= bound,
             "euler quaternion: residual {res:e} > {bound:e}"
+        );
+    }
+}
+
+/// The batch kernels of every instruction set the CPU has give the baseline kernel's kinds,
+/// angles and residuals bit for bit for `m`, alone and at every position of a block of other
+/// inputs; and the baseline kernel gives the single-item path's kind (`Invalid` where it fails).
+fn same_in_every_kernel(
+    what: &str,
+    m: &Matrix3<f64>,
+    expected: Kind,
+    run: impl Fn(&Kernels, &[[f64; 9]], &mut [[[f64; 3]; 2]], &mut [Kind]) -> Vec<f64>,
+) {
+    let row: [f64; 9] = core::array::from_fn(|k| m[(k / 3, k % 3)]);
+    // The input at positions 0, 5 and 66 (across the 64-lane block boundary), among rotations.
+    let mut rows: Vec<[f64; 9]> = (0..70)
+        .map(|i| {
+            let r = nalgebra::Rotation3::from_euler_angles(0.1 * i as f64, 0.2, -0.3);
+            core::array::from_fn(|k| r[(k / 3, k % 3)])
+        })
+        .collect();
+    for at in [0, 5, 66] {
+        rows[at] = row;
+    }
+    let answer = |k: &Kernels| {
+        let mut out = vec![[[0.0; 3]; 2]; rows.len()];
+        let mut kinds = vec![Kind::Regular; rows.len()];
+        let residuals = run(k, &rows, &mut out, &mut kinds);
+        (out, kinds, residuals)
+    };
+    type Answer = (Vec<[[f64; 3]; 2]>, Vec<Kind>, Vec<f64>);
+    let bits = |(out, kinds, residuals): &Answer| {
+        let angles: Vec<u64> = out
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect();
+        let res: Vec<u64> = residuals.iter().map(|x| x.to_bits()).collect();
+        (angles, kinds.clone(), res)
+    };
+    let baseline = answer(&Kernels::new(Isa::Baseline).unwrap());
+    for isa in Isa::ALL {
+        if let Some(k) = Kernels::new(isa) {
+            assert!(
+                bits(&answer(&k)) == bits(&baseline),
+                "{what}: the {} kernel differs from the baseline on {row:?}",
+                isa.name()
+            );
+        }
+    }
+    let (_, kinds, _) = &baseline;
+    for at in [0, 5, 66] {
+        assert!(
+            kinds[at] == expected,
+            "{what}: kernel kind {} at {at}, single-item kind {}",
+            kinds[at],
+            expected
         );
     }
 }
@@ -195,6 +262,15 @@ pub fn davenport(data: &[u8]) {
         DavenportSolver::new(axes)
     };
     let Ok(solver) = solver else { return };
+    let expected = solver
+        .decompose_matrix(&m)
+        .map_or(Kind::Invalid, |d| d.kind());
+    same_in_every_kernel("davenport", &m, expected, |k, rows, out, kinds| {
+        let mut residuals = vec![0.0; rows.len()];
+        k.davenport_each(&solver, rows, out, kinds, &mut residuals)
+            .unwrap();
+        residuals
+    });
     let Ok(d) = solver.decompose_matrix(&m) else {
         return;
     };

@@ -247,7 +247,7 @@ fn cmul<T: RealField + Copy>(a: (T, T), b: (T, T)) -> (T, T) {
 
 #[inline(always)]
 fn arg<T: RealField + Copy>(z: (T, T)) -> T {
-    z.1.atan2(z.0)
+    crate::elementary::atan2_real(z.1, z.0)
 }
 
 /// The unit complex number `e^{-i phi}` from an unnormalized `e^{i phi}`.
@@ -272,6 +272,35 @@ fn trace_fit<T: RealField + Copy>(
     my: &Vector3<T>,
 ) -> (T, T) {
     (x.dot(mx) + y.dot(my), y.dot(mx) - x.dot(my))
+}
+
+/// [`rotate`] with every product written out (no nalgebra call left to inline).
+#[inline(always)]
+fn rotate_lane<T: RealField + Copy>(n: &Vector3<T>, cs: (T, T), v: &Vector3<T>) -> Vector3<T> {
+    let cross = Vector3::new(
+        n.y * v.z - n.z * v.y,
+        n.z * v.x - n.x * v.z,
+        n.x * v.y - n.y * v.x,
+    );
+    let along = (n.x * v.x + n.y * v.y + n.z * v.z) * (T::one() - cs.0);
+    Vector3::new(
+        v.x * cs.0 + cross.x * cs.1 + n.x * along,
+        v.y * cs.0 + cross.y * cs.1 + n.y * along,
+        v.z * cs.0 + cross.z * cs.1 + n.z * along,
+    )
+}
+
+/// [`unit`] for the lanes: `sqrt` of the sum of squares instead of `hypot` (a libm call), safe
+/// because these moduli are about `sin g1 >= 0.1` in size; zero stays zero, as in [`unit`].
+#[inline(always)]
+fn unit_lane<T: RealField + Copy>(z: (T, T)) -> (T, T) {
+    let h = (z.0 * z.0 + z.1 * z.1).sqrt();
+    let positive = h > T::zero();
+    let h = if positive { h } else { T::one() };
+    (
+        if positive { z.0 / h } else { T::one() },
+        if positive { z.1 / h } else { T::zero() },
+    )
 }
 
 /// `(cos, sin)` of the argument of `z`.
@@ -407,6 +436,10 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// Decomposes a rotation; see the module docs for the cases.
     pub fn decompose(&self, r: &Rotation3<T>) -> Davenport<T> {
         let m = r.matrix();
+        let (sets, regular) = self.regular_lane(|row, col| m[(row, col)]);
+        if regular {
+            return Davenport::Regular { sets };
+        }
         let rt_n1 = m.tr_mul(&self.n1);
         let r_n3 = m * self.n3;
         // Entries of A_1 = C_3^T R^T C_1: A[r][c] = (R w_r) . v_c.
@@ -497,6 +530,102 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 sets: [finish(solve(-y)), finish(solve(y))],
             }
         }
+    }
+
+    /// The closed form's two sets (output order) for the rotation with entries `at(row, col)`,
+    /// and whether they are the answer: the regular case not so near a lock that the sets need
+    /// polishing (`sin^2 g1 >= POLISH_SIN_SQ`; below `NEAR_LOCK_SIN_SQ` with `a3` refitted),
+    /// beyond the fold's band (`margin / min(1, sin^2 g1) > boundary`), axes well conditioned.
+    /// Everything else is the decision tree of [`Self::decompose`].
+    ///
+    /// Written without branches (every case is a select), so that the batch kernels run it on
+    /// many rotations at once; [`Self::decompose`] runs the same code, so both give the same
+    /// bits.
+    #[inline(always)]
+    pub(crate) fn regular_lane(&self, at: impl Fn(usize, usize) -> T) -> ([[T; 3]; 2], bool) {
+        // R v and R^T v, entry by entry.
+        let mv = |v: &Vector3<T>| {
+            let row = |r| at(r, 0) * v.x + at(r, 1) * v.y + at(r, 2) * v.z;
+            [row(0), row(1), row(2)]
+        };
+        let mtv = |v: &Vector3<T>| {
+            let col = |c| at(0, c) * v.x + at(1, c) * v.y + at(2, c) * v.z;
+            [col(0), col(1), col(2)]
+        };
+        let dot = |a: &[T; 3], b: &Vector3<T>| a[0] * b.x + a[1] * b.y + a[2] * b.z;
+        let rt_n1 = mtv(&self.n1);
+        let r_n3 = mv(&self.n3);
+        let a02 = dot(&rt_n1, &self.x3);
+        let a12 = dot(&rt_n1, &self.y3);
+        let a20 = dot(&r_n3, &self.x1);
+        let a21 = dot(&r_n3, &self.y1);
+        let c1 = dot(&r_n3, &self.n1);
+        let s1_sq = a02 * a02 + a12 * a12;
+        let w = c1 - self.c2c3;
+        let margin = self.s2s3 - w.abs();
+        let d = margin * (self.s2s3 + w.abs());
+        let y = (if d > T::zero() { d } else { T::zero() }).sqrt();
+        let (x1, x2, x3) = (c1 * self.c2 - self.c3, -w, self.c3 * c1 - self.c2);
+        let q1 = cmul((a21, -a20), self.rot_b2);
+        let q3 = cmul(self.rot_d3, (-a12, -a02));
+        let one = T::one();
+        let fold = margin / (if s1_sq < one { s1_sq } else { one });
+        let regular = !self.ill_conditioned
+            & (s1_sq >= nalgebra::convert(POLISH_SIN_SQ))
+            & (fold > self.tol.boundary);
+        let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
+        let x = [x1, x2, x3];
+        (
+            [
+                self.lane_set(&at, x, -y, q1, q3, near_lock),
+                self.lane_set(&at, x, y, q1, q3, near_lock),
+            ],
+            regular,
+        )
+    }
+
+    /// One set of [`Self::regular_lane`]; next to a lock (`near_lock`) `a3` is refitted from the
+    /// whole matrix (see [`Self::fit_third`]). A function, not a closure: closures cannot be
+    /// marked `inline(always)`, and a call in the lane loop would stop its vectorization.
+    #[inline(always)]
+    fn lane_set(
+        &self,
+        at: &impl Fn(usize, usize) -> T,
+        [x1, x2, x3]: [T; 3],
+        y: T,
+        q1: (T, T),
+        q3: (T, T),
+        near_lock: bool,
+    ) -> [T; 3] {
+        let z1 = cmul((x1, y), q1);
+        let z2 = cmul((x2, y), self.rot_d2b3);
+        let z3 = cmul((x3, y), q3);
+        let third = if near_lock {
+            unit_lane(self.fit_third_lane(at, unit_lane(z1), unit_lane(z2)))
+        } else {
+            z3
+        };
+        self.order([arg(z1), arg(z2), arg(third)])
+    }
+
+    /// [`Self::fit_third`] with the entries read through `at` and every product written out, so
+    /// that it inlines into the lane loop.
+    #[inline(always)]
+    fn fit_third_lane(&self, at: &impl Fn(usize, usize) -> T, a1: (T, T), a2: (T, T)) -> (T, T) {
+        let mv = |v: &Vector3<T>| {
+            let row = |r| at(r, 0) * v.x + at(r, 1) * v.y + at(r, 2) * v.z;
+            Vector3::new(row(0), row(1), row(2))
+        };
+        let back = |v: Vector3<T>| {
+            let v = rotate_lane(&self.n1, (a1.0, -a1.1), &v);
+            rotate_lane(&self.n2, (a2.0, -a2.1), &v)
+        };
+        let (mx, my) = (back(mv(&self.x3)), back(mv(&self.y3)));
+        let dot = |a: &Vector3<T>, b: &Vector3<T>| a.x * b.x + a.y * b.y + a.z * b.z;
+        (
+            dot(&self.x3, &mx) + dot(&self.y3, &my),
+            dot(&self.y3, &mx) - dot(&self.x3, &my),
+        )
     }
 
     /// The `a3` (as unnormalized `e^{i a3}`) minimizing `|R - R_n1(a1) R_n2(a2) R_n3(a3)|_F`:

@@ -5,14 +5,20 @@
 //! hold them. Every output slice must have the input's length. Each input is checked as the
 //! single-item entry points check it; the first failing item stops the call with its index.
 //!
+//! The `*_each` entry points answer every item on its own instead: an item that fails its check
+//! gets [`Kind::Invalid`] and NaN outputs, and the others are answered exactly as without it. They
+//! run on vector kernels ([`Kernels`], dispatched at run time to the widest instruction set the
+//! CPU has; [`Kernels::new`] forces one), which give the scalar path's kinds and bits; the
+//! stop-at-the-first-error entry points of the same names without `_each` use them too.
+//!
 //! Each item has a [`Kind`]. For two-set outputs, a kind with a single solution (a double root,
 //! the representative of a gimbal-lock family, the nearest solution of an unreachable input)
 //! stores it in both slots. `residual` outputs hold the residual of unreachable inputs and `0`
 //! for exact ones.
 
-use crate::davenport::{Davenport, DavenportSolver};
+use crate::davenport::DavenportSolver;
 use crate::error::{Error, Result};
-use crate::euler::{Convention, EulerAngles};
+use crate::euler::Convention;
 use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
 use crate::rotation::check_rotation_named;
 use crate::screw::Screw;
@@ -21,6 +27,10 @@ use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, Matrix4, RealField};
 
 pub use crate::outcome::Kind;
+pub use dispatch::{Isa, Kernels};
+
+mod dispatch;
+mod lanes;
 
 /// A batch failure: the index of the first failing item and what was wrong with it.
 pub type BatchResult = core::result::Result<(), (usize, Error)>;
@@ -53,7 +63,8 @@ fn matrix4<T: RealField + Copy>(m: &[T; 16]) -> Matrix4<T> {
 }
 
 /// Euler angles of row-major rotation matrices in one convention: `out[i] = [primary,
-/// alternate]` (see [`Convention::decompose`]).
+/// alternate]` (see [`Convention::decompose`]). Stops at the first item that is not a rotation;
+/// [`euler_each`] answers the others too.
 pub fn euler<T: RealField + Copy>(
     conv: Convention,
     rotations: &[[T; 9]],
@@ -61,19 +72,113 @@ pub fn euler<T: RealField + Copy>(
     out: &mut [[[T; 3]; 2]],
     kinds: &mut [Kind],
 ) -> BatchResult {
-    lengths(
-        &[("out", out.len()), ("kinds", kinds.len())],
-        rotations.len(),
-    )?;
-    let tol = &tol.validate().map_err(|e| (0, e))?;
-    for (i, m) in rotations.iter().enumerate() {
-        let r = check_rotation_named(&matrix3(m), "rotation matrix", tol).map_err(|e| (i, e))?;
-        (out[i], kinds[i]) = match conv.decompose_with(&r, tol) {
-            EulerAngles::Regular { primary, alternate } => ([primary, alternate], Kind::Regular),
-            EulerAngles::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock),
-        };
+    euler_each(conv, rotations, tol, out, kinds).map_err(|e| (0, e))?;
+    let tol = tol.validate().map_err(|e| (0, e))?;
+    first_invalid(kinds, |i| {
+        check_rotation_named(&matrix3(&rotations[i]), "rotation matrix", &tol).err()
+    })
+}
+
+/// The error of the first [`Kind::Invalid`] item, recomputed by the scalar check `error`.
+fn first_invalid(kinds: &[Kind], error: impl Fn(usize) -> Option<Error>) -> BatchResult {
+    match kinds.iter().position(|k| *k == Kind::Invalid) {
+        Some(i) => Err((
+            i,
+            error(i).unwrap_or(Error::NonFinite {
+                what: "input",
+                index: 0,
+            }),
+        )),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// Euler angles of row-major rotation matrices, every item answered on its own: one that is not
+/// a rotation gets [`Kind::Invalid`] and NaN angles. Fails only on slice lengths or tolerances.
+pub fn euler_each<T: RealField + Copy>(
+    conv: Convention,
+    rotations: &[[T; 9]],
+    tol: &Tolerances<T>,
+    out: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+) -> Result<()> {
+    Kernels::best().euler_each(conv, rotations, tol, out, kinds)
+}
+
+/// Euler angles of quaternions, stored `[x, y, z, w]` (SciPy's order) or, with `scalar_first`,
+/// `[w, x, y, z]`; every item answered on its own (see [`euler_each`]): one that is not finite or
+/// not of unit norm within `tol.unit_norm` gets [`Kind::Invalid`] and NaN angles.
+pub fn euler_quaternions_each<T: RealField + Copy>(
+    conv: Convention,
+    quaternions: &[[T; 4]],
+    scalar_first: bool,
+    tol: &Tolerances<T>,
+    out: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+) -> Result<()> {
+    Kernels::best().euler_quaternions_each(conv, quaternions, scalar_first, tol, out, kinds)
+}
+
+/// Davenport angles of row-major rotation matrices, every item answered on its own (see
+/// [`euler_each`]; an invalid item's residual is NaN).
+pub fn davenport_each<T: RealField + Copy>(
+    solver: &DavenportSolver<T>,
+    rotations: &[[T; 9]],
+    out: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+    residuals: &mut [T],
+) -> Result<()> {
+    Kernels::best().davenport_each(solver, rotations, out, kinds, residuals)
+}
+
+impl Kernels {
+    /// [`euler_each`] on these kernels.
+    pub fn euler_each<T: RealField + Copy>(
+        &self,
+        conv: Convention,
+        rotations: &[[T; 9]],
+        tol: &Tolerances<T>,
+        out: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+    ) -> Result<()> {
+        check_len("out", rotations.len(), out.len())?;
+        check_len("kinds", rotations.len(), kinds.len())?;
+        self.euler(conv, rotations, &tol.validate()?, out, kinds);
+        Ok(())
+    }
+
+    /// [`euler_quaternions_each`] on these kernels.
+    pub fn euler_quaternions_each<T: RealField + Copy>(
+        &self,
+        conv: Convention,
+        quaternions: &[[T; 4]],
+        scalar_first: bool,
+        tol: &Tolerances<T>,
+        out: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+    ) -> Result<()> {
+        check_len("out", quaternions.len(), out.len())?;
+        check_len("kinds", quaternions.len(), kinds.len())?;
+        let tol = tol.validate()?;
+        self.euler_quaternions(conv, quaternions, scalar_first, &tol, out, kinds);
+        Ok(())
+    }
+
+    /// [`davenport_each`] on these kernels.
+    pub fn davenport_each<T: RealField + Copy>(
+        &self,
+        solver: &DavenportSolver<T>,
+        rotations: &[[T; 9]],
+        out: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+        residuals: &mut [T],
+    ) -> Result<()> {
+        check_len("out", rotations.len(), out.len())?;
+        check_len("kinds", rotations.len(), kinds.len())?;
+        check_len("residuals", rotations.len(), residuals.len())?;
+        self.davenport(solver, rotations, out, kinds, residuals);
+        Ok(())
+    }
 }
 
 /// Row-major rotation matrices of Euler angles (see [`Convention::compose`]).
@@ -92,6 +197,7 @@ pub fn compose_euler<T: RealField + Copy>(
 }
 
 /// Generalized Euler angles of row-major rotation matrices (see [`DavenportSolver::decompose`]).
+/// Stops at the first item that is not a rotation; [`davenport_each`] answers the others too.
 pub fn davenport<T: RealField + Copy>(
     solver: &DavenportSolver<T>,
     rotations: &[[T; 9]],
@@ -99,29 +205,10 @@ pub fn davenport<T: RealField + Copy>(
     kinds: &mut [Kind],
     residuals: &mut [T],
 ) -> BatchResult {
-    let n = rotations.len();
-    lengths(
-        &[
-            ("out", out.len()),
-            ("kinds", kinds.len()),
-            ("residuals", residuals.len()),
-        ],
-        n,
-    )?;
-    for (i, m) in rotations.iter().enumerate() {
-        let d = solver.decompose_matrix(&matrix3(m)).map_err(|e| (i, e))?;
-        residuals[i] = T::zero();
-        (out[i], kinds[i]) = match d {
-            Davenport::Regular { sets } => (sets, Kind::Regular),
-            Davenport::DoubleRoot { set } => ([set; 2], Kind::DoubleRoot),
-            Davenport::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock),
-            Davenport::Unreachable { nearest, residual } => {
-                residuals[i] = residual;
-                ([nearest; 2], Kind::Unreachable)
-            }
-        };
-    }
-    Ok(())
+    davenport_each(solver, rotations, out, kinds, residuals).map_err(|e| (0, e))?;
+    first_invalid(kinds, |i| {
+        solver.decompose_matrix(&matrix3(&rotations[i])).err()
+    })
 }
 
 fn dual_parts<T: RealField + Copy>(g: &GeneralizedDual<T>) -> ([[Screw<T>; 3]; 2], Kind, T) {

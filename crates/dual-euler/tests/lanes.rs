@@ -1,0 +1,415 @@
+//! The vector kernels of the per-item batch entry points (`batch::*_each`, `batch::Kernels`):
+//! on every instruction set the CPU has, every kind and every angle is the scalar path's, bit
+//! for bit, on random and near-degenerate inputs (gimbal lock exactly and 1e-12..1e-4 from it,
+//! the fold of Davenport reachability, matrices that need projecting, non-rotations, non-finite
+//! entries); invalid items get `Kind::Invalid` and NaN without disturbing the others; regular
+//! answers compose back.
+//!
+//! `DUAL_EULER_LANES_N` sets the number of inputs per family (default 4000; the study
+//! runs 1e7 in all: `DUAL_EULER_LANES_N=400000 cargo test --release --test lanes`).
+mod common;
+
+use common::*;
+use dual_euler::batch::{self, Isa, Kernels, Kind};
+use dual_euler::{Convention, Davenport, DavenportSolver, EulerAngles, Tolerances};
+use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, UnitQuaternion, Vector3};
+use rand::Rng;
+use rand::rngs::StdRng;
+
+fn per_family() -> usize {
+    std::env::var("DUAL_EULER_LANES_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4000)
+}
+
+fn kernels() -> Vec<Kernels> {
+    let k: Vec<Kernels> = Isa::ALL.into_iter().filter_map(Kernels::new).collect();
+    assert!(k.iter().any(|k| k.isa() == Isa::Baseline));
+    k
+}
+
+fn row_major<T: RealField + Copy>(m: &Matrix3<T>) -> [T; 9] {
+    std::array::from_fn(|k| m[(k / 3, k % 3)])
+}
+
+/// A rotation `R_n1(a) R_n2(b) R_n3(c)` with `b` at `offset` from a lock of the sequence.
+fn near_lock(conv: Convention, g: &mut StdRng, offset: f64) -> Rotation3<f64> {
+    let lock = if conv.is_proper() {
+        if g.random::<bool>() {
+            0.0
+        } else {
+            std::f64::consts::PI
+        }
+    } else if g.random::<bool>() {
+        std::f64::consts::FRAC_PI_2
+    } else {
+        -std::f64::consts::FRAC_PI_2
+    };
+    let sign = if g.random::<bool>() { 1.0 } else { -1.0 };
+    conv.compose([random_angle(g), lock + sign * offset, random_angle(g)])
+}
+
+/// The families of matrices every kernel is checked on, as f64 row-major matrices.
+fn matrices(conv: Convention, n: usize, seed: u64) -> Vec<[f64; 9]> {
+    let mut g = rng(seed);
+    let mut out = Vec::with_capacity(8 * n);
+    for _ in 0..n {
+        out.push(row_major(random_rotation(&mut g).matrix()));
+    }
+    for e in [0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4] {
+        for _ in 0..n / 4 {
+            out.push(row_major(near_lock(conv, &mut g, e).matrix()));
+        }
+    }
+    for _ in 0..n / 4 {
+        // Orthonormal within the tolerance, not to rounding: projected by the scalar path.
+        let mut m = *random_rotation(&mut g).matrix();
+        m[(g.random_range(0..3), g.random_range(0..3))] += g.random_range(-1e-9..1e-9);
+        out.push(row_major(&m));
+        // Exactly at the rounding threshold's neighbourhood.
+        let mut m = *random_rotation(&mut g).matrix();
+        m[(0, 0)] += g.random_range(-1e-13..1e-13);
+        out.push(row_major(&m));
+        // Not a rotation: reflected, scaled, non-finite.
+        let m = random_rotation(&mut g).matrix() * -1.0;
+        out.push(row_major(&m));
+        out.push(row_major(&(random_rotation(&mut g).matrix() * 1.1)));
+        let mut m = row_major(random_rotation(&mut g).matrix());
+        m[g.random_range(0..9)] =
+            [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][g.random_range(0..3)];
+        out.push(m);
+    }
+    out
+}
+
+fn same_bits<T: RealField + Copy + Into<f64>>(a: &[[T; 3]; 2], b: &[[T; 3]; 2]) -> bool {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .all(|(x, y)| (*x).into().to_bits() == (*y).into().to_bits())
+}
+
+fn euler_reference<T: RealField + Copy>(
+    conv: Convention,
+    m: &[T; 9],
+    tol: &Tolerances<T>,
+) -> Option<([[T; 3]; 2], Kind)> {
+    let e = conv
+        .decompose_matrix(&Matrix3::from_row_slice(m), tol)
+        .ok()?;
+    Some(match e {
+        EulerAngles::Regular { primary, alternate } => ([primary, alternate], Kind::Regular),
+        EulerAngles::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock),
+    })
+}
+
+/// Runs every kernel on `input` and compares each item with the scalar path.
+fn check_euler<T: RealField + Copy + Into<f64>>(
+    conv: Convention,
+    input: &[[T; 9]],
+    tol: &Tolerances<T>,
+) -> [usize; 3] {
+    let n = input.len();
+    let mut counts = [0; 3];
+    for k in kernels() {
+        let mut out = vec![[[T::zero(); 3]; 2]; n];
+        let mut kinds = vec![Kind::Regular; n];
+        k.euler_each(conv, input, tol, &mut out, &mut kinds)
+            .unwrap();
+        counts = [0; 3];
+        for i in 0..n {
+            match euler_reference(conv, &input[i], tol) {
+                Some((sets, kind)) => {
+                    assert_eq!(kinds[i], kind, "{conv} {:?} item {i}", k.isa());
+                    assert!(
+                        same_bits(&out[i], &sets),
+                        "{conv} {:?} item {i}: {:?} vs {:?}",
+                        k.isa(),
+                        out[i].map(|s| s.map(Into::into)),
+                        sets.map(|s| s.map(Into::into))
+                    );
+                    counts[(kind == Kind::GimbalLock) as usize] += 1;
+                }
+                None => {
+                    assert_eq!(kinds[i], Kind::Invalid, "{conv} {:?} item {i}", k.isa());
+                    assert!(out[i].iter().flatten().all(|x| (*x).into().is_nan()));
+                    counts[2] += 1;
+                }
+            }
+        }
+    }
+    counts
+}
+
+#[test]
+fn euler_matrices_match_the_scalar_path_bit_for_bit() {
+    let tol = Tolerances::default();
+    let mut totals = [0; 3];
+    for (c, conv) in Convention::all().into_iter().enumerate() {
+        let input = matrices(conv, per_family() / 8, c as u64);
+        let counts = check_euler(conv, &input, &tol);
+        // Every family is present: regular, gimbal lock, invalid.
+        assert!(counts.iter().all(|&k| k > 0), "{conv}: {counts:?}");
+        totals = std::array::from_fn(|k| totals[k] + counts[k]);
+        // SciPy's looser lock tolerance moves the kind boundary: the kernels follow.
+        check_euler(conv, &input, &Tolerances::scipy());
+    }
+    eprintln!("euler matrices: regular, gimbal_lock, invalid = {totals:?}");
+}
+
+#[test]
+fn euler_f32_matches_the_scalar_path_bit_for_bit() {
+    let tol = Tolerances::<f32>::default();
+    for (c, conv) in Convention::all().into_iter().enumerate() {
+        let input: Vec<[f32; 9]> = matrices(conv, per_family() / 16, 100 + c as u64)
+            .iter()
+            .map(|m| m.map(|x| x as f32))
+            .collect();
+        let counts = check_euler(conv, &input, &tol);
+        assert!(counts[0] > 0 && counts[2] > 0, "{conv}: {counts:?}");
+    }
+}
+
+#[test]
+fn regular_answers_compose_back() {
+    let tol = Tolerances::default();
+    for conv in Convention::all() {
+        let input = matrices(conv, 400, 7);
+        let mut out = vec![[[0.0; 3]; 2]; input.len()];
+        let mut kinds = vec![Kind::Regular; input.len()];
+        batch::euler_each(conv, &input, &tol, &mut out, &mut kinds).unwrap();
+        let mut regular = 0;
+        for i in 0..input.len() {
+            if kinds[i] != Kind::Regular {
+                continue;
+            }
+            regular += 1;
+            let m = Matrix3::from_row_slice(&input[i]);
+            let exact = dual_euler::rotation::check_rotation(&m, &tol).unwrap();
+            // A matrix decomposed as given is a rotation only to within its deviation.
+            let bound = 1e-14 + 2.0 * dual_euler::rotation::orthonormality_deviation(&m);
+            for set in out[i] {
+                let r = residual(&conv.compose(set), &exact);
+                assert!(r < bound, "{conv} {i}: {r:e} > {bound:e}");
+            }
+        }
+        assert!(regular > 400, "{conv}: {regular}");
+    }
+}
+
+#[test]
+fn euler_quaternions_match_the_scalar_path_bit_for_bit() {
+    let tol = Tolerances::default();
+    for (c, conv) in Convention::all().into_iter().enumerate() {
+        let mut g = rng(200 + c as u64);
+        let n = per_family() / 8;
+        let mut qs: Vec<[f64; 4]> = Vec::new();
+        let mut push = |q: &Quaternion<f64>| qs.push([q.i, q.j, q.k, q.w]);
+        for _ in 0..n {
+            push(random_quaternion(&mut g).quaternion());
+        }
+        for e in [0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4] {
+            for _ in 0..n / 4 {
+                let r = near_lock(conv, &mut g, e);
+                push(UnitQuaternion::from_rotation_matrix(&r).quaternion());
+            }
+        }
+        for _ in 0..n / 4 {
+            let q = *random_quaternion(&mut g).quaternion();
+            push(&(q * (1.0 + g.random_range(-1e-6..1e-6))));
+            push(&(q * 1.5));
+            push(&Quaternion::new(f64::NAN, q.i, q.j, q.k));
+        }
+        for scalar_first in [false, true] {
+            let input: Vec<[f64; 4]> = if scalar_first {
+                qs.iter().map(|q| [q[3], q[0], q[1], q[2]]).collect()
+            } else {
+                qs.clone()
+            };
+            let mut seen = [0; 3];
+            for k in kernels() {
+                let len = input.len();
+                let mut out = vec![[[0.0; 3]; 2]; len];
+                let mut kinds = vec![Kind::Regular; len];
+                k.euler_quaternions_each(conv, &input, scalar_first, &tol, &mut out, &mut kinds)
+                    .unwrap();
+                for i in 0..len {
+                    let [x, y, z, w] = qs[i];
+                    let q = Quaternion::new(w, x, y, z);
+                    match conv.decompose_quaternion_checked(&q, &tol) {
+                        Ok(e) => {
+                            let (sets, kind) = match e {
+                                EulerAngles::Regular { primary, alternate } => {
+                                    ([primary, alternate], Kind::Regular)
+                                }
+                                EulerAngles::GimbalLock(l) => {
+                                    ([l.representative; 2], Kind::GimbalLock)
+                                }
+                            };
+                            assert_eq!(kinds[i], kind, "{conv} {:?} {i}", k.isa());
+                            assert!(same_bits(&out[i], &sets), "{conv} {:?} {i}", k.isa());
+                            seen[(kind == Kind::GimbalLock) as usize] += 1;
+                        }
+                        Err(_) => {
+                            assert_eq!(kinds[i], Kind::Invalid);
+                            seen[2] += 1;
+                        }
+                    }
+                }
+            }
+            assert!(seen.iter().all(|&s| s > 0), "{conv}: {seen:?}");
+        }
+    }
+}
+
+fn davenport_reference(
+    s: &DavenportSolver<f64>,
+    m: &[f64; 9],
+) -> Option<([[f64; 3]; 2], Kind, f64)> {
+    let d = s.decompose_matrix(&Matrix3::from_row_slice(m)).ok()?;
+    let kind = d.kind();
+    Some(match d {
+        Davenport::Regular { sets } => (sets, kind, 0.0),
+        Davenport::DoubleRoot { set } => ([set; 2], kind, 0.0),
+        Davenport::GimbalLock(l) => ([l.representative; 2], kind, 0.0),
+        Davenport::Unreachable { nearest, residual } => ([nearest; 2], kind, residual),
+    })
+}
+
+#[test]
+fn davenport_matches_the_scalar_path_bit_for_bit() {
+    let mut g = rng(300);
+    let mut kinds_seen = std::collections::BTreeMap::new();
+    for case in 0..12 {
+        // Proper Euler axes, general axes, nearly parallel (ill-conditioned) axes.
+        let axes = match case % 3 {
+            0 => {
+                let n1 = random_unit(&mut g);
+                let n2 = n1.cross(&random_unit(&mut g)).normalize();
+                [n1, n2, n1]
+            }
+            1 => random_axes(&mut g, 0.2),
+            _ => random_axes(&mut g, 0.01),
+        };
+        let solver = DavenportSolver::new(axes).unwrap();
+        let n = per_family() / 4;
+        let mut input = Vec::new();
+        for _ in 0..n {
+            input.push(row_major(random_rotation(&mut g).matrix()));
+        }
+        for e in [0.0, 1e-12, 1e-8, 1e-4] {
+            for _ in 0..n / 8 {
+                // Near a lock (R n3 = +-n1): a2 at the axes' lock angle plus e.
+                let set = [
+                    random_angle(&mut g),
+                    random_angle(&mut g),
+                    random_angle(&mut g),
+                ];
+                let r = solver.compose(set);
+                let pull = Rotation3::rotation_between(&(r * axes[2]), &axes[0])
+                    .unwrap_or_else(Rotation3::identity);
+                let tilt = Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_normalize(random_unit(&mut g)),
+                    e,
+                );
+                input.push(row_major((tilt * pull * r).matrix()));
+            }
+        }
+        for _ in 0..n / 4 {
+            let mut m = *random_rotation(&mut g).matrix();
+            m[(1, 2)] += 1e-9;
+            input.push(row_major(&m));
+            input.push(row_major(&(random_rotation(&mut g).matrix() * -1.0)));
+            let mut m = row_major(random_rotation(&mut g).matrix());
+            m[4] = f64::NAN;
+            input.push(m);
+        }
+        for k in kernels() {
+            let len = input.len();
+            let mut out = vec![[[0.0; 3]; 2]; len];
+            let mut kinds = vec![Kind::Regular; len];
+            let mut res = vec![0.0; len];
+            k.davenport_each(&solver, &input, &mut out, &mut kinds, &mut res)
+                .unwrap();
+            for i in 0..len {
+                match davenport_reference(&solver, &input[i]) {
+                    Some((sets, kind, r)) => {
+                        assert_eq!(kinds[i], kind, "case {case} {:?} {i}", k.isa());
+                        assert!(same_bits(&out[i], &sets), "case {case} {:?} {i}", k.isa());
+                        assert_eq!(res[i].to_bits(), r.to_bits());
+                        *kinds_seen.entry(kind.name()).or_insert(0) += 1;
+                    }
+                    None => {
+                        assert_eq!(kinds[i], Kind::Invalid);
+                        assert!(res[i].is_nan());
+                        *kinds_seen.entry("invalid").or_insert(0) += 1;
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("davenport kinds: {kinds_seen:?}");
+    for kind in ["regular", "gimbal_lock", "invalid"] {
+        assert!(
+            kinds_seen.get(kind).copied().unwrap_or(0) > 0,
+            "{kind}: {kinds_seen:?}"
+        );
+    }
+}
+
+#[test]
+fn one_bad_item_changes_nothing_else() {
+    let conv = Convention::parse("ZXZ").unwrap();
+    let tol = Tolerances::default();
+    let good: Vec<[f64; 9]> = matrices(conv, 800, 9)
+        .into_iter()
+        .filter(|m| euler_reference(conv, m, &tol).is_some())
+        .collect();
+    let mut bad = good.clone();
+    bad[123][4] = f64::NAN;
+    let run = |input: &[[f64; 9]]| {
+        let mut out = vec![[[0.0; 3]; 2]; input.len()];
+        let mut kinds = vec![Kind::Regular; input.len()];
+        batch::euler_each(conv, input, &tol, &mut out, &mut kinds).unwrap();
+        (out, kinds)
+    };
+    let (a, ka) = run(&good);
+    let (b, kb) = run(&bad);
+    assert_eq!(kb[123], Kind::Invalid);
+    for i in (0..good.len()).filter(|&i| i != 123) {
+        assert_eq!(ka[i], kb[i]);
+        assert!(same_bits(&a[i], &b[i]));
+    }
+    // The stop-at-the-first-error entry point names it.
+    let mut out = vec![[[0.0; 3]; 2]; bad.len()];
+    let mut kinds = vec![Kind::Regular; bad.len()];
+    let err = batch::euler(conv, &bad, &tol, &mut out, &mut kinds).unwrap_err();
+    assert_eq!(err.0, 123);
+    assert!(
+        matches!(err.1, dual_euler::Error::NonFinite { index: 4, .. }),
+        "{:?}",
+        err.1
+    );
+}
+
+#[test]
+fn lengths_are_checked() {
+    let conv = Convention::parse("ZXZ").unwrap();
+    let input = vec![[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]; 3];
+    let mut out = vec![[[0.0; 3]; 2]; 2];
+    let mut kinds = vec![Kind::Regular; 3];
+    let e = batch::euler_each(conv, &input, &Tolerances::default(), &mut out, &mut kinds);
+    assert!(matches!(
+        e,
+        Err(dual_euler::Error::LengthMismatch { what: "out", .. })
+    ));
+}
+
+#[test]
+fn the_best_kernels_are_available() {
+    let best = Kernels::best();
+    assert!(best.isa().is_available());
+    assert_eq!(Kernels::new(best.isa()), Some(best));
+    let _ = Vector3::<f64>::zeros();
+}
