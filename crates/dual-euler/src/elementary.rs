@@ -2,7 +2,8 @@
 //! vectorizes, and bit-identical on every instruction set.
 //!
 //! Both functions are `#[inline(always)]` and have no early return, no branch with side effects
-//! and no call into libm: the quadrant, the range reduction and the special values are all
+//! and no call into libm (scalar x86 code may still lower a select to a compare and jump; the
+//! vector code has none): the quadrant, the range reduction and the special values are all
 //! selects of values (`if c { a } else { b }`, which LLVM turns into `select`), `abs`, `copysign`
 //! and sign-bit tests. A loop such as `for k in 0..8 { out[k] = atan2(y[k], x[k]) }` inside a
 //! function compiled with `#[target_feature(enable = "avx2,fma")]` (or `avx512f`) becomes vector
@@ -29,7 +30,9 @@
 // 2. `atan(t) = A + atan(u)` with fdlibm's breakpoints: `t < 7/16`: `A = 0`, `u = num / den`;
 //    `7/16 <= t < 11/16`: `A = atan(1/2)`, `u = (2 num - den) / (2 den + num)`; `t >= 11/16`:
 //    `A = pi/4`, `u = (num - den) / (num + den)`. The numerators are exact (Sterbenz), so each
-//    region costs one division and `|u| <= 7/16`.
+//    region costs one division and `|u| <= 7/16`. The rounding of that division and of its
+//    denominator is corrected through the exact remainder (else up to 1.45 ulps where `t` is
+//    just above a power of two and `atan(t)` just below it).
 // 3. `atan(u) = u + u z P(z)`, `z = u^2`, with `P` a polynomial fitted to
 //    `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]` (Chebyshev fit by mpmath, see
 //    `crates/elementary-accuracy/fit.py`).
@@ -96,7 +99,8 @@ const PI_LO_F: f32 = -8.742_278e-8;
 /// `atan(t) = A + atan(u)` with fdlibm's breakpoints (`A` = 0, `atan(1/2)` or `pi/4` for
 /// `t < 7/16`, `< 11/16`, `<= 1`; `u = num/den`, `(2 num - den)/(2 den + num)` or
 /// `(num - den)/(num + den)`, one division, `|u| <= 7/16`); `atan(u) = u + u z P(z)`, `z = u^2`,
-/// with `P` of degree 10, our own Chebyshev fit (mpmath `chebyfit` of
+/// the rounding of the division and of its denominator corrected through the exact remainder
+/// `n - u d` (operands split at half their bits, no FMA); `P` of degree 10, our own Chebyshev fit (mpmath `chebyfit` of
 /// `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]`, relative error 2^-55.4 with the
 /// coefficients rounded; `crates/elementary-accuracy/fit.py`); the quadrant
 /// (`pi/2 - ..`, `pi - ..`) added with double-word constants; the sign of `y` copied last.
@@ -108,9 +112,11 @@ const PI_LO_F: f32 = -8.742_278e-8;
 /// `atan2(+-y, +inf) = +-0` for finite `y > 0`, `atan2(+-inf, x) = +-pi/2` for finite `x`, NaN if
 /// either input is NaN; subnormal inputs and results are computed, not flushed.
 ///
-/// **Accuracy**: at most 1 ulp from the correctly rounded result; largest error measured 0.9
-/// ulp, on 5 x 10^8 inputs (ACCURACY.md, "Elementary functions":
-/// `cargo run --release -p elementary-accuracy -- 100000000`).
+/// **Accuracy**: within 1 ulp of the correctly rounded result on every input measured; largest
+/// error 0.81 ulp against `atan2l` (x87, 64-bit), over 5 x 10^8 inputs (five families of 10^8:
+/// the unit circle, log-uniform operands with subnormals, near the axes, near `|y| = |x|`, tiny
+/// and huge ratios) plus 900 special pairs (ACCURACY.md, "Elementary functions":
+/// `cargo run --release -p elementary-accuracy -- 1e8`).
 ///
 /// ```
 /// use dual_euler::elementary::atan2;
@@ -238,9 +244,10 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// `crates/elementary-accuracy/fit.py`). Branch-free, no FMA, no libm; the special values of
 /// [`atan2`].
 ///
-/// **Accuracy**: at most 1 ulp (of `f32`) from the correctly rounded result; largest error
-/// measured 0.9 ulp on 5 x 10^8 inputs against `f64` libm `atan2` (ACCURACY.md, "Elementary
-/// functions": `cargo run --release -p elementary-accuracy -- 100000000`).
+/// **Accuracy**: within 1 `f32` ulp of the correctly rounded result on every input measured;
+/// largest error 0.75 ulp against `f64` libm `atan2`, over 5 x 10^8 inputs (the five families
+/// of [`atan2`]) plus 900 special pairs (ACCURACY.md, "Elementary functions":
+/// `cargo run --release -p elementary-accuracy -- 1e8`).
 ///
 /// ```
 /// use dual_euler::elementary::atan2f;

@@ -13,3 +13,10 @@ void reference_atan2(double y, double x, double *hi, double *lo) {
     *hi = h;
     *lo = (double)(r - (long double)h);
 }
+
+/* The error of `ours` in units of `ulp`, in long double: (ours - atan2l(y, x)) / ulp. The
+ * double-word above cannot carry the remainder of a subnormal result (it is below 2^-1074). */
+double reference_error(double y, double x, double ours, double ulp) {
+    long double r = atan2l((long double)y, (long double)x);
+    return (double)(((long double)ours - r) / (long double)ulp);
+}

@@ -1,11 +1,11 @@
 //! Accuracy of `dual_euler::elementary` against a higher-precision reference.
 //!
-//! - `f64` [`atan2`](dual_euler::elementary::atan2) against `atan2l` (C, `csrc/reference.c`):
+//! - `f64` [`atan2`] against `atan2l` (C, `csrc/reference.c`):
 //!   on x86-64 Linux the x87 80-bit format (64-bit significand), where glibc's `atan2l` is the
 //!   `fpatan` instruction, within 1 ulp of 64 bits, i.e. 2^-11 `f64` ulp. The error of our result
-//!   is measured against that value (not against it rounded to `f64`), so it is in fractions of
-//!   an ulp, within +-2^-11 ulp. [`check_reference`] refuses a `long double` of less than 64 bits.
-//! - `f32` [`atan2f`](dual_euler::elementary::atan2f) against `f64` libm `atan2` (within 1 `f64`
+//!   is measured against that value (not against it rounded to `f64`), in `long double`
+//!   arithmetic, so it is in fractions of an ulp, within +-2^-11 ulp. [`check_reference`] refuses a `long double` of less than 64 bits.
+//! - `f32` [`atan2f`] against `f64` libm `atan2` (within 1 `f64`
 //!   ulp: 2^-29 `f32` ulp).
 //!
 //! The unit is the ulp of the reference's binade (`2^(e - 52)` for `f64`, `2^(e - 23)` for `f32`,
@@ -18,6 +18,7 @@ use dual_euler::elementary::{atan2, atan2f};
 unsafe extern "C" {
     fn reference_mant_dig() -> i32;
     fn reference_atan2(y: f64, x: f64, hi: *mut f64, lo: *mut f64);
+    fn reference_error(y: f64, x: f64, ours: f64, ulp: f64) -> f64;
 }
 
 /// Panics unless the C `long double` has at least a 64-bit significand.
@@ -89,10 +90,11 @@ fn steps64(a: f64, b: f64) -> u64 {
 /// `atan2` on `(y, x)` against `atan2l`.
 pub fn sample64(y: f64, x: f64) -> Sample {
     let ours = atan2(y, x);
-    let (hi, lo) = reference(y, x);
+    let (hi, _) = reference(y, x);
     let (ulps, steps) = special(ours, hi).unwrap_or_else(|| {
-        let d = (ours - hi) - lo;
-        ((d / ulp64(hi)).abs(), steps64(ours, hi))
+        // SAFETY: a C function of four doubles returning a double.
+        let e = unsafe { reference_error(y, x, ours, ulp64(hi)) };
+        (e.abs(), steps64(ours, hi))
     });
     Sample {
         y,
