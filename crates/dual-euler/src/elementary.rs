@@ -358,9 +358,6 @@ pub fn atan2f(y: f32, x: f32) -> f32 {
 /// `atan2` for the library's generic scalar: [`atan2`] for `f64`, [`atan2f`] for `f32`, and
 /// `RealField::atan2` for any other `T`. The choice is by type (`core::any::Any`), fixed at
 /// monomorphization, so for `f64` and `f32` this compiles to the direct call.
-// Not called yet: the scalar paths keep libm's `atan2` until the accuracy study is re-run with
-// these (issue 16); the tests below hold it.
-#[allow(dead_code)]
 #[inline(always)]
 pub(crate) fn atan2_real<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
     use core::any::Any;
