@@ -136,11 +136,22 @@ class Tolerances:
         return [self._given.get(k) for k in self.FIELDS]
 
     def given(self) -> dict:
-        """The fields given (the others are the defaults of the call's float type)."""
+        """The fields given (the others are the defaults of the call's float type).
+
+        >>> import dual_euler
+        >>> dual_euler.Tolerances(rank=1e-6).given()
+        {'rank': 1e-06}
+        """
         return dict(self._given)
 
     def values(self, dtype: Any = np.float64) -> dict:
-        """Every field as the library uses it for ``dtype`` (float64 or float32)."""
+        """Every field as the library uses it for ``dtype`` (float64 or float32).
+
+        >>> import numpy as np, dual_euler
+        >>> v = dual_euler.Tolerances().values(np.float32)
+        >>> v["orthonormality"], v["rank"] == float(np.sqrt(np.float32(np.finfo(np.float32).eps)))
+        (0.0001220703125, True)
+        """
         name = np.dtype(dtype).name
         return dict(zip(self.FIELDS, _native.resolve_tolerances(self._fields(), name)))
 
@@ -1381,7 +1392,15 @@ class ThreeC:
         workers: int = 1,
         errors: str = "nan",
     ) -> np.ndarray:
-        """Poses ``(..., 4, 4)`` for joint angles and slides ``(..., 3)`` each."""
+        """Poses ``(..., 4, 4)`` for joint angles and slides ``(..., 3)`` each.
+
+        >>> import numpy as np, dual_euler
+        >>> robot = dual_euler.ThreeC([[-30, 35], [70, 0], [0, 30]], degrees=True)
+        >>> np.round(robot.forward([0, 0, 0], [0, 0, 0]), 12) @ [0, 0, 0, 1]  # a_1 + a_2 + a_3
+        array([65.,  0.,  0.,  1.])
+        >>> np.round(robot.forward([90, 0, 0], [0, 0, 0], degrees=True)[:3, 3], 12) + 0.0
+        array([ 0., 65.,  0.])
+        """
         fa, fs, lead = _pair(angles, slides, "angles", "slides")
         rec, _ = _call(
             self._native.forward, "angles", lead, errors, fa, fs, bool(degrees), _workers(workers)
@@ -1465,7 +1484,14 @@ class ThreeC:
         workers: int = 1,
         errors: str = "nan",
     ) -> tuple[np.ndarray, np.ndarray]:
-        """The end effector's twist ``(omega, v)`` for joint values and joint rates."""
+        """The end effector's twist ``(omega, v)`` for joint values and joint rates.
+
+        >>> import numpy as np, dual_euler
+        >>> robot = dual_euler.ThreeC([[-30, 35], [70, 0], [0, 30]], degrees=True)
+        >>> w, v = robot.twist([0, 0, 0], [0, 0, 0], [1, 0, 0], [0, 0, 0])
+        >>> w, v + 0.0  # turning about the base axis: the origin's body point stays put
+        (array([0., 0., 1.]), array([0., 0., 0.]))
+        """
         fa, fs, lead = _pair(angles, slides, "angles", "slides")
         fra, frs, lead_r = _pair(angle_rates, slide_rates, "angle_rates", "slide_rates")
         if lead_r != lead:

@@ -73,12 +73,54 @@ class JointRatesResult(NamedTuple):
 class FollowResult(NamedTuple):
     angles: np.ndarray
     status: Any
+    carry: np.ndarray
 
 class FollowScrewResult(NamedTuple):
     angles: np.ndarray
     slides: np.ndarray
     status: Any
     found: Any
+    carry: np.ndarray
+
+class PoseFitResult(NamedTuple):
+    angles: np.ndarray
+    slides: np.ndarray
+    status: Any
+    distance: Any
+    residual: Any
+    exact: Any
+    at_slide_bound: Any
+    orientation_first_distance: Any
+    length: Any
+
+class Tolerances:
+    FIELDS: tuple[str, ...]
+    orthonormality: float
+    determinant: float
+    unit_norm: float
+    parallel: float
+    rank: float
+    dual_gimbal_lock: float
+    gimbal_lock: float
+    boundary: float
+    exact: float
+    def __init__(
+        self,
+        *,
+        orthonormality: float | None = ...,
+        determinant: float | None = ...,
+        unit_norm: float | None = ...,
+        parallel: float | None = ...,
+        rank: float | None = ...,
+        dual_gimbal_lock: float | None = ...,
+        gimbal_lock: float | None = ...,
+        boundary: float | None = ...,
+        exact: float | None = ...,
+    ) -> None: ...
+    @classmethod
+    def scipy(cls) -> Tolerances: ...
+    def given(self) -> dict[str, float]: ...
+    def values(self, dtype: npt.DTypeLike = ...) -> dict[str, float]: ...
 
 def euler_angles(
     rotations: Any,
@@ -89,6 +131,7 @@ def euler_angles(
     degrees: bool = ...,
     scalar_first: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
 ) -> np.ndarray: ...
 def euler_decomposition(
     rotations: Any,
@@ -98,6 +141,7 @@ def euler_decomposition(
     degrees: bool = ...,
     scalar_first: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
 ) -> EulerResult: ...
 def from_euler_angles(
     angles: npt.ArrayLike,
@@ -106,9 +150,10 @@ def from_euler_angles(
     degrees: bool = ...,
     quaternion: bool = ...,
     scalar_first: bool = ...,
+    as_rotation: bool = ...,
     workers: int = ...,
     errors: _Errors = ...,
-) -> np.ndarray: ...
+) -> Any: ...
 def davenport_angles(
     rotations: Any,
     axes: npt.ArrayLike,
@@ -118,6 +163,7 @@ def davenport_angles(
     degrees: bool = ...,
     scalar_first: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
 ) -> DavenportResult: ...
 def from_davenport_angles(
     angles: npt.ArrayLike,
@@ -127,11 +173,12 @@ def from_davenport_angles(
     degrees: bool = ...,
     quaternion: bool = ...,
     scalar_first: bool = ...,
+    as_rotation: bool = ...,
     workers: int = ...,
     errors: _Errors = ...,
-) -> np.ndarray: ...
+) -> Any: ...
 def dual_zxz_angles(
-    transforms: npt.ArrayLike, *, degrees: bool = ..., workers: int = ..., errors: _Errors = ...
+    transforms: npt.ArrayLike, *, degrees: bool = ..., workers: int = ..., errors: _Errors = ..., tolerances: Tolerances | None = ...
 ) -> DualZxzResult: ...
 def from_dual_zxz_angles(
     angles: npt.ArrayLike,
@@ -148,6 +195,7 @@ def screw_angles(
     *,
     degrees: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
 ) -> ScrewResult: ...
 def from_screw_angles(
     angles: npt.ArrayLike,
@@ -158,6 +206,17 @@ def from_screw_angles(
     workers: int = ...,
     errors: _Errors = ...,
 ) -> np.ndarray: ...
+def nearest_in_pose(
+    transforms: npt.ArrayLike,
+    lines: Any,
+    *,
+    length: float | None = ...,
+    max_slide: float | None = ...,
+    degrees: bool = ...,
+    workers: int = ...,
+    errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+) -> PoseFitResult: ...
 def angular_velocity(
     angles: npt.ArrayLike,
     rates: npt.ArrayLike,
@@ -181,6 +240,7 @@ def angle_rates(
     degrees: bool = ...,
     workers: int = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
 ) -> RatesResult: ...
 def screw_twist(
     angles: npt.ArrayLike,
@@ -203,6 +263,7 @@ def screw_joint_rates(
     degrees: bool = ...,
     workers: int = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
 ) -> JointRatesResult: ...
 def follow_euler(
     rotations: Any,
@@ -212,6 +273,8 @@ def follow_euler(
     degrees: bool = ...,
     scalar_first: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    seed: npt.ArrayLike | None = ...,
 ) -> FollowResult: ...
 def follow_davenport(
     rotations: Any,
@@ -222,6 +285,8 @@ def follow_davenport(
     degrees: bool = ...,
     scalar_first: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    seed: npt.ArrayLike | None = ...,
 ) -> FollowResult: ...
 def follow_screws(
     transforms: npt.ArrayLike,
@@ -230,6 +295,8 @@ def follow_screws(
     *,
     degrees: bool = ...,
     errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    seed: npt.ArrayLike | None = ...,
 ) -> FollowScrewResult: ...
 
 class ThreeC:
@@ -241,12 +308,20 @@ class ThreeC:
         offsets: Any = ...,
         limits: Any = ...,
         degrees: bool = ...,
+        *,
+        tolerances: Tolerances | None = ...,
     ) -> None: ...
+    @property
+    def tolerances(self) -> Tolerances | None: ...
     def description(self) -> dict[str, Any]: ...
     @classmethod
-    def from_description(cls, description: dict[str, Any]) -> ThreeC: ...
+    def from_description(
+        cls, description: dict[str, Any], *, tolerances: Tolerances | None = ...
+    ) -> ThreeC: ...
     @classmethod
-    def from_file(cls, path: str | PathLike[str]) -> ThreeC: ...
+    def from_file(
+        cls, path: str | PathLike[str], *, tolerances: Tolerances | None = ...
+    ) -> ThreeC: ...
     def forward(
         self,
         angles: npt.ArrayLike,
@@ -264,6 +339,16 @@ class ThreeC:
         workers: int = ...,
         errors: _Errors = ...,
     ) -> InverseResult: ...
+    def nearest_in_pose(
+        self,
+        poses: npt.ArrayLike,
+        *,
+        length: float | None = ...,
+        max_slide: float | None = ...,
+        degrees: bool = ...,
+        workers: int = ...,
+        errors: _Errors = ...,
+    ) -> PoseFitResult: ...
     def twist(
         self,
         angles: npt.ArrayLike,
@@ -293,4 +378,5 @@ class ThreeC:
         *,
         degrees: bool = ...,
         errors: _Errors = ...,
+        seed: npt.ArrayLike | None = ...,
     ) -> FollowScrewResult: ...

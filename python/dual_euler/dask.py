@@ -154,6 +154,25 @@ def _wrap(fn: Callable, kinds: Sequence[str], n_params: int = 0) -> Callable:
     return lazy
 
 
+_EXAMPLE = """
+
+    >>> import dask.array as da, numpy as np, dual_euler, dual_euler.dask
+    >>> v = np.random.default_rng(0).uniform(-1, 1, (8, 3))
+    >>> m, t = dual_euler.from_euler_angles(v, "xyz"), dual_euler.from_dual_zxz_angles(v, v)
+    >>> lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 0], [0, 1, 0]), ([0, 1, 1], [1, 0, 0])]
+    >>> rb = dual_euler.ThreeC([[0.7, 3.0], [-1.2, 1.0], [2.0, -2.0]])
+    >>> d = lambda x: da.from_array(x, chunks=(3,) + x.shape[1:])  # chunks of 3 items
+    >>> ref, lazy = {ref}, {lazy}
+    >>> first = lambda r: r[0] if isinstance(r, tuple) else r
+    >>> bool(np.array_equal(np.asarray(first(lazy)), first(ref), equal_nan=True))
+    True
+    """
+
+
+def _example(fn: Callable, ref: str, lazy: str) -> None:
+    fn.__doc__ = (fn.__doc__ or "").rstrip() + _EXAMPLE.format(ref=ref, lazy=lazy)
+
+
 euler_angles = _wrap(_de.euler_angles, ["rotation"], 1)
 euler_decomposition = _wrap(_de.euler_decomposition, ["rotation"], 1)
 from_euler_angles = _wrap(_de.from_euler_angles, ["vector"], 1)
@@ -168,6 +187,25 @@ angular_velocity = _wrap(_de.angular_velocity, ["vector"] * 2, 1)
 angle_rates = _wrap(_de.angle_rates, ["vector"] * 2, 1)
 screw_twist = _wrap(_de.screw_twist, ["vector"] * 4, 1)
 screw_joint_rates = _wrap(_de.screw_joint_rates, ["vector"] * 4, 1)
+
+
+for _name, _args in {
+    "euler_angles": ("m, 'ZXZ'", "d(m), 'ZXZ'"),
+    "euler_decomposition": ("m, 'ZXZ'", "d(m), 'ZXZ'"),
+    "from_euler_angles": ("v, 'ZXZ'", "d(v), 'ZXZ'"),
+    "davenport_angles": ("m, np.eye(3)", "d(m), np.eye(3)"),
+    "from_davenport_angles": ("v, np.eye(3)", "d(v), np.eye(3)"),
+    "dual_zxz_angles": ("t", "d(t)"),
+    "from_dual_zxz_angles": ("v, v", "d(v), d(v)"),
+    "screw_angles": ("t, lines", "d(t), lines"),
+    "from_screw_angles": ("v, v, lines", "d(v), d(v), lines"),
+    "nearest_in_pose": ("t, lines", "d(t), lines"),
+    "angular_velocity": ("v, v, 'ZXZ'", "d(v), d(v), 'ZXZ'"),
+    "angle_rates": ("v, v, 'ZXZ'", "d(v), d(v), 'ZXZ'"),
+    "screw_twist": ("v, v, v, v, lines", "d(v), d(v), d(v), d(v), lines"),
+    "screw_joint_rates": ("v, v, v, v, lines", "d(v), d(v), d(v), d(v), lines"),
+}.items():
+    _example(globals()[_name], f"dual_euler.{_name}({_args[0]})", f"dual_euler.dask.{_name}({_args[1]})")
 
 
 def forward(robot: Any, angles: Any, slides: Any, **kwargs: Any) -> Any:
@@ -194,6 +232,15 @@ def robot_nearest_in_pose(robot: Any, poses: Any, **kwargs: Any) -> Any:
     """:meth:`dual_euler.ThreeC.nearest_in_pose` chunk by chunk."""
     return apply(robot.nearest_in_pose, poses, kinds=["motion"], **kwargs)
 
+
+for _name, _method, _args in (
+    ("forward", "forward", ("v, v", "d(v), d(v)")),
+    ("inverse", "inverse", ("t", "d(t)")),
+    ("twist", "twist", ("v, v, v, v", "d(v), d(v), d(v), d(v)")),
+    ("joint_rates", "joint_rates", ("v, v, v, v", "d(v), d(v), d(v), d(v)")),
+    ("robot_nearest_in_pose", "nearest_in_pose", ("t", "d(t)")),
+):
+    _example(globals()[_name], f"rb.{_method}({_args[0]})", f"dual_euler.dask.{_name}(rb, {_args[1]})")
 
 # --- following across chunks -------------------------------------------------------------------
 
@@ -263,13 +310,23 @@ def follow_davenport(
     return _follow(fn, rotations, "rotation", kwargs)
 
 
+_example(follow_davenport, "dual_euler.follow_davenport(m, np.eye(3))",
+         "dual_euler.dask.follow_davenport(d(m), np.eye(3))")
+
+
 def follow_screws(transforms: Any, lines: Any, start: Any = None, **kwargs: Any) -> Any:
     """:func:`dual_euler.follow_screws` across chunks along time."""
     fn = functools.partial(_de.follow_screws, lines=lines, start=start)
     return _follow(fn, transforms, "motion", kwargs)
 
 
+_example(follow_screws, "dual_euler.follow_screws(t, lines)", "dual_euler.dask.follow_screws(d(t), lines)")
+
+
 def follow(robot: Any, poses: Any, start: Any = None, **kwargs: Any) -> Any:
     """:meth:`dual_euler.ThreeC.follow` across chunks along time."""
     fn = functools.partial(robot.follow, start=start)
     return _follow(fn, poses, "motion", kwargs)
+
+
+_example(follow, "rb.follow(t)", "dual_euler.dask.follow(rb, d(t))")
