@@ -2,11 +2,12 @@
 //! following. Each function is generic over the scalar type (`f64` or `f32`, chosen by the
 //! dtype of its per-item arrays).
 
-use crate::run::{Out, compute, threads};
+use crate::run::{Out, compute, compute_ranges, threads};
 use crate::{
     Real, Rotations, Units, by_dtype, combination_code, cv, finite, nan, rows, same_len,
     three_vectors, tolerances, typed, unit_axes, value_error,
 };
+use dual_euler::batch::{self, Kind};
 use dual_euler::continuity::{follow_davenport, follow_euler};
 use dual_euler::euler::{Combination, EulerAngles, Frame};
 use dual_euler::rates::{AngleRates, angle_rates as lib_angle_rates, angular_velocity as lib_av};
@@ -137,12 +138,63 @@ fn euler_t<'py, T: Real>(
     }
     let tol = tolerances::<T>(tol)?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, rots.len(), width, |i, rec| {
-        let e = decompose_euler(conv, &rots, i, &tol)?;
-        let (sets, lock) = euler_parts(&e);
-        angle_record(rec, sets, lock, T::zero(), u);
-        Ok(e.kind() as u8)
-    })
+    // A range at a time through the library's vector kernels; the single-item path only for
+    // what they do not return: a lock's combination (full records) and a failure's message.
+    compute_ranges(
+        py,
+        threads(workers)?,
+        rots.len(),
+        width,
+        |start, recs, codes| {
+            let n = codes.len();
+            let mut sets = vec![[[T::zero(); 3]; 2]; n];
+            let mut kinds = vec![Kind::Invalid; n];
+            let done = match &rots {
+                Rotations::Matrices(m) => {
+                    batch::euler_each(conv, &m[start..start + n], &tol, &mut sets, &mut kinds)
+                }
+                Rotations::Quaternions(q, sf) => batch::euler_quaternions_each(
+                    conv,
+                    &q[start..start + n],
+                    *sf,
+                    &tol,
+                    &mut sets,
+                    &mut kinds,
+                ),
+            };
+            if let Err(e) = done {
+                return Some((start, e.to_string()));
+            }
+            let single = |j: usize| decompose_euler(conv, &rots, start + j, &tol);
+            let mut first = None;
+            for (j, (rec, code)) in recs
+                .chunks_exact_mut(width)
+                .zip(codes.iter_mut())
+                .enumerate()
+            {
+                *code = kinds[j] as u8;
+                match kinds[j] {
+                    Kind::Invalid => {
+                        rec.fill(nan());
+                        if first.is_none() {
+                            let message =
+                                single(j).err().map_or_else(String::new, |e| e.to_string());
+                            first = Some((start + j, message));
+                        }
+                    }
+                    Kind::GimbalLock if width == 9 => match single(j) {
+                        Ok(e) => {
+                            let (sets, lock) = euler_parts(&e);
+                            angle_record(rec, sets, lock, T::zero(), u);
+                        }
+                        Err(e) => return Some((start + j, e.to_string())),
+                    },
+                    _ => angle_record(rec, sets[j], None, T::zero(), u),
+                }
+            }
+            first
+        },
+    )
 }
 
 /// Rotations of Euler angles: row-major matrices (9) or quaternions (4, in the order asked).
@@ -273,11 +325,47 @@ fn davenport_t<'py, T: Real>(
     let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, rots.len(), 9, |i, rec| {
-        let d = decompose_davenport(&s, &rots, i)?;
-        let ((sets, lock), residual) = davenport_parts(&d);
-        angle_record(rec, sets, lock, residual, u);
-        Ok(d.kind() as u8)
+    let Rotations::Matrices(m) = rots else {
+        return compute(py, threads(workers)?, rots.len(), 9, |i, rec| {
+            let d = decompose_davenport(&s, &rots, i)?;
+            let ((sets, lock), residual) = davenport_parts(&d);
+            angle_record(rec, sets, lock, residual, u);
+            Ok(d.kind() as u8)
+        });
+    };
+    // Matrices a range at a time through the library's vector kernels (as `euler_t`).
+    compute_ranges(py, threads(workers)?, m.len(), 9, |start, recs, codes| {
+        let n = codes.len();
+        let mut sets = vec![[[T::zero(); 3]; 2]; n];
+        let mut kinds = vec![Kind::Invalid; n];
+        let mut residuals = vec![T::zero(); n];
+        let range = &m[start..start + n];
+        if let Err(e) = batch::davenport_each(&s, range, &mut sets, &mut kinds, &mut residuals) {
+            return Some((start, e.to_string()));
+        }
+        let single = |j: usize| decompose_davenport(&s, &rots, start + j);
+        let mut first = None;
+        for (j, (rec, code)) in recs.chunks_exact_mut(9).zip(codes.iter_mut()).enumerate() {
+            *code = kinds[j] as u8;
+            match kinds[j] {
+                Kind::Invalid => {
+                    rec.fill(nan());
+                    if first.is_none() {
+                        let message = single(j).err().map_or_else(String::new, |e| e.to_string());
+                        first = Some((start + j, message));
+                    }
+                }
+                Kind::GimbalLock => match single(j) {
+                    Ok(d) => {
+                        let ((sets, lock), residual) = davenport_parts(&d);
+                        angle_record(rec, sets, lock, residual, u);
+                    }
+                    Err(e) => return Some((start + j, e.to_string())),
+                },
+                _ => angle_record(rec, sets[j], None, residuals[j], u),
+            }
+        }
+        first
     })
 }
 

@@ -131,3 +131,57 @@ where
     };
     Ok((out.into_any(), codes, failure))
 }
+
+/// [`compute`] a range of items at a time: `f(start, records, codes)` answers the items
+/// `start..start + codes.len()` into their records and codes and returns the range's first
+/// failure. For the library's per-item batch kernels, which answer a whole range in one call.
+pub fn compute_ranges<'py, T: Real, F>(
+    py: Python<'py>,
+    threads: usize,
+    n: usize,
+    k: usize,
+    f: F,
+) -> PyResult<Out<'py>>
+where
+    F: Fn(usize, &mut [T], &mut [u8]) -> Failure + Sync,
+{
+    let out = PyArray2::<T>::zeros(py, [n, k], false);
+    let codes = PyArray1::<u8>::zeros(py, n, false);
+    let pool = if threads > 1 && n > CHUNK {
+        Some(pool(threads)?)
+    } else {
+        None
+    };
+    let failure = {
+        let mut o = out.readwrite();
+        let mut c = codes.readwrite();
+        let internal = |_| PyValueError::new_err("internal: output array is not contiguous");
+        let os = o.as_slice_mut().map_err(internal)?;
+        let cs = c.as_slice_mut().map_err(internal)?;
+        if k == 0 {
+            return Err(PyValueError::new_err("internal: empty record"));
+        }
+        py.detach(|| {
+            let chunks = |(ci, (o, c)): (usize, (&mut [T], &mut [u8]))| f(ci * CHUNK, o, c);
+            // `min_by_key` on the parallel side visits every range too.
+            match pool {
+                // Every range is answered; the first failure is kept (not `find`, which would
+                // stop at it).
+                None => os
+                    .chunks_mut(CHUNK * k)
+                    .zip(cs.chunks_mut(CHUNK))
+                    .enumerate()
+                    .map(chunks)
+                    .fold(None, |first, f| first.or(f)),
+                Some(p) => p.install(|| {
+                    os.par_chunks_mut(CHUNK * k)
+                        .zip(cs.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .filter_map(chunks)
+                        .min_by_key(|(i, _)| *i)
+                }),
+            }
+        })
+    };
+    Ok((out.into_any(), codes, failure))
+}
