@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q -p dual-euler --example callgrind
-bin=target/release/examples/callgrind
+bin=${CARGO_TARGET_DIR:-target}/release/examples/callgrind
 count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" "$1" 2>&1 \
     | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
