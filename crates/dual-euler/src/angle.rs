@@ -34,6 +34,34 @@ pub(crate) fn wrap_near<T: RealField + Copy>(x: T) -> T {
     if x > pi { x - T::two_pi() } else { up }
 }
 
+/// How a closed form evaluates `atan2` ([`crate::elementary`]): [`Lanes`], branch-free, for
+/// the batch kernels' vector loops, or [`Scalar`], its twin with the same bits that evaluates
+/// only the branch an input needs. The closed forms are generic over it so that one source
+/// serves both, and a scalar answer is a kernel's answer bit for bit.
+pub(crate) trait Arctan {
+    fn atan2<T: RealField + Copy>(y: T, x: T) -> T;
+}
+
+/// The branch-free `atan2`.
+pub(crate) struct Lanes;
+
+/// The scalar twin.
+pub(crate) struct Scalar;
+
+impl Arctan for Lanes {
+    #[inline(always)]
+    fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
+        crate::elementary::atan2_real(y, x)
+    }
+}
+
+impl Arctan for Scalar {
+    #[inline(always)]
+    fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
+        crate::elementary::atan2_real(y, x)
+    }
+}
+
 /// Far out (sums of many angles): reduce by whole turns, then by at most one more.
 #[cold]
 #[inline(never)]

@@ -45,7 +45,7 @@
 
 pub(crate) use crate::angle::wrap;
 use crate::angle::wrap_near;
-use crate::elementary::atan2_real as atan2;
+use crate::angle::{Arctan, Scalar};
 use crate::error::{ConventionName, Error, Result};
 use crate::outcome::Kind;
 pub use crate::outcome::{Combination, Frame, GimbalLock};
@@ -480,9 +480,9 @@ fn from_matrix_ij<T: RealField + Copy, const I: usize, const J: usize>(
 ) -> Raw<T> {
     let at = |row: usize, col: usize| r[(row, col)];
     let (angles, lock) = if tait_bryan {
-        matrix_lane::<T, I, J, true>(at, lock_tol)
+        matrix_lane::<Scalar, T, I, J, true>(at, lock_tol)
     } else {
-        matrix_lane::<T, I, J, false>(at, lock_tol)
+        matrix_lane::<Scalar, T, I, J, false>(at, lock_tol)
     };
     if !lock {
         return Raw { angles, lock: None };
@@ -492,10 +492,10 @@ fn from_matrix_ij<T: RealField + Copy, const I: usize, const J: usize>(
     let m = |row, col| reduced::<T, I, J>(at, tait_bryan, row, col);
     let cb = m(I, I);
     let (comb, v) = if cb > T::zero() {
-        let sum = atan2(e * (m(l, J) - m(J, l)), m(J, J) + m(l, l));
+        let sum = Scalar::atan2(e * (m(l, J) - m(J, l)), m(J, J) + m(l, l));
         (Combination::Sum, sum)
     } else {
-        let diff = atan2(e * (m(l, J) + m(J, l)), m(J, J) - m(l, l));
+        let diff = Scalar::atan2(e * (m(l, J) + m(J, l)), m(J, J) - m(l, l));
         (Combination::Difference, diff)
     };
     // Undo the Tait-Bryan reduction (see `matrix_lane`): a lock's combination flips when e = +1.
@@ -541,7 +541,13 @@ fn reduced<T: RealField + Copy, const I: usize, const J: usize>(
 /// Written without branches (every case is a select) so that the batch kernels run it on many
 /// rotations at once; the scalar path runs the same code, so both give the same bits.
 #[inline(always)]
-pub(crate) fn matrix_lane<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+pub(crate) fn matrix_lane<
+    A: Arctan,
+    T: RealField + Copy,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
     at: impl Fn(usize, usize) -> T,
     lock_tol: T,
 ) -> ([T; 3], bool) {
@@ -553,8 +559,8 @@ pub(crate) fn matrix_lane<T: RealField + Copy, const I: usize, const J: usize, c
     let (p, q) = (m(I, J), m(I, l));
     let sb = (p * p + q * q).sqrt();
     let cb = m(I, I);
-    let b = atan2(sb, cb);
-    let a = atan2(m(J, I), -e * m(l, I));
+    let b = A::atan2(sb, cb);
+    let a = A::atan2(m(J, I), -e * m(l, I));
     // Far from b = 0 and pi, c comes from row I; near them only a + c (cb > 0) or a - c is well
     // conditioned: then it is taken from the opposite 2x2 block.
     let half: T = nalgebra::convert(0.5);
@@ -567,7 +573,7 @@ pub(crate) fn matrix_lane<T: RealField + Copy, const I: usize, const J: usize, c
     } else {
         (e * (m(l, J) + m(J, l)), m(J, J) - m(l, l))
     };
-    let t = atan2(y, x);
+    let t = A::atan2(y, x);
     let c = if direct {
         t
     } else if positive {
@@ -615,7 +621,7 @@ fn from_quaternion_ij<T: RealField + Copy, const I: usize, const J: usize, const
     wxyz: [T; 4],
     lock_tol: T,
 ) -> Raw<T> {
-    let (angles, lock) = quaternion_lane::<T, I, J, TB>(wxyz, lock_tol);
+    let (angles, lock) = quaternion_lane::<Scalar, T, I, J, TB>(wxyz, lock_tol);
     if !lock {
         return Raw { angles, lock: None };
     }
@@ -625,7 +631,7 @@ fn from_quaternion_ij<T: RealField + Copy, const I: usize, const J: usize, const
         mid,
         sign,
         ..
-    } = quaternion_parts::<T, I, J, TB>(wxyz);
+    } = quaternion_parts::<Scalar, T, I, J, TB>(wxyz);
     let two: T = nalgebra::convert(2.0);
     let lock = if mid < T::frac_pi_2() {
         (Combination::Sum, wrap(two * plus))
@@ -680,7 +686,13 @@ fn quaternion_terms<T: RealField + Copy, const I: usize, const J: usize, const T
 }
 
 #[inline(always)]
-fn quaternion_parts<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+fn quaternion_parts<
+    A: Arctan,
+    T: RealField + Copy,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
     wxyz: [T; 4],
 ) -> QuaternionParts<T> {
     let ((a, b, c, d), sign) = quaternion_terms::<T, I, J, TB>(wxyz);
@@ -689,9 +701,9 @@ fn quaternion_parts<T: RealField + Copy, const I: usize, const J: usize, const T
     let h_ab = (a * a + b * b).sqrt();
     let two: T = nalgebra::convert(2.0);
     QuaternionParts {
-        plus: atan2(b, a),
-        minus: atan2(d, c),
-        mid: two * atan2(h_cd, h_ab),
+        plus: A::atan2(b, a),
+        minus: A::atan2(d, c),
+        mid: two * A::atan2(h_cd, h_ab),
         // sin(mid) = 2 sin(mid/2) cos(mid/2).
         sin_mid: two * h_cd * h_ab / (h_cd * h_cd + h_ab * h_ab),
         sign,
@@ -703,6 +715,7 @@ fn quaternion_parts<T: RealField + Copy, const I: usize, const J: usize, const T
 /// most `lock_tol` (a lock, where the angles are not the answer).
 #[inline(always)]
 pub(crate) fn quaternion_lane<
+    A: Arctan,
     T: RealField + Copy,
     const I: usize,
     const J: usize,
@@ -717,7 +730,7 @@ pub(crate) fn quaternion_lane<
         mut mid,
         sin_mid,
         sign,
-    } = quaternion_parts::<T, I, J, TB>(wxyz);
+    } = quaternion_parts::<A, T, I, J, TB>(wxyz);
     // Product order: a = theta_3 = plus + minus, c = theta_1 = plus - minus.
     let (mut a, c) = (plus + minus, plus - minus);
     if TB {

@@ -17,6 +17,7 @@
 // clearest form, and the one the vectorizer reads best.
 #![allow(clippy::needless_range_loop)]
 
+use crate::angle::Lanes;
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::euler::{Convention, EulerAngles, matrix_lane, quaternion_lane};
 use crate::outcome::Kind;
@@ -221,7 +222,7 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
         let mut sets = Sets::new();
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
-            let (angles, lock) = matrix_lane::<T, I, J, TB>(|r, c| m[3 * r + c], lock_tol);
+            let (angles, lock) = matrix_lane::<Lanes, T, I, J, TB>(|r, c| m[3 * r + c], lock_tol);
             sets.store(
                 k,
                 conv.regular_sets(angles),
@@ -277,7 +278,7 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
             let q = wxyz(&core::array::from_fn(|e| soa[e][k]), scalar_first);
             let norm = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
             let unit = (norm - T::one()).abs() <= accept.deviation;
-            let (angles, lock) = quaternion_lane::<T, I, J, TB>(q, lock_tol);
+            let (angles, lock) = quaternion_lane::<Lanes, T, I, J, TB>(q, lock_tol);
             sets.store(k, conv.regular_sets(angles), unit & !lock);
         }
         for (k, q) in qs.iter().enumerate() {
@@ -318,10 +319,40 @@ pub(super) fn davenport<T: RealField + Copy>(
     for (((ms, out), kinds), residuals) in blocks {
         let soa = transpose(ms);
         let mut sets = Sets::new();
+        let mut needs_refit = [false; BLOCK];
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
-            let (both, regular) = solver.regular_lane(|r, c| m[3 * r + c]);
-            sets.store(k, both, rotation_lane(&m, accept) & regular);
+            let (both, lane) = solver.regular_lane::<Lanes, false>(|r, c| m[3 * r + c]);
+            let ok = rotation_lane(&m, accept) & lane.regular;
+            sets.store(k, both, ok & !lane.near_lock);
+            needs_refit[k] = ok & lane.near_lock;
+        }
+        // The lanes that need `a3` refitted, compacted (a separate loop: the running count
+        // would stop the one above from vectorizing) and run again with the refit.
+        let mut near = [0usize; BLOCK];
+        let mut count = 0;
+        for k in 0..ms.len() {
+            near[count] = k;
+            count += usize::from(needs_refit[k]);
+        }
+        let mut refit = Sets::new();
+        let picked: [[T; BLOCK]; 9] = core::array::from_fn(|e| {
+            core::array::from_fn(|j| {
+                if j < count {
+                    soa[e][near[j]]
+                } else {
+                    T::zero()
+                }
+            })
+        });
+        for j in 0..count {
+            let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
+            let (both, _) = solver.regular_lane::<Lanes, true>(|r, c| m[3 * r + c]);
+            refit.store(j, both, true);
+        }
+        for j in 0..count {
+            let k = near[j];
+            sets.store(k, refit.get(j), true);
         }
         for (k, m) in ms.iter().enumerate() {
             (out[k], kinds[k], residuals[k]) = if sets.fast[k] {

@@ -102,6 +102,7 @@
 //! ```
 
 use crate::angle::wrap;
+use crate::angle::{Arctan, Scalar};
 use crate::error::{Error, Result};
 use crate::least_squares;
 use crate::outcome::{Combination, Frame, GimbalLock, Kind};
@@ -210,6 +211,15 @@ pub struct DavenportSolver<T: RealField + Copy> {
     min_sine: T,
 }
 
+/// What [`DavenportSolver::regular_lane`] says of its sets.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lane {
+    /// They are the answer (with `a3` refitted when `near_lock`).
+    pub regular: bool,
+    /// `sin^2 g1 < NEAR_LOCK_SIN_SQ`: `a3` is refitted from the whole matrix.
+    pub near_lock: bool,
+}
+
 /// See [`DavenportSolver`]'s `ill_conditioned`: below `|n_a x n_b| = 0.05` the closed form's
 /// rounding, amplified by `1 / |n_a x n_b|`, exceeds 20 eps, and the sets are polished.
 const ILL_CONDITIONED: f64 = 0.05;
@@ -247,7 +257,7 @@ fn cmul<T: RealField + Copy>(a: (T, T), b: (T, T)) -> (T, T) {
 
 #[inline(always)]
 fn arg<T: RealField + Copy>(z: (T, T)) -> T {
-    crate::elementary::atan2_real(z.1, z.0)
+    Scalar::atan2(z.1, z.0)
 }
 
 /// The unit complex number `e^{-i phi}` from an unnormalized `e^{i phi}`.
@@ -436,8 +446,14 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// Decomposes a rotation; see the module docs for the cases.
     pub fn decompose(&self, r: &Rotation3<T>) -> Davenport<T> {
         let m = r.matrix();
-        let (sets, regular) = self.regular_lane(|row, col| m[(row, col)]);
-        if regular {
+        let at = |row, col| m[(row, col)];
+        let (sets, lane) = self.regular_lane::<Scalar, false>(at);
+        if lane.regular {
+            let sets = if lane.near_lock {
+                self.regular_lane::<Scalar, true>(at).0
+            } else {
+                sets
+            };
             return Davenport::Regular { sets };
         }
         let rt_n1 = m.tr_mul(&self.n1);
@@ -541,8 +557,15 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// Written without branches (every case is a select), so that the batch kernels run it on
     /// many rotations at once; [`Self::decompose`] runs the same code, so both give the same
     /// bits.
+    ///
+    /// Next to a lock (`lane.near_lock`) the answer needs `a3` refitted, which only `REFIT`
+    /// computes: the kernels run the cheaper `REFIT = false` on every lane and `REFIT = true` on
+    /// the few that need it.
     #[inline(always)]
-    pub(crate) fn regular_lane(&self, at: impl Fn(usize, usize) -> T) -> ([[T; 3]; 2], bool) {
+    pub(crate) fn regular_lane<A: Arctan, const REFIT: bool>(
+        &self,
+        at: impl Fn(usize, usize) -> T,
+    ) -> ([[T; 3]; 2], Lane) {
         // R v and R^T v, entry by entry.
         let mv = |v: &Vector3<T>| {
             let row = |r| at(r, 0) * v.x + at(r, 1) * v.y + at(r, 2) * v.z;
@@ -575,12 +598,13 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             & (fold > self.tol.boundary);
         let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
         let x = [x1, x2, x3];
+        let refit = REFIT & near_lock;
         (
             [
-                self.lane_set(&at, x, -y, q1, q3, near_lock),
-                self.lane_set(&at, x, y, q1, q3, near_lock),
+                self.lane_set::<A>(&at, x, -y, q1, q3, refit),
+                self.lane_set::<A>(&at, x, y, q1, q3, refit),
             ],
-            regular,
+            Lane { regular, near_lock },
         )
     }
 
@@ -588,7 +612,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// whole matrix (see [`Self::fit_third`]). A function, not a closure: closures cannot be
     /// marked `inline(always)`, and a call in the lane loop would stop its vectorization.
     #[inline(always)]
-    fn lane_set(
+    fn lane_set<A: Arctan>(
         &self,
         at: &impl Fn(usize, usize) -> T,
         [x1, x2, x3]: [T; 3],
@@ -605,6 +629,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         } else {
             z3
         };
+        let arg = |z: (T, T)| A::atan2(z.1, z.0);
         self.order([arg(z1), arg(z2), arg(third)])
     }
 
