@@ -82,7 +82,7 @@ impl RowKind {
     pub fn name(self) -> &'static str {
         match self {
             RowKind::Outcome(k) => k.name(),
-            RowKind::Invalid => "invalid",
+            RowKind::Invalid => Kind::Invalid.name(),
             RowKind::OutsideLimits => "outside_limits",
         }
     }
