@@ -26,7 +26,18 @@ def main():
     r = Rotation.random(n, random_state=1)
     m = r.as_matrix()
     axes = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]])  # n2 _|_ n1, n3 for SciPy
+    def numpy_zxz():
+        # The whole ZXZ formula as three numpy passes (no lock handling, no check).
+        return (np.arctan2(m[:, 0, 2], -m[:, 1, 2]), np.arccos(m[:, 2, 2]),
+                np.arctan2(m[:, 2, 0], m[:, 2, 1]))
+
     rows = [
+        ("euler_angles ZXZ", lambda: dual_euler.euler_angles(m, "ZXZ"),
+         "numpy three passes ZXZ", numpy_zxz),
+        ("euler_angles ZXZ", lambda: dual_euler.euler_angles(m, "ZXZ"),
+         "m.copy()", lambda: m.copy()),
+        ("euler_angles(Rotation) ZXZ", lambda: dual_euler.euler_angles(r, "ZXZ"),
+         "Rotation.as_euler ZXZ", lambda: r.as_euler("ZXZ")),
         ("euler_angles ZXZ", lambda: dual_euler.euler_angles(m, "ZXZ"),
          "from_matrix(...).as_euler ZXZ", lambda: Rotation.from_matrix(m).as_euler("ZXZ")),
         ("euler_angles xyz", lambda: dual_euler.euler_angles(m, "xyz"),
