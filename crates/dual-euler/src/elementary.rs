@@ -92,6 +92,210 @@ const PI_2_LO_F: f32 = -4.371_139e-8;
 const PI_HI_F: f32 = core::f32::consts::PI;
 const PI_LO_F: f32 = -8.742_278e-8;
 
+// The pieces shared by the branch-free functions and their scalar twins (`atan2_scalar`,
+// `atan2f_scalar`): the same operations in the same order, so both give the same bits. All are
+// `#[inline(always)]` and straight-line (selects only), so the branch-free functions stay
+// branch-free.
+
+/// Step 1's special pairs (both infinite: `1 / 1`; `den` infinite: `0 / 1`; both zero: `0 / 1`)
+/// and the scaling by a power of two of huge and tiny `den` (exact; the ratio is unchanged) so
+/// that `2 den + num` cannot overflow and nothing below is rounded in the subnormal range. The
+/// identity for `den` in `[1e-270, 1e270]`.
+#[inline(always)]
+fn prepare64(num: f64, den: f64) -> (f64, f64) {
+    let both_inf = num == f64::INFINITY;
+    let den_inf = den == f64::INFINITY;
+    let num = if both_inf {
+        1.0
+    } else if den_inf {
+        0.0
+    } else {
+        num
+    };
+    let den = if den_inf || den == 0.0 { 1.0 } else { den };
+    let scale = if den > 1e270 {
+        SCALE_DOWN
+    } else if den < 1e-270 {
+        SCALE_UP
+    } else {
+        1.0
+    };
+    (num * scale, den * scale)
+}
+
+/// The same for `f32` (the identity for `den` in `[1e-18, 1e30]`).
+#[inline(always)]
+fn prepare32(num: f32, den: f32) -> (f32, f32) {
+    let both_inf = num == f32::INFINITY;
+    let den_inf = den == f32::INFINITY;
+    let num = if both_inf {
+        1.0
+    } else if den_inf {
+        0.0
+    } else {
+        num
+    };
+    let den = if den_inf || den == 0.0 { 1.0 } else { den };
+    let scale = if den > 1e30 {
+        SCALE_DOWN_F
+    } else if den < 1e-18 {
+        SCALE_UP_F
+    } else {
+        1.0
+    };
+    (num * scale, den * scale)
+}
+
+/// `rem = n - u d` exactly, without FMA: `u` and `d` split at half their bits (masks).
+#[inline(always)]
+fn remainder64(n: f64, u: f64, d: f64) -> f64 {
+    let split = |v: f64| {
+        let hi = f64::from_bits(v.to_bits() & 0xFFFF_FFFF_F800_0000);
+        (hi, v - hi)
+    };
+    let ((uh, ul), (dh, dl)) = (split(u), split(d));
+    (((n - uh * dh) - uh * dl) - ul * dh) - ul * dl
+}
+
+/// `1 / d` from an integer estimate and one Newton step (enough for a correction term).
+#[inline(always)]
+fn recip64(d: f64) -> f64 {
+    let inv = f64::from_bits(0x7FDE_6238_22FC_16E6_u64.wrapping_sub(d.to_bits()));
+    inv * (2.0 - d * inv)
+}
+
+#[inline(always)]
+fn remainder32(n: f32, u: f32, d: f32) -> f32 {
+    let split = |v: f32| {
+        let hi = f32::from_bits(v.to_bits() & 0xFFFF_F000);
+        (hi, v - hi)
+    };
+    let ((uh, ul), (dh, dl)) = (split(u), split(d));
+    (((n - uh * dh) - uh * dl) - ul * dh) - ul * dl
+}
+
+#[inline(always)]
+fn recip32(d: f32) -> f32 {
+    let inv = f32::from_bits(0x7EF3_11C7_u32.wrapping_sub(d.to_bits()));
+    inv * (2.0 - d * inv)
+}
+
+/// `P(z)` in `f64`, Horner from the top coefficient.
+#[inline(always)]
+fn poly64(z: f64) -> f64 {
+    let mut p = P64[10];
+    let mut k = 10;
+    while k > 0 {
+        k -= 1;
+        p = p * z + P64[k];
+    }
+    p
+}
+
+/// `P(z)` in `f32`, Horner from the top coefficient.
+#[inline(always)]
+fn poly32(z: f32) -> f32 {
+    (((P32[4] * z + P32[3]) * z + P32[2]) * z + P32[1]) * z + P32[0]
+}
+
+/// `K = base + s A` as a double word `(k_hi, k_lo)`: a fast two-sum (`|base| >= |A|` or
+/// `base = 0`) gives `k_hi + k_err = base_hi + s a_hi` exactly. `const`, so that the scalar
+/// twin's table of the 12 cases is these very operations, evaluated at compile time (Rust's
+/// `const` floating point is IEEE-754 rounded to nearest, no FMA).
+#[inline(always)]
+const fn offset64(s: f64, a_hi: f64, a_lo: f64, base_hi: f64, base_lo: f64) -> (f64, f64) {
+    let sa = s * a_hi;
+    let k_hi = base_hi + sa;
+    let k_err = sa - (k_hi - base_hi);
+    (k_hi, k_err + (base_lo + s * a_lo))
+}
+
+#[inline(always)]
+const fn offset32(s: f32, a_hi: f32, a_lo: f32, base_hi: f32, base_lo: f32) -> (f32, f32) {
+    let sa = s * a_hi;
+    let k_hi = base_hi + sa;
+    let k_err = sa - (k_hi - base_hi);
+    (k_hi, k_err + (base_lo + s * a_lo))
+}
+
+/// `K + s atan(u)` with `atan(u) = u + (tail + du)`, the sign of `y` copied last.
+#[inline(always)]
+fn finish64(k_hi: f64, k_lo: f64, s: f64, u: f64, tail: f64, du: f64, y: f64) -> f64 {
+    (k_hi + (s * u + (s * (tail + du) + k_lo))).copysign(y)
+}
+
+#[inline(always)]
+fn finish32(k_hi: f32, k_lo: f32, s: f32, u: f32, tail: f32, du: f32, y: f32) -> f32 {
+    (k_hi + (s * u + (s * (tail + du) + k_lo))).copysign(y)
+}
+
+/// The scalar twins' table of `(k_hi, k_lo, s)`, indexed by `4 region + 2 swap + x_neg`
+/// (`region` 0: `A = 0`, 1: `atan(1/2)`, 2: `pi/4`), built by [`offset64`] from the constants the
+/// branch-free function selects.
+const OFFSETS64: [[f64; 3]; 12] = {
+    let mut t = [[0.0; 3]; 12];
+    let mut i = 0;
+    while i < 12 {
+        let (region, swap, x_neg) = (i / 4, i & 2 != 0, i & 1 != 0);
+        let s = if swap != x_neg { -1.0 } else { 1.0 };
+        let (a_hi, a_lo) = match region {
+            2 => (PI_4_HI, PI_4_LO),
+            1 => (ATAN_HALF_HI, ATAN_HALF_LO),
+            _ => (0.0, 0.0),
+        };
+        let (base_hi, base_lo) = if swap {
+            (PI_2_HI, PI_2_LO)
+        } else if x_neg {
+            (PI_HI, PI_LO)
+        } else {
+            (0.0, 0.0)
+        };
+        let (k_hi, k_lo) = offset64(s, a_hi, a_lo, base_hi, base_lo);
+        t[i] = [k_hi, k_lo, s];
+        i += 1;
+    }
+    t
+};
+
+const OFFSETS32: [[f32; 3]; 12] = {
+    let mut t = [[0.0; 3]; 12];
+    let mut i = 0;
+    while i < 12 {
+        let (region, swap, x_neg) = (i / 4, i & 2 != 0, i & 1 != 0);
+        let s = if swap != x_neg { -1.0 } else { 1.0 };
+        let (a_hi, a_lo) = match region {
+            2 => (PI_4_HI_F, PI_4_LO_F),
+            1 => (ATAN_HALF_HI_F, ATAN_HALF_LO_F),
+            _ => (0.0, 0.0),
+        };
+        let (base_hi, base_lo) = if swap {
+            (PI_2_HI_F, PI_2_LO_F)
+        } else if x_neg {
+            (PI_HI_F, PI_LO_F)
+        } else {
+            (0.0, 0.0)
+        };
+        let (k_hi, k_lo) = offset32(s, a_hi, a_lo, base_hi, base_lo);
+        t[i] = [k_hi, k_lo, s];
+        i += 1;
+    }
+    t
+};
+
+/// The scalar twins' rare inputs (NaN, zeros, infinities, `den` beyond the common range), out of
+/// line: the branch-free function itself.
+#[cold]
+#[inline(never)]
+fn atan2_cold(y: f64, x: f64) -> f64 {
+    atan2(y, x)
+}
+
+#[cold]
+#[inline(never)]
+fn atan2f_cold(y: f32, x: f32) -> f32 {
+    atan2f(y, x)
+}
+
 /// `atan2(y, x)` in `f64`: the angle `theta` in `[-pi, pi]` with `(x, y) = r (cos theta, sin theta)`
 /// for some `r >= 0`, i.e. `atan(y / x)` moved to the quadrant of `(x, y)`.
 ///
@@ -136,27 +340,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let swap = ay > ax;
     let num = if swap { ax } else { ay };
     let den = if swap { ay } else { ax };
-    // Both infinite: the diagonal, as 1 / 1. Both zero: 0 / 1 (the quadrant gives 0 or pi).
-    let both_inf = num == f64::INFINITY;
-    let den_inf = den == f64::INFINITY;
-    let num = if both_inf {
-        1.0
-    } else if den_inf {
-        0.0
-    } else {
-        num
-    };
-    let den = if den_inf || den == 0.0 { 1.0 } else { den };
-    // Scale by a power of two (exact; the ratio is unchanged) so that `2 den + num` cannot
-    // overflow and nothing below is rounded in the subnormal range.
-    let scale = if den > 1e270 {
-        SCALE_DOWN
-    } else if den < 1e-270 {
-        SCALE_UP
-    } else {
-        1.0
-    };
-    let (num, den) = (num * scale, den * scale);
+    let (num, den) = prepare64(num, den);
 
     let half = num > 0.4375 * den;
     let one = num > 0.6875 * den;
@@ -171,28 +355,13 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let d_err = b - (d - a);
     let u = n / d;
     // The rounding of the division and of d, as a correction du to u: the exact quotient is
-    // u + (rem - u d_err) / d with rem = n - u d, computed without FMA by splitting u and d at
-    // half their bits (masks), and 1 / d from an integer estimate and one Newton step.
-    let split = |v: f64| {
-        let hi = f64::from_bits(v.to_bits() & 0xFFFF_FFFF_F800_0000);
-        (hi, v - hi)
-    };
-    let ((uh, ul), (dh, dl)) = (split(u), split(d));
-    let rem = (((n - uh * dh) - uh * dl) - ul * dh) - ul * dl;
-    let inv = f64::from_bits(0x7FDE_6238_22FC_16E6_u64.wrapping_sub(d.to_bits()));
-    let inv = inv * (2.0 - d * inv);
-    let du = (rem - u * d_err) * inv;
+    // u + (rem - u d_err) / d with rem = n - u d.
+    let du = (remainder64(n, u, d) - u * d_err) * recip64(d);
     // Below this, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
     // above) the split products cannot underflow above it.
     let du = if u.abs() < 1e-12 { 0.0 } else { du };
     let z = u * u;
-    let mut p = P64[10];
-    let mut k = 10;
-    while k > 0 {
-        k -= 1;
-        p = p * z + P64[k];
-    }
-    let tail = u * (z * p);
+    let tail = u * (z * poly64(z));
 
     // result = K + s atan(u), K = base + s A, s = -1 iff exactly one of (swap, x < 0).
     let x_neg = x.is_sign_negative();
@@ -225,14 +394,82 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     } else {
         0.0
     };
-    // Fast two-sum (|base| >= |A| or base = 0): k_hi + k_err = base_hi + s a_hi exactly.
-    let sa = s * a_hi;
-    let k_hi = base_hi + sa;
-    let k_err = sa - (k_hi - base_hi);
-    let k_lo = k_err + (base_lo + s * a_lo);
-    let r = k_hi + (s * u + (s * (tail + du) + k_lo));
-    let r = r.copysign(y);
+    let (k_hi, k_lo) = offset64(s, a_hi, a_lo, base_hi, base_lo);
+    let r = finish64(k_hi, k_lo, s, u, tail, du, y);
     if x.is_nan() || y.is_nan() { x + y } else { r }
+}
+
+/// [`atan2`] for scalar code: **the same bits as [`atan2`] for every input**, evaluated with
+/// real branches, so that only the work of the input's region is done. The rare inputs (NaN,
+/// zeros, infinities, and a larger operand beyond `[1e-270, 1e270]`, where [`atan2`] scales)
+/// leave at once for [`atan2`] itself, out of line; on the others one of the three reductions
+/// is computed, the polynomial once, and the remainder correction is skipped where [`atan2`]
+/// discards it (`|u| < 1e-12`). The arithmetic of each region is [`atan2`]'s, operation for
+/// operation (the helpers of this module, shared by both), and the quadrant's double-word
+/// constant is read from a table that the same operations compute at compile time. About 100
+/// instructions per call against [`atan2`]'s 160 and glibc's 146 (BENCHMARKS.md, "The
+/// library's own `atan2`"), but it does not vectorize: use [`atan2`] in loops over lanes.
+///
+/// The identity is checked bit for bit (NaN results too) on 10^8 inputs per input family and on
+/// the special pairs by `crates/elementary-accuracy` (ACCURACY.md, "Elementary functions").
+///
+/// ```
+/// use dual_euler::elementary::{atan2, atan2_scalar};
+///
+/// for (y, x) in [(0.3, -0.7), (1.0, 1.0), (-0.0, -0.0), (1e-310, 3.0), (f64::INFINITY, -2.0)] {
+///     assert_eq!(atan2_scalar(y, x).to_bits(), atan2(y, x).to_bits());
+/// }
+/// assert!(atan2_scalar(f64::NAN, 1.0).is_nan());
+/// ```
+#[inline]
+pub fn atan2_scalar(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
+    // The common range, where prepare64 is the identity; the rest (NaN: x NaN makes den NaN) is
+    // the branch-free function's.
+    if y.is_nan() || !(1e-270..=1e270).contains(&den) {
+        return atan2_cold(y, x);
+    }
+    let (region, u, du) = if num > 0.6875 * den {
+        let n = num - den;
+        let d = den + num;
+        let d_err = num - (d - den);
+        let u = n / d;
+        // u <= 0 here (num <= den), so u > -1e-12 is |u| < 1e-12.
+        let du = if u > -1e-12 {
+            0.0
+        } else {
+            (remainder64(n, u, d) - u * d_err) * recip64(d)
+        };
+        (2, u, du)
+    } else if num > 0.4375 * den {
+        let n = 2.0 * num - den;
+        let a = 2.0 * den;
+        let d = a + num;
+        let d_err = num - (d - a);
+        let u = n / d;
+        let du = if u.abs() < 1e-12 {
+            0.0
+        } else {
+            (remainder64(n, u, d) - u * d_err) * recip64(d)
+        };
+        (1, u, du)
+    } else {
+        // atan2's n = num - 0 = num, d = den + 0 = den, d_err = +0 and u d_err = +0 (u >= 0),
+        // so rem - u d_err = rem: the same bits.
+        let u = num / den;
+        let du = if u < 1e-12 {
+            0.0
+        } else {
+            remainder64(num, u, den) * recip64(den)
+        };
+        (0, u, du)
+    };
+    let z = u * u;
+    let tail = u * (z * poly64(z));
+    let [k_hi, k_lo, s] = OFFSETS64[4 * region + 2 * swap as usize + x.is_sign_negative() as usize];
+    finish64(k_hi, k_lo, s, u, tail, du, y)
 }
 
 /// `atan2(y, x)` in `f32`, evaluated in `f32` throughout (so that `f32` vector lanes are twice
@@ -266,24 +503,7 @@ pub fn atan2f(y: f32, x: f32) -> f32 {
     let swap = ay > ax;
     let num = if swap { ax } else { ay };
     let den = if swap { ay } else { ax };
-    let both_inf = num == f32::INFINITY;
-    let den_inf = den == f32::INFINITY;
-    let num = if both_inf {
-        1.0
-    } else if den_inf {
-        0.0
-    } else {
-        num
-    };
-    let den = if den_inf || den == 0.0 { 1.0 } else { den };
-    let scale = if den > 1e30 {
-        SCALE_DOWN_F
-    } else if den < 1e-18 {
-        SCALE_UP_F
-    } else {
-        1.0
-    };
-    let (num, den) = (num * scale, den * scale);
+    let (num, den) = prepare32(num, den);
 
     let half = num > 0.4375 * den;
     let one = num > 0.6875 * den;
@@ -297,24 +517,13 @@ pub fn atan2f(y: f32, x: f32) -> f32 {
     let d = a + b;
     let d_err = b - (d - a);
     let u = n / d;
-    // The rounding of the division and of d, as a correction du to u: the exact quotient is
-    // u + (rem - u d_err) / d with rem = n - u d, computed without FMA by splitting u and d at
-    // half their bits (masks), and 1 / d from an integer estimate and one Newton step.
-    let split = |v: f32| {
-        let hi = f32::from_bits(v.to_bits() & 0xFFFF_F000);
-        (hi, v - hi)
-    };
-    let ((uh, ul), (dh, dl)) = (split(u), split(d));
-    let rem = (((n - uh * dh) - uh * dl) - ul * dh) - ul * dl;
-    let inv = f32::from_bits(0x7EF3_11C7_u32.wrapping_sub(d.to_bits()));
-    let inv = inv * (2.0 - d * inv);
-    let du = (rem - u * d_err) * inv;
+    // The rounding of the division and of d, as a correction du to u (as in `atan2`).
+    let du = (remainder32(n, u, d) - u * d_err) * recip32(d);
     // Below this, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
     // above) the split products cannot underflow above it.
     let du = if u.abs() < 1e-4 { 0.0 } else { du };
     let z = u * u;
-    let p = (((P32[4] * z + P32[3]) * z + P32[2]) * z + P32[1]) * z + P32[0];
-    let tail = u * (z * p);
+    let tail = u * (z * poly32(z));
 
     let x_neg = x.is_sign_negative();
     let s = if swap != x_neg { -1.0 } else { 1.0 };
@@ -346,13 +555,72 @@ pub fn atan2f(y: f32, x: f32) -> f32 {
     } else {
         0.0
     };
-    let sa = s * a_hi;
-    let k_hi = base_hi + sa;
-    let k_err = sa - (k_hi - base_hi);
-    let k_lo = k_err + (base_lo + s * a_lo);
-    let r = k_hi + (s * u + (s * (tail + du) + k_lo));
-    let r = r.copysign(y);
+    let (k_hi, k_lo) = offset32(s, a_hi, a_lo, base_hi, base_lo);
+    let r = finish32(k_hi, k_lo, s, u, tail, du, y);
     if x.is_nan() || y.is_nan() { x + y } else { r }
+}
+
+/// [`atan2f`] for scalar code: the same bits as [`atan2f`] for every input, with real branches
+/// (as [`atan2_scalar`]; here the common range of the larger operand is `[1e-18, 1e30]` and the
+/// correction is skipped below `|u| < 1e-4`, as in [`atan2f`]). Does not vectorize: use
+/// [`atan2f`] in loops over lanes.
+///
+/// ```
+/// use dual_euler::elementary::{atan2f, atan2f_scalar};
+///
+/// for (y, x) in [(0.3, -0.7), (1.0, 1.0), (-0.0, -0.0), (1e-40, 3.0), (f32::INFINITY, -2.0)] {
+///     assert_eq!(atan2f_scalar(y, x).to_bits(), atan2f(y, x).to_bits());
+/// }
+/// assert!(atan2f_scalar(1.0, f32::NAN).is_nan());
+/// ```
+#[inline]
+pub fn atan2f_scalar(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
+    // The common range, where prepare32 is the identity; the rest (NaN: x NaN makes den NaN) is
+    // the branch-free function's.
+    if y.is_nan() || !(1e-18..=1e30).contains(&den) {
+        return atan2f_cold(y, x);
+    }
+    let (region, u, du) = if num > 0.6875 * den {
+        let n = num - den;
+        let d = den + num;
+        let d_err = num - (d - den);
+        let u = n / d;
+        // u <= 0 here (num <= den), so u > -1e-4 is |u| < 1e-4.
+        let du = if u > -1e-4 {
+            0.0
+        } else {
+            (remainder32(n, u, d) - u * d_err) * recip32(d)
+        };
+        (2, u, du)
+    } else if num > 0.4375 * den {
+        let n = 2.0 * num - den;
+        let a = 2.0 * den;
+        let d = a + num;
+        let d_err = num - (d - a);
+        let u = n / d;
+        let du = if u.abs() < 1e-4 {
+            0.0
+        } else {
+            (remainder32(n, u, d) - u * d_err) * recip32(d)
+        };
+        (1, u, du)
+    } else {
+        // As in atan2_scalar: d_err = +0, so rem - u d_err = rem.
+        let u = num / den;
+        let du = if u < 1e-4 {
+            0.0
+        } else {
+            remainder32(num, u, den) * recip32(den)
+        };
+        (0, u, du)
+    };
+    let z = u * u;
+    let tail = u * (z * poly32(z));
+    let [k_hi, k_lo, s] = OFFSETS32[4 * region + 2 * swap as usize + x.is_sign_negative() as usize];
+    finish32(k_hi, k_lo, s, u, tail, du, y)
 }
 
 /// `atan2` for the library's generic scalar: [`atan2`] for `f64`, [`atan2f`] for `f32`, and
@@ -371,6 +639,23 @@ pub(crate) fn atan2_real<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
     y.atan2(x)
 }
 
+/// [`atan2_real`] with the scalar twins: [`atan2_scalar`] for `f64`, [`atan2f_scalar`] for
+/// `f32` (the same bits as [`atan2_real`]), `RealField::atan2` for any other `T`. For the scalar
+/// paths; [`atan2_real`] where the code runs in lanes.
+#[allow(dead_code)] // until the scalar paths switch to it
+#[inline(always)]
+pub(crate) fn atan2_real_scalar<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
+    use core::any::Any;
+    let (dy, dx) = (&y as &dyn Any, &x as &dyn Any);
+    if let (Some(&y), Some(&x)) = (dy.downcast_ref::<f64>(), dx.downcast_ref::<f64>()) {
+        return nalgebra::convert(atan2_scalar(y, x));
+    }
+    if let (Some(&y), Some(&x)) = (dy.downcast_ref::<f32>(), dx.downcast_ref::<f32>()) {
+        return T::from_subset(&atan2f_scalar(y, x));
+    }
+    y.atan2(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -384,6 +669,58 @@ mod tests {
             atan2_real(y as f32, x as f32).to_bits(),
             atan2f(y as f32, x as f32).to_bits()
         );
+    }
+
+    #[test]
+    fn dispatch_by_type_scalar() {
+        let (y, x) = (0.3f64, -0.7f64);
+        assert_eq!(atan2_real_scalar(y, x).to_bits(), atan2(y, x).to_bits());
+        assert_eq!(
+            atan2_real_scalar(y as f32, x as f32).to_bits(),
+            atan2f(y as f32, x as f32).to_bits()
+        );
+    }
+
+    /// The twins on every region, quadrant and special path (the bulk comparison, 10^8 per input
+    /// family, is `crates/elementary-accuracy`'s).
+    #[test]
+    fn scalar_twins_same_bits() {
+        let mags = [
+            0.0,
+            5e-324,
+            1e-300,
+            1e-270,
+            1e-12,
+            0.3,
+            0.4375,
+            0.5,
+            0.6875,
+            1.0,
+            3.0,
+            1e270,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for &a in &mags {
+            for &b in &mags {
+                for (sa, sb) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                    let (y, x) = (sa * a, sb * b);
+                    let (w, g) = (atan2(y, x), atan2_scalar(y, x));
+                    assert!(
+                        w.to_bits() == g.to_bits() || (w.is_nan() && g.is_nan()),
+                        "atan2({y:e}, {x:e}): {w:e} vs {g:e}"
+                    );
+                    let (y, x) = (y as f32, x as f32);
+                    let (w, g) = (atan2f(y, x), atan2f_scalar(y, x));
+                    assert!(
+                        w.to_bits() == g.to_bits() || (w.is_nan() && g.is_nan()),
+                        "atan2f({y:e}, {x:e}): {w:e} vs {g:e}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

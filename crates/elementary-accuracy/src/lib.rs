@@ -12,8 +12,12 @@
 //! with `e` at least the smallest normal exponent, so subnormal results count in the subnormal
 //! spacing). The input families are in [`Family`]; the binary runs 10^8 per family, the test
 //! command (`tests/accuracy.rs`) 2 x 10^5 per family and every special pair.
+//!
+//! The scalar twins [`atan2_scalar`] and [`atan2f_scalar`] are compared with [`atan2`] and
+//! [`atan2f`] bit for bit ([`twins`], [`twin_specials64`], [`twin_specials32`]): on every family
+//! of [`Family::TWINS`] (the five above and [`Family::Breakpoints`]) and on every special pair.
 
-use dual_euler::elementary::{atan2, atan2f};
+use dual_euler::elementary::{atan2, atan2_scalar, atan2f, atan2f_scalar};
 
 unsafe extern "C" {
     fn reference_mant_dig() -> i32;
@@ -174,6 +178,12 @@ pub enum Family {
     /// Tiny and huge ratios: exponents apart by 20 to 1100 (results that are subnormal, or
     /// within an ulp or so of `0`, `+-pi/2`, `+-pi`), random significands, either order.
     Ratios,
+    /// Where the scalar twins branch (for [`twins`]; not in [`Family::ALL`]): the ratio at
+    /// `7/16`, `11/16` (the reductions) and `1/2` (`u = 0` in the middle one), the larger operand
+    /// at the common range's ends (`1e+-270` for `f64`, `1e-18` and `1e30` for `f32`), and the
+    /// ratio at the correction's cutoff (`1e-12`, `1e-4`); each times `1 + d`, `|d|` log-uniform
+    /// in `[2^-60, 2^-2]` or (one in eight) `d = 0`, random signs, either order.
+    Breakpoints,
 }
 
 impl Family {
@@ -186,6 +196,16 @@ impl Family {
         Family::Ratios,
     ];
 
+    /// The families of the twins' comparison: [`Family::ALL`] and [`Family::Breakpoints`].
+    pub const TWINS: [Family; 6] = [
+        Family::Circle,
+        Family::LogUniform,
+        Family::Axes,
+        Family::Diagonal,
+        Family::Ratios,
+        Family::Breakpoints,
+    ];
+
     /// The family's name in the report.
     pub fn name(self) -> &'static str {
         match self {
@@ -194,6 +214,7 @@ impl Family {
             Family::Axes => "near axes",
             Family::Diagonal => "near |y| = |x|",
             Family::Ratios => "tiny/huge ratios",
+            Family::Breakpoints => "breakpoints",
         }
     }
 
@@ -256,6 +277,26 @@ impl Family {
                 let small = (lo as f64).exp2() * (1.0 + rng.unit());
                 let large = ((lo + gap) as f64).exp2() * (1.0 + rng.unit());
                 (small, large)
+            }
+            Family::Breakpoints => {
+                let d = if rng.next_u64() & 7 == 0 {
+                    0.0
+                } else {
+                    (-(rng.unit() * 58.0 + 2.0)).exp2() * rng.sign()
+                };
+                let wide = emax > 127;
+                let s = scale(rng, -emax / 4, emax / 4) * (1.0 + rng.unit());
+                match rng.int(0, 4) {
+                    0 => (s * 0.4375 * (1.0 + d), s),
+                    1 => (s * 0.6875 * (1.0 + d), s),
+                    2 => (s * 0.5 * (1.0 + d), s),
+                    3 => {
+                        let ends = if wide { [1e-270, 1e270] } else { [1e-18, 1e30] };
+                        let den = ends[(rng.next_u64() & 1) as usize] * (1.0 + d);
+                        (den * rng.unit(), den)
+                    }
+                    _ => (s * if wide { 1e-12 } else { 1e-4 } * (1.0 + d), s),
+                }
             }
         };
         let (y, x) = if rng.next_u64() & 1 == 0 {
@@ -421,4 +462,161 @@ pub fn run(family: Family, wide: bool, n: u64, seed: u64, keep: usize) -> Summar
         sum.add(s);
     }
     sum
+}
+
+/// The scalar twin against the branch-free function on one family: samples, how many differ in
+/// any bit, and the first that did `(y, x, branch-free bits, twin bits)`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Twins {
+    /// Samples.
+    pub n: u64,
+    /// Results that differ in any bit (NaN results included: compared bit for bit too).
+    pub differ: u64,
+    /// The first difference: `y`, `x`, the branch-free result's bits, the twin's bits.
+    pub first: Option<(f64, f64, u64, u64)>,
+}
+
+impl Twins {
+    fn add(&mut self, y: f64, x: f64, want: u64, got: u64) {
+        self.n += 1;
+        if want != got {
+            self.differ += 1;
+            self.first.get_or_insert((y, x, want, got));
+        }
+    }
+}
+
+/// Compares [`atan2_scalar`] with [`atan2`] (`wide = true`) or [`atan2f_scalar`] with
+/// [`atan2f`] bit for bit on `n` pairs of a family, from a seed.
+pub fn twins(family: Family, wide: bool, n: u64, seed: u64) -> Twins {
+    let mut rng = Rng::new(seed ^ (family as u64 + 1).wrapping_mul(0x9E37_79B9));
+    let mut t = Twins::default();
+    for _ in 0..n {
+        if wide {
+            let (y, x) = family.pair64(&mut rng);
+            t.add(y, x, atan2(y, x).to_bits(), atan2_scalar(y, x).to_bits());
+        } else {
+            let (y, x) = family.pair32(&mut rng);
+            t.add(
+                y as f64,
+                x as f64,
+                atan2f(y, x).to_bits() as u64,
+                atan2f_scalar(y, x).to_bits() as u64,
+            );
+        }
+    }
+    t
+}
+
+/// NaNs of both signs, quiet and signalling, with several payloads.
+fn nans64() -> [f64; 6] {
+    [
+        f64::NAN,
+        -f64::NAN,
+        f64::from_bits(0x7FF8_0000_0000_0001),
+        f64::from_bits(0xFFFC_DEAD_BEEF_0000),
+        f64::from_bits(0x7FF0_0000_0000_0001),
+        f64::from_bits(0xFFF4_0000_0000_0000),
+    ]
+}
+
+/// The twins' special pairs for `f64`: [`special_pairs`], every NaN of a set (both signs, quiet
+/// and signalling payloads) against every special magnitude and against each other, and the
+/// common range's ends (`1e+-270` and their neighbours) against several ratios.
+pub fn twin_pairs64() -> Vec<(f64, f64)> {
+    let mut v = special_pairs();
+    let mags = [
+        0.0,
+        -0.0,
+        5e-324,
+        1.0,
+        -3.0,
+        f64::MAX,
+        f64::INFINITY,
+        -f64::INFINITY,
+    ];
+    for a in nans64() {
+        for b in mags.into_iter().chain(nans64()) {
+            v.push((a, b));
+            v.push((b, a));
+        }
+    }
+    for end in [1e-270f64, 1e270] {
+        for den in [
+            f64::from_bits(end.to_bits() - 1),
+            end,
+            f64::from_bits(end.to_bits() + 1),
+        ] {
+            for r in [0.0, 1e-300, 0.3, 0.4375, 0.5, 0.6875, 0.9, 1.0] {
+                for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                    v.push((sy * den * r, sx * den));
+                    v.push((sy * den, sx * den * r));
+                }
+            }
+        }
+    }
+    v
+}
+
+/// The same for `f32` ([`special_pairs32`], NaNs, the ends `1e-18` and `1e30`).
+pub fn twin_pairs32() -> Vec<(f32, f32)> {
+    let mut v = special_pairs32();
+    let nans = [
+        f32::NAN,
+        -f32::NAN,
+        f32::from_bits(0x7FC0_0001),
+        f32::from_bits(0xFFE0_BEEF),
+        f32::from_bits(0x7F80_0001),
+        f32::from_bits(0xFFA0_0000),
+    ];
+    let mags = [
+        0.0,
+        -0.0,
+        1e-45,
+        1.0,
+        -3.0,
+        f32::MAX,
+        f32::INFINITY,
+        -f32::INFINITY,
+    ];
+    for a in nans {
+        for b in mags.into_iter().chain(nans) {
+            v.push((a, b));
+            v.push((b, a));
+        }
+    }
+    for end in [1e-18f32, 1e30] {
+        for den in [
+            f32::from_bits(end.to_bits() - 1),
+            end,
+            f32::from_bits(end.to_bits() + 1),
+        ] {
+            for r in [0.0, 1e-30, 0.3, 0.4375, 0.5, 0.6875, 0.9, 1.0] {
+                for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                    v.push((sy * den * r, sx * den));
+                    v.push((sy * den, sx * den * r));
+                }
+            }
+        }
+    }
+    v
+}
+
+/// The twins bit for bit on [`twin_pairs64`].
+pub fn twin_specials64() -> Twins {
+    let mut t = Twins::default();
+    for (y, x) in twin_pairs64() {
+        t.add(y, x, atan2(y, x).to_bits(), atan2_scalar(y, x).to_bits());
+    }
+    t
+}
+
+/// The twins bit for bit on [`twin_pairs32`].
+pub fn twin_specials32() -> Twins {
+    let mut t = Twins::default();
+    for (y, x) in twin_pairs32() {
+        let (a, b) = (atan2f(y, x).to_bits(), atan2f_scalar(y, x).to_bits());
+        t.add(y as f64, x as f64, a as u64, b as u64);
+    }
+    t
 }
