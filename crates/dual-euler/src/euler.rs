@@ -539,7 +539,9 @@ fn reduced<T: RealField + Copy, const I: usize, const J: usize>(
 /// `sin b <= lock_tol` (a gimbal lock, where the angles are not the answer).
 ///
 /// Written without branches (every case is a select) so that the batch kernels run it on many
-/// rotations at once; the scalar path runs the same code, so both give the same bits.
+/// rotations at once; the scalar path runs the same code, so both give the same bits. The
+/// kernels run its halves ([`matrix_args`], the three `atan2`, [`matrix_finish`]) as separate
+/// loops, which keeps each loop's registers few.
 #[inline(always)]
 pub(crate) fn matrix_lane<
     A: Arctan,
@@ -551,6 +553,29 @@ pub(crate) fn matrix_lane<
     at: impl Fn(usize, usize) -> T,
     lock_tol: T,
 ) -> ([T; 3], bool) {
+    let g = matrix_args::<T, I, J, TB>(at, lock_tol);
+    let [(y0, x0), (y1, x1), (y2, x2)] = g.yx;
+    let t = [A::atan2(y0, x0), A::atan2(y1, x1), A::atan2(y2, x2)];
+    (
+        matrix_finish::<T, I, J, TB>(t, g.direct, g.positive),
+        g.lock,
+    )
+}
+
+/// The first half of [`matrix_lane`]: the arguments `(y, x)` of its three `atan2` (of `b`, `a`
+/// and `t`, from which `c` follows), the case of `c`, and the lock test.
+pub(crate) struct MatrixArgs<T> {
+    pub yx: [(T, T); 3],
+    pub direct: bool,
+    pub positive: bool,
+    pub lock: bool,
+}
+
+#[inline(always)]
+pub(crate) fn matrix_args<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+    at: impl Fn(usize, usize) -> T,
+    lock_tol: T,
+) -> MatrixArgs<T> {
     let l = 3 - I - J;
     let e: T = parity(I, J);
     let m = |row, col| reduced::<T, I, J>(&at, TB, row, col);
@@ -559,8 +584,6 @@ pub(crate) fn matrix_lane<
     let (p, q) = (m(I, J), m(I, l));
     let sb = (p * p + q * q).sqrt();
     let cb = m(I, I);
-    let b = A::atan2(sb, cb);
-    let a = A::atan2(m(J, I), -e * m(l, I));
     // Far from b = 0 and pi, c comes from row I; near them only a + c (cb > 0) or a - c is well
     // conditioned: then it is taken from the opposite 2x2 block.
     let half: T = nalgebra::convert(0.5);
@@ -573,7 +596,22 @@ pub(crate) fn matrix_lane<
     } else {
         (e * (m(l, J) + m(J, l)), m(J, J) - m(l, l))
     };
-    let t = A::atan2(y, x);
+    MatrixArgs {
+        yx: [(sb, cb), (m(J, I), -e * m(l, I)), (y, x)],
+        direct,
+        positive,
+        lock: sb <= lock_tol,
+    }
+}
+
+/// The second half of [`matrix_lane`]: the angles from the three `atan2` `[b, a, t]`.
+#[inline(always)]
+pub(crate) fn matrix_finish<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+    [b, a, t]: [T; 3],
+    direct: bool,
+    positive: bool,
+) -> [T; 3] {
+    let e: T = parity(I, J);
     let c = if direct {
         t
     } else if positive {
@@ -581,13 +619,12 @@ pub(crate) fn matrix_lane<
     } else {
         wrap_near(a - t)
     };
-    let angles = if TB {
+    if TB {
         // Undo the reduction: b = b' - pi/2, c = -e c'.
         [a, b - T::frac_pi_2(), -e * c]
     } else {
         [a, b, c]
-    };
-    (angles, sb <= lock_tol)
+    }
 }
 
 /// Decomposes the rotation of `q` as `R_i(a) R_j(b) R_k(c)` by Bernardes and Viollet (2022).

@@ -17,9 +17,9 @@
 // clearest form, and the one the vectorizer reads best.
 #![allow(clippy::needless_range_loop)]
 
-use crate::angle::Lanes;
+use crate::angle::{Arctan, Lanes};
 use crate::davenport::{Davenport, DavenportSolver};
-use crate::euler::{Convention, EulerAngles, matrix_lane, quaternion_lane};
+use crate::euler::{Convention, EulerAngles, matrix_args, matrix_finish, quaternion_lane};
 use crate::outcome::Kind;
 use crate::rotation::{check_rotation_named, check_unit_quaternion_named, orthonormal_to_rounding};
 use crate::tolerance::Tolerances;
@@ -91,6 +91,21 @@ fn transpose<T: RealField + Copy, const N: usize>(items: &[[T; N]]) -> [[T; BLOC
         }
     }
     soa
+}
+
+/// `atan2` of every lane of `N` arrays of arguments, as one tight loop each.
+#[inline(always)]
+fn atan2_block<T: RealField + Copy, const N: usize>(
+    ys: &[[T; BLOCK]; N],
+    xs: &[[T; BLOCK]; N],
+) -> [[T; BLOCK]; N] {
+    let mut ts = [[T::zero(); BLOCK]; N];
+    for i in 0..N {
+        for k in 0..BLOCK {
+            ts[i][k] = Lanes::atan2(ys[i][k], xs[i][k]);
+        }
+    }
+    ts
 }
 
 /// Both sets of every lane of a block, and which lanes they answer.
@@ -219,15 +234,28 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
         .zip(kinds.chunks_mut(BLOCK));
     for ((ms, out), kinds) in blocks {
         let soa = transpose(ms);
-        let mut sets = Sets::new();
+        // Three loops (the arguments, the atan2, the angles) rather than one: the single loop
+        // spilled registers (1e6 ZXZ matrices with AVX-512: 66 ns per matrix, 55 as three).
+        let mut ys = [[T::zero(); BLOCK]; 3];
+        let mut xs = [[T::zero(); BLOCK]; 3];
+        let mut case = [[false; BLOCK]; 2];
+        let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
-            let (angles, lock) = matrix_lane::<Lanes, T, I, J, TB>(|r, c| m[3 * r + c], lock_tol);
-            sets.store(
-                k,
-                conv.regular_sets(angles),
-                rotation_lane(&m, accept) & !lock,
-            );
+            let g = matrix_args::<T, I, J, TB>(|r, c| m[3 * r + c], lock_tol);
+            for i in 0..3 {
+                (ys[i][k], xs[i][k]) = g.yx[i];
+            }
+            case[0][k] = g.direct;
+            case[1][k] = g.positive;
+            fast[k] = rotation_lane(&m, accept) & !g.lock;
+        }
+        let ts = atan2_block(&ys, &xs);
+        let mut sets = Sets::new();
+        for k in 0..BLOCK {
+            let t = [ts[0][k], ts[1][k], ts[2][k]];
+            let angles = matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
+            sets.store(k, conv.regular_sets(angles), fast[k]);
         }
         for (k, m) in ms.iter().enumerate() {
             (out[k], kinds[k]) = if sets.fast[k] {
@@ -320,12 +348,25 @@ pub(super) fn davenport<T: RealField + Copy>(
         let soa = transpose(ms);
         let mut sets = Sets::new();
         let mut needs_refit = [false; BLOCK];
+        // As for Euler angles: the arguments, their atan2 and the sets as separate loops.
+        let mut ys = [[T::zero(); BLOCK]; 6];
+        let mut xs = [[T::zero(); BLOCK]; 6];
+        let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
-            let (both, lane) = solver.regular_lane::<Lanes, false>(|r, c| m[3 * r + c]);
+            let (z, lane) = solver.regular_args::<false>(|r, c| m[3 * r + c]);
+            for i in 0..6 {
+                (xs[i][k], ys[i][k]) = z[i / 3][i % 3];
+            }
             let ok = rotation_lane(&m, accept) & lane.regular;
-            sets.store(k, both, ok & !lane.near_lock);
+            fast[k] = ok & !lane.near_lock;
             needs_refit[k] = ok & lane.near_lock;
+        }
+        let ts = atan2_block(&ys, &xs);
+        for k in 0..BLOCK {
+            let first = solver.order([ts[0][k], ts[1][k], ts[2][k]]);
+            let second = solver.order([ts[3][k], ts[4][k], ts[5][k]]);
+            sets.store(k, [first, second], fast[k]);
         }
         // The lanes that need `a3` refitted, compacted (a separate loop: the running count
         // would stop the one above from vectorizing) and run again with the refit.

@@ -566,6 +566,19 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         &self,
         at: impl Fn(usize, usize) -> T,
     ) -> ([[T; 3]; 2], Lane) {
+        let (z, lane) = self.regular_args::<REFIT>(at);
+        let arg = |z: (T, T)| A::atan2(z.1, z.0);
+        let set = |[a, b, c]: [(T, T); 3]| self.order([arg(a), arg(b), arg(c)]);
+        ([set(z[0]), set(z[1])], lane)
+    }
+
+    /// The first half of [`Self::regular_lane`]: each set's angles as the arguments of complex
+    /// numbers `(re, im)`, product order. The kernels take their `atan2` in a loop of their own.
+    #[inline(always)]
+    pub(crate) fn regular_args<const REFIT: bool>(
+        &self,
+        at: impl Fn(usize, usize) -> T,
+    ) -> ([[(T, T); 3]; 2], Lane) {
         // R v and R^T v, entry by entry.
         let mv = |v: &Vector3<T>| {
             let row = |r| at(r, 0) * v.x + at(r, 1) * v.y + at(r, 2) * v.z;
@@ -601,18 +614,18 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let refit = REFIT & near_lock;
         (
             [
-                self.lane_set::<A>(&at, x, -y, q1, q3, refit),
-                self.lane_set::<A>(&at, x, y, q1, q3, refit),
+                self.lane_args(&at, x, -y, q1, q3, refit),
+                self.lane_args(&at, x, y, q1, q3, refit),
             ],
             Lane { regular, near_lock },
         )
     }
 
-    /// One set of [`Self::regular_lane`]; next to a lock (`near_lock`) `a3` is refitted from the
+    /// One set of [`Self::regular_args`]; next to a lock (`near_lock`) `a3` is refitted from the
     /// whole matrix (see [`Self::fit_third`]). A function, not a closure: closures cannot be
     /// marked `inline(always)`, and a call in the lane loop would stop its vectorization.
     #[inline(always)]
-    fn lane_set<A: Arctan>(
+    fn lane_args(
         &self,
         at: &impl Fn(usize, usize) -> T,
         [x1, x2, x3]: [T; 3],
@@ -620,7 +633,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         q1: (T, T),
         q3: (T, T),
         near_lock: bool,
-    ) -> [T; 3] {
+    ) -> [(T, T); 3] {
         let z1 = cmul((x1, y), q1);
         let z2 = cmul((x2, y), self.rot_d2b3);
         let z3 = cmul((x3, y), q3);
@@ -629,8 +642,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         } else {
             z3
         };
-        let arg = |z: (T, T)| A::atan2(z.1, z.0);
-        self.order([arg(z1), arg(z2), arg(third)])
+        [z1, z2, third]
     }
 
     /// [`Self::fit_third`] with the entries read through `at` and every product written out, so
@@ -682,7 +694,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
 
     /// Product order to output order.
     #[inline(always)]
-    fn order(&self, [a1, a2, a3]: [T; 3]) -> [T; 3] {
+    pub(crate) fn order(&self, [a1, a2, a3]: [T; 3]) -> [T; 3] {
         match self.frame {
             Frame::Intrinsic => [a1, a2, a3],
             Frame::Extrinsic => [a3, a2, a1],
