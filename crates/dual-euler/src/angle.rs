@@ -58,7 +58,7 @@ impl Arctan for Lanes {
 impl Arctan for Scalar {
     #[inline(always)]
     fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
-        crate::elementary::atan2_real(y, x)
+        crate::elementary::atan2_real_scalar(y, x)
     }
 }
 
