@@ -642,7 +642,6 @@ pub(crate) fn atan2_real<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
 /// [`atan2_real`] with the scalar twins: [`atan2_scalar`] for `f64`, [`atan2f_scalar`] for
 /// `f32` (the same bits as [`atan2_real`]), `RealField::atan2` for any other `T`. For the scalar
 /// paths; [`atan2_real`] where the code runs in lanes.
-#[allow(dead_code)] // until the scalar paths switch to it
 #[inline(always)]
 pub(crate) fn atan2_real_scalar<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
     use core::any::Any;
