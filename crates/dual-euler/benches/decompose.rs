@@ -350,6 +350,16 @@ fn bulk(c: &mut Criterion) {
             })
         });
     }
+    // f32 lanes: twice as many per vector.
+    let ms32: Vec<[f32; 9]> = ms.iter().map(|m| m.map(|x| x as f32)).collect();
+    let tol32 = dual_euler::Tolerances::<f32>::default();
+    let mut out32 = vec![[[0.0f32; 3]; 2]; BULK];
+    for isa in Isa::ALL {
+        let Some(k) = Kernels::new(isa) else { continue };
+        group.bench_function(BenchmarkId::new("euler_ZXZ_matrix_f32", isa.name()), |b| {
+            b.iter(|| k.euler_each(zxz, black_box(&ms32), &tol32, &mut out32, &mut kinds))
+        });
+    }
     group.bench_function(BenchmarkId::new("euler_ZXZ_matrix", "scalar_loop"), |b| {
         b.iter(|| {
             for (m, o) in ms.iter().zip(out.iter_mut()) {
