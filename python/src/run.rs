@@ -25,7 +25,10 @@ const CHUNK: usize = 4096;
 
 /// The largest number of threads a call uses: the cores available to the process.
 pub fn max_workers() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+    // Asked once: `available_parallelism` reads the cgroup files on every call (about 15 us of
+    // system calls, more than a whole single-rotation call costs).
+    static CORES: OnceLock<usize> = OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 /// Threads for a `workers` argument: `1`, `-1` (all cores) or `n > 1`, capped at
