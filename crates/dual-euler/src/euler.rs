@@ -667,7 +667,6 @@ fn from_quaternion_ij<T: RealField + Copy, const I: usize, const J: usize, const
         minus,
         mid,
         sign,
-        ..
     } = quaternion_parts::<Scalar, T, I, J, TB>(wxyz);
     let two: T = nalgebra::convert(2.0);
     let lock = if mid < T::frac_pi_2() {
@@ -691,9 +690,8 @@ fn from_quaternion_ij<T: RealField + Copy, const I: usize, const J: usize, const
 struct QuaternionParts<T> {
     plus: T,
     minus: T,
-    /// The middle angle of the proper sequence, and its sine.
+    /// The middle angle of the proper sequence.
     mid: T,
-    sin_mid: T,
     /// The parity of the extrinsic axes (`+-1`).
     sign: T,
 }
@@ -732,24 +730,74 @@ fn quaternion_parts<
 >(
     wxyz: [T; 4],
 ) -> QuaternionParts<T> {
-    let ((a, b, c, d), sign) = quaternion_terms::<T, I, J, TB>(wxyz);
-    // |a|, |b|, |c|, |d| <= 2: as for matrices, `sqrt` of the sum of squares is safe here.
-    let h_cd = (c * c + d * d).sqrt();
-    let h_ab = (a * a + b * b).sqrt();
+    let ([(y0, x0), (y1, x1), (y2, x2)], _) = quaternion_args::<T, I, J, TB>(wxyz);
+    let (_, sign) = quaternion_terms::<T, I, J, TB>(wxyz);
     let two: T = nalgebra::convert(2.0);
     QuaternionParts {
-        plus: A::atan2(b, a),
-        minus: A::atan2(d, c),
-        mid: two * A::atan2(h_cd, h_ab),
-        // sin(mid) = 2 sin(mid/2) cos(mid/2).
-        sin_mid: two * h_cd * h_ab / (h_cd * h_cd + h_ab * h_ab),
+        plus: A::atan2(y0, x0),
+        minus: A::atan2(y1, x1),
+        mid: two * A::atan2(y2, x2),
         sign,
     }
 }
 
+/// The first half of [`quaternion_lane`]: the arguments `(y, x)` of its three `atan2` (the
+/// half-angle sums `plus`, `minus` and half the middle angle) and the middle angle's sine.
+#[inline(always)]
+pub(crate) fn quaternion_args<
+    T: RealField + Copy,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
+    wxyz: [T; 4],
+) -> ([(T, T); 3], T) {
+    let ((a, b, c, d), _) = quaternion_terms::<T, I, J, TB>(wxyz);
+    // |a|, |b|, |c|, |d| <= 2: as for matrices, `sqrt` of the sum of squares is safe here.
+    let h_cd = (c * c + d * d).sqrt();
+    let h_ab = (a * a + b * b).sqrt();
+    let two: T = nalgebra::convert(2.0);
+    // sin(mid) = 2 sin(mid/2) cos(mid/2).
+    let sin_mid = two * h_cd * h_ab / (h_cd * h_cd + h_ab * h_ab);
+    ([(b, a), (d, c), (h_cd, h_ab)], sin_mid)
+}
+
+/// Whether a middle angle's sine is a lock: written `!(>)` so that NaN counts as one (the
+/// scalar path's test before the lanes).
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+pub(crate) fn quaternion_lock<T: RealField + Copy>(sin_mid: T, lock_tol: T) -> bool {
+    !(sin_mid > lock_tol)
+}
+
+/// The second half of [`quaternion_lane`]: the angles in product order from the three `atan2`.
+#[inline(always)]
+pub(crate) fn quaternion_finish<
+    T: RealField + Copy,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
+    [plus, minus, half_mid]: [T; 3],
+) -> [T; 3] {
+    let two: T = nalgebra::convert(2.0);
+    let mut mid = two * half_mid;
+    // Product order: a = theta_3 = plus + minus, c = theta_1 = plus - minus.
+    let (mut a, c) = (plus + minus, plus - minus);
+    if TB {
+        // The parity of the extrinsic axes of the reduction (see `quaternion_terms`).
+        let (ei, ej) = (3 - I - J, J);
+        let sign: T = parity(ei, ej);
+        a *= sign;
+        mid -= T::frac_pi_2();
+    }
+    [wrap_near(a), mid, wrap_near(c)]
+}
+
 /// The regular case of [`from_quaternion`] for one quaternion `[w, x, y, z]`, without branches
 /// (see [`matrix_lane`]): the angles in product order and whether the middle angle's sine is at
-/// most `lock_tol` (a lock, where the angles are not the answer).
+/// most `lock_tol` (a lock, where the angles are not the answer). The kernels run its halves
+/// ([`quaternion_args`], the `atan2`, [`quaternion_finish`]) as separate loops.
 #[inline(always)]
 pub(crate) fn quaternion_lane<
     A: Arctan,
@@ -761,21 +809,10 @@ pub(crate) fn quaternion_lane<
     wxyz: [T; 4],
     lock_tol: T,
 ) -> ([T; 3], bool) {
-    let QuaternionParts {
-        plus,
-        minus,
-        mut mid,
-        sin_mid,
-        sign,
-    } = quaternion_parts::<A, T, I, J, TB>(wxyz);
-    // Product order: a = theta_3 = plus + minus, c = theta_1 = plus - minus.
-    let (mut a, c) = (plus + minus, plus - minus);
-    if TB {
-        a *= sign;
-        mid -= T::frac_pi_2();
-    }
-    // Written `!(>)` so that NaN counts as a lock (the scalar path's test before the lanes).
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    let lock = !(sin_mid > lock_tol);
-    ([wrap_near(a), mid, wrap_near(c)], lock)
+    let ([(y0, x0), (y1, x1), (y2, x2)], sin_mid) = quaternion_args::<T, I, J, TB>(wxyz);
+    let t = [A::atan2(y0, x0), A::atan2(y1, x1), A::atan2(y2, x2)];
+    (
+        quaternion_finish::<T, I, J, TB>(t),
+        quaternion_lock(sin_mid, lock_tol),
+    )
 }

@@ -19,7 +19,10 @@
 
 use crate::angle::{Arctan, Lanes};
 use crate::davenport::{Davenport, DavenportSolver};
-use crate::euler::{Convention, EulerAngles, matrix_args, matrix_finish, quaternion_lane};
+use crate::euler::{
+    Convention, EulerAngles, matrix_args, matrix_finish, quaternion_args, quaternion_finish,
+    quaternion_lock,
+};
 use crate::outcome::Kind;
 use crate::rotation::{check_rotation_named, check_unit_quaternion_named, orthonormal_to_rounding};
 use crate::tolerance::Tolerances;
@@ -301,13 +304,25 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
         .zip(kinds.chunks_mut(BLOCK));
     for ((qs, out), kinds) in blocks {
         let soa = transpose(qs);
-        let mut sets = Sets::new();
+        // Three loops, as for matrices.
+        let mut ys = [[T::zero(); BLOCK]; 3];
+        let mut xs = [[T::zero(); BLOCK]; 3];
+        let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
             let q = wxyz(&core::array::from_fn(|e| soa[e][k]), scalar_first);
             let norm = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
             let unit = (norm - T::one()).abs() <= accept.deviation;
-            let (angles, lock) = quaternion_lane::<Lanes, T, I, J, TB>(q, lock_tol);
-            sets.store(k, conv.regular_sets(angles), unit & !lock);
+            let (yx, sin_mid) = quaternion_args::<T, I, J, TB>(q);
+            for i in 0..3 {
+                (ys[i][k], xs[i][k]) = yx[i];
+            }
+            fast[k] = unit & !quaternion_lock(sin_mid, lock_tol);
+        }
+        let ts = atan2_block(&ys, &xs);
+        let mut sets = Sets::new();
+        for k in 0..BLOCK {
+            let angles = quaternion_finish::<T, I, J, TB>([ts[0][k], ts[1][k], ts[2][k]]);
+            sets.store(k, conv.regular_sets(angles), fast[k]);
         }
         for (k, q) in qs.iter().enumerate() {
             (out[k], kinds[k]) = if sets.fast[k] {
