@@ -165,34 +165,15 @@ fn euler_t<'py, T: Real>(
             if let Err(e) = done {
                 return Some((start, e.to_string()));
             }
-            let single = |j: usize| decompose_euler(conv, &rots, start + j, &tol);
-            let mut first = None;
-            for (j, (rec, code)) in recs
-                .chunks_exact_mut(width)
-                .zip(codes.iter_mut())
-                .enumerate()
-            {
-                *code = kinds[j] as u8;
-                match kinds[j] {
-                    Kind::Invalid => {
-                        rec.fill(nan());
-                        if first.is_none() {
-                            let message =
-                                single(j).err().map_or_else(String::new, |e| e.to_string());
-                            first = Some((start + j, message));
-                        }
-                    }
-                    Kind::GimbalLock if width == 9 => match single(j) {
-                        Ok(e) => {
-                            let (sets, lock) = euler_parts(&e);
-                            angle_record(rec, sets, lock, T::zero(), u);
-                        }
-                        Err(e) => return Some((start + j, e.to_string())),
-                    },
-                    _ => angle_record(rec, sets[j], None, T::zero(), u),
-                }
-            }
-            first
+            let single = |j: usize| {
+                decompose_euler(conv, &rots, start + j, &tol).map(|e| (euler_parts(&e), T::zero()))
+            };
+            let answered = Answered {
+                sets: &sets,
+                kinds: &kinds,
+                residuals: None,
+            };
+            write_records(start, width, recs, codes, answered, width == 9, u, single)
         },
     )
 }
@@ -343,30 +324,65 @@ fn davenport_t<'py, T: Real>(
         if let Err(e) = batch::davenport_each(&s, range, &mut sets, &mut kinds, &mut residuals) {
             return Some((start, e.to_string()));
         }
-        let single = |j: usize| decompose_davenport(&s, &rots, start + j);
-        let mut first = None;
-        for (j, (rec, code)) in recs.chunks_exact_mut(9).zip(codes.iter_mut()).enumerate() {
-            *code = kinds[j] as u8;
-            match kinds[j] {
-                Kind::Invalid => {
-                    rec.fill(nan());
-                    if first.is_none() {
-                        let message = single(j).err().map_or_else(String::new, |e| e.to_string());
-                        first = Some((start + j, message));
-                    }
+        let single =
+            |j: usize| decompose_davenport(&s, &rots, start + j).map(|d| davenport_parts(&d));
+        let answered = Answered {
+            sets: &sets,
+            kinds: &kinds,
+            residuals: Some(&residuals),
+        };
+        write_records(start, 9, recs, codes, answered, true, u, single)
+    })
+}
+
+/// What the library's per-item kernels returned for a range.
+struct Answered<'a, T> {
+    sets: &'a [[[T; 3]; 2]],
+    kinds: &'a [Kind],
+    residuals: Option<&'a [T]>,
+}
+
+/// The records and codes of a range the kernels answered, with the single-item path `single(j)`
+/// for what they do not return: a lock's combination and value (`full_lock`: the record has
+/// room for them) and the message of the range's first failure.
+#[allow(clippy::too_many_arguments)]
+fn write_records<T: Real>(
+    start: usize,
+    width: usize,
+    recs: &mut [T],
+    codes: &mut [u8],
+    answered: Answered<'_, T>,
+    full_lock: bool,
+    u: Units,
+    single: impl Fn(usize) -> Result<(Parts<T>, T), Error>,
+) -> crate::run::Failure {
+    let mut first = None;
+    for (j, (rec, code)) in recs
+        .chunks_exact_mut(width)
+        .zip(codes.iter_mut())
+        .enumerate()
+    {
+        let kind = answered.kinds[j];
+        *code = kind as u8;
+        match kind {
+            Kind::Invalid => {
+                rec.fill(nan());
+                if first.is_none() {
+                    let message = single(j).err().map_or_else(String::new, |e| e.to_string());
+                    first = Some((start + j, message));
                 }
-                Kind::GimbalLock => match single(j) {
-                    Ok(d) => {
-                        let ((sets, lock), residual) = davenport_parts(&d);
-                        angle_record(rec, sets, lock, residual, u);
-                    }
-                    Err(e) => return Some((start + j, e.to_string())),
-                },
-                _ => angle_record(rec, sets[j], None, residuals[j], u),
+            }
+            Kind::GimbalLock if full_lock => match single(j) {
+                Ok(((sets, lock), residual)) => angle_record(rec, sets, lock, residual, u),
+                Err(e) => return Some((start + j, e.to_string())),
+            },
+            _ => {
+                let residual = answered.residuals.map_or(T::zero(), |r| r[j]);
+                angle_record(rec, answered.sets[j], None, residual, u)
             }
         }
-        first
-    })
+    }
+    first
 }
 
 /// Rotations of Davenport angles about any three non-zero axes (row-major matrices, or

@@ -105,39 +105,15 @@ pub fn compute<'py, T: Real, F>(
 where
     F: Fn(usize, &mut [T]) -> Result<u8, Error> + Sync,
 {
-    let out = PyArray2::<T>::zeros(py, [n, k], false);
-    let codes = PyArray1::<u8>::zeros(py, n, false);
-    let pool = if threads > 1 && n > CHUNK {
-        Some(pool(threads)?)
-    } else {
-        None
-    };
-    let failure = {
-        let mut o = out.readwrite();
-        let mut c = codes.readwrite();
-        let internal = |_| PyValueError::new_err("internal: output array is not contiguous");
-        let os = o.as_slice_mut().map_err(internal)?;
-        let cs = c.as_slice_mut().map_err(internal)?;
-        if k == 0 {
-            return Err(PyValueError::new_err("internal: empty record"));
-        }
-        py.detach(|| match pool {
-            None => sequential(0, k, os, cs, &f),
-            Some(p) => p.install(|| {
-                os.par_chunks_mut(CHUNK * k)
-                    .zip(cs.par_chunks_mut(CHUNK))
-                    .enumerate()
-                    .filter_map(|(ci, (o, c))| sequential(ci * CHUNK, k, o, c, &f))
-                    .min_by_key(|(i, _)| *i)
-            }),
-        })
-    };
-    Ok((out.into_any(), codes, failure))
+    compute_ranges(py, threads, n, k, |start, out, codes| {
+        sequential(start, k, out, codes, &f)
+    })
 }
 
-/// [`compute`] a range of items at a time: `f(start, records, codes)` answers the items
+/// Answers `n` items a range at a time: `f(start, records, codes)` answers the items
 /// `start..start + codes.len()` into their records and codes and returns the range's first
-/// failure. For the library's per-item batch kernels, which answer a whole range in one call.
+/// failure ([`compute`] answers item by item through it; the library's per-item batch kernels
+/// answer a whole range in one call).
 pub fn compute_ranges<'py, T: Real, F>(
     py: Python<'py>,
     threads: usize,
