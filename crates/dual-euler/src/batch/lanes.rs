@@ -304,7 +304,9 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
         .zip(kinds.chunks_mut(BLOCK));
     for ((qs, out), kinds) in blocks {
         let soa = transpose(qs);
-        // Three loops, as for matrices.
+        // Three loops, as for matrices. The two block loops are written out twice on purpose:
+        // one generic loop over a trait for both closed forms cost the matrix kernel 37%
+        // (AVX-512, 1e6 ZXZ matrices: 72.6 against 53.0 ms in the same minutes).
         let mut ys = [[T::zero(); BLOCK]; 3];
         let mut xs = [[T::zero(); BLOCK]; 3];
         let mut fast = [false; BLOCK];
