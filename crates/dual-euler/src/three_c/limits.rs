@@ -12,6 +12,9 @@
 //!   one within every limit nearest the representative: the free slide parameter is clipped to
 //!   the interval the slide limits leave, and the free angle is tried at the representative and
 //!   at the ends of the angle ranges (where the feasible set of a circle's intervals starts).
+//!   That member is accepted only when it composes back to the pose ([`ThreeC::is_exact`]):
+//!   next to (not at) a lock or a fold the family holds only to first order, and its members
+//!   far from the representative do not solve the pose.
 //! - A dropped solution carries the first limit its representative breaks, in the robot's units
 //!   ([`ThreeC::with_degrees`]).
 
@@ -56,12 +59,24 @@ impl<T: RealField + Copy> ThreeC<T> {
     }
 
     /// Checks one solution of `outcome` (joint variables) against the limits, as a family when
-    /// the outcome has one (module docs): the member within the limits nearest `set`, or `set`
-    /// dropped with the first limit it breaks.
+    /// the outcome has one (module docs): the member within the limits nearest `set` that
+    /// composes back to what `set` composes to, or `set` dropped with the first limit it breaks.
     pub(crate) fn check_solution(
         &self,
         outcome: &GeneralizedDual<T>,
         set: &[Screw<T>; 3],
+    ) -> Checked<T> {
+        self.check_solution_at(outcome, set, None)
+    }
+
+    /// [`ThreeC::check_solution`], a family's member judged against `pose` (the pose `set`
+    /// solves; without it, the forward kinematics of `set`). Next to (not at) a lock or a fold
+    /// a family is one only to first order: its members far from `set` do not compose back.
+    pub(super) fn check_solution_at(
+        &self,
+        outcome: &GeneralizedDual<T>,
+        set: &[Screw<T>; 3],
+        pose: Option<&Isometry3<T>>,
     ) -> Checked<T> {
         let j = Joints::from_screws(set);
         let plain = self.check(&j);
@@ -82,34 +97,47 @@ impl<T: RealField + Copy> ThreeC<T> {
         let Some(dir) = slide_dir else {
             return plain;
         };
-        // The free angle: theta3 = s (v - theta1). Candidates where a feasible arc can start.
-        let mut starts = [j.angles[0]; 5];
+        let own;
+        let pose = match pose {
+            Some(p) => p,
+            None => {
+                own = self.forward(&j);
+                &own
+            }
+        };
+        // The free angle: theta3 = s (v - theta1). Candidates (theta1, theta3) where a feasible
+        // arc can start: the representative and the ends of the ranges, an end taken as it is
+        // (recomputed from the other angle it could round outside its range).
         if let Some((s, v)) = angle_family {
+            let mut starts = [(j.angles[0], j.angles[2]); 5];
             let [r1, r3] = [self.limits[0].angle, self.limits[2].angle];
             let mut n = 1;
             for a in r1.into_iter().flatten() {
-                starts[n] = a;
+                starts[n] = (a, wrap(s * (v - a)));
                 n += 1;
             }
             for a in r3.into_iter().flatten() {
-                starts[n] = v - s * a;
+                starts[n] = (v - s * a, a);
                 n += 1;
             }
-            for a1 in starts.iter().take(n) {
+            for (k, &(a1, a3)) in starts.iter().take(n).enumerate() {
                 let mut m = j;
-                m.angles[0] = *a1;
-                m.angles[2] = wrap(s * (v - *a1));
-                if let Some(ok) = self.slide_member(&m, &dir) {
+                if k > 0 {
+                    m.angles[0] = a1;
+                    m.angles[2] = a3;
+                }
+                if let Some(ok) = self.slide_member(&m, &dir, pose) {
                     return ok;
                 }
             }
             return plain;
         }
-        self.slide_member(&j, &dir).unwrap_or(plain)
+        self.slide_member(&j, &dir, pose).unwrap_or(plain)
     }
 
-    /// The member `j + lambda dir` within every limit with the smallest `|lambda|`, if any.
-    fn slide_member(&self, j: &Joints<T>, dir: &[T; 3]) -> Option<Checked<T>> {
+    /// The member `j + lambda dir` within every limit with the smallest `|lambda|`, if any and
+    /// if it composes back to `pose` ([`ThreeC::is_exact`]).
+    fn slide_member(&self, j: &Joints<T>, dir: &[T; 3], pose: &Isometry3<T>) -> Option<Checked<T>> {
         let (mut lo, mut hi) = (T::min_value()?, T::max_value()?);
         // Directions shorter than this do not move a slide (a unit direction's zero entries).
         let tiny = T::default_epsilon();
@@ -132,14 +160,24 @@ impl<T: RealField + Copy> ThreeC<T> {
             return None;
         }
         let lambda = T::zero().max(lo).min(hi);
+        // Clipped at an end of the interval, a slide can land one rounding outside its range:
+        // it is put on the end (a move of that rounding, within what the judge below allows).
         let m = Joints {
             angles: j.angles,
-            slides: core::array::from_fn(|i| j.slides[i] + dir[i] * lambda),
+            slides: core::array::from_fn(|i| {
+                let d = j.slides[i] + dir[i] * lambda;
+                match self.limits[i].slide {
+                    Some(r) => d.max(r[0]).min(r[1]),
+                    None => d,
+                }
+            }),
         };
         match self.check(&m) {
-            ok @ Checked::Accepted(_) => Some(ok),
-            // Clipping at an end of the interval can leave a slide one rounding outside it: then
-            // no member is reported rather than one the check itself refuses.
+            Checked::Accepted(ok) => {
+                let residual = crate::screw::motion_residual(&self.forward(&ok), pose);
+                self.is_exact(residual, pose)
+                    .then_some(Checked::Accepted(ok))
+            }
             Checked::Dropped { .. } => None,
         }
     }

@@ -546,7 +546,7 @@ impl<T: RealField + Copy> ThreeC<T> {
         let outcome = self.remove_offsets(self.solver.decompose_judged(&target, &judge));
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
-            *slot = Some(self.check_solution(&outcome, set));
+            *slot = Some(self.check_solution_at(&outcome, set, Some(pose)));
         }
         Inverse { outcome, checked }
     }
