@@ -83,7 +83,7 @@ impl RowKind {
         match self {
             RowKind::Outcome(k) => k.name(),
             RowKind::Invalid => Kind::Invalid.name(),
-            RowKind::OutsideLimits => "outside_limits",
+            RowKind::OutsideLimits => Kind::OutsideLimits.name(),
         }
     }
 

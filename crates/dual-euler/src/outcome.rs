@@ -17,6 +17,7 @@ use nalgebra::RealField;
 /// | `gimbal_lock` | a one-parameter family | which combination is fixed, its value; for screws the members that meet the translation and the free slides |
 /// | `unreachable` | none | the nearest solution and its residual |
 /// | `invalid` | none | batch entry points only: the item failed its check (not finite, not a rotation); its outputs are NaN |
+/// | `outside_limits` | none within the joint limits | 3C with limits ([`crate::three_c::Inverse::kind`]): the pose has exact solutions and the limits drop every one (the reasons are in `checked`) |
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -38,17 +39,21 @@ pub enum Kind {
     /// is no answer: only the per-item batch entry points (`batch::*_each`) report it, with NaN
     /// outputs; the single-item entry points return the [`crate::Error`] instead.
     Invalid = 5,
+    /// A robot with joint limits: the pose has exact solutions and the limits drop every one
+    /// ([`crate::three_c::Inverse::kind`]; the decomposition's own kind is in its `outcome`).
+    OutsideLimits = 6,
 }
 
 impl Kind {
     /// Every kind, in the order of their codes.
-    pub const ALL: [Kind; 6] = [
+    pub const ALL: [Kind; 7] = [
         Kind::Regular,
         Kind::DoubleRoot,
         Kind::GimbalLock,
         Kind::Unreachable,
         Kind::Single,
         Kind::Invalid,
+        Kind::OutsideLimits,
     ];
 
     /// The name used by the CLI, the Python package and the docs.
@@ -60,12 +65,16 @@ impl Kind {
             Kind::Unreachable => "unreachable",
             Kind::Single => "single",
             Kind::Invalid => "invalid",
+            Kind::OutsideLimits => "outside_limits",
         }
     }
 
     /// Whether the answer holds at least one exact solution.
     pub const fn is_exact(self) -> bool {
-        !matches!(self, Kind::Unreachable | Kind::Invalid)
+        !matches!(
+            self,
+            Kind::Unreachable | Kind::Invalid | Kind::OutsideLimits
+        )
     }
 }
 

@@ -155,6 +155,10 @@ fn a_lock_family_is_clipped_to_a_slide_limit_it_can_satisfy() {
     ];
     let ik = robot().with_limits(limits).unwrap().inverse(&pose);
     assert_eq!(ik.accepted().count(), 0, "{ik:?}");
+    // The decomposition is a lock; what leaves the library is "outside the limits".
+    assert_eq!(ik.outcome.kind(), dual_euler::Kind::GimbalLock);
+    assert_eq!(ik.kind(), dual_euler::Kind::OutsideLimits);
+    assert_eq!(ik.kind().name(), "outside_limits");
     for c in ik.checked.iter().flatten() {
         let Checked::Dropped { violation, .. } = c else {
             panic!("{c:?}")

@@ -245,6 +245,18 @@ impl<T: RealField + Copy> Inverse<T> {
         out
     }
 
+    /// The kind as it leaves the library: [`Kind::OutsideLimits`] when the outcome has exact
+    /// solutions and the joint limits drop every one, else the outcome's kind.
+    pub fn kind(&self) -> crate::outcome::Kind {
+        use crate::outcome::Kind;
+        let kind = self.outcome.kind();
+        if kind.is_exact() && self.accepted().next().is_none() {
+            Kind::OutsideLimits
+        } else {
+            kind
+        }
+    }
+
     /// The solutions within the limits.
     pub fn accepted(&self) -> impl Iterator<Item = &Joints<T>> {
         self.checked.iter().filter_map(|c| match c {
