@@ -614,7 +614,7 @@ def euler_decomposition(
     >>> r = dual_euler.from_euler_angles([[30, 0, 20], [10, 20, 30]], "ZXZ", degrees=True)
     >>> res = dual_euler.euler_decomposition(r, "ZXZ", degrees=True)
     >>> res.status
-    array(['gimbal_lock', 'regular'], dtype='<U11')
+    array(['gimbal_lock', 'regular'], dtype='<U14')
     >>> res.lock_combination, np.round(res.lock_value, 9)
     (array(['sum', ''], dtype='<U10'), array([50., nan]))
     """

@@ -20,7 +20,7 @@ Dask is imported when a function is called, not with :mod:`dual_euler`.
 >>> x = da.from_array(m, chunks=(250, 3, 3))
 >>> lazy = dual_euler.dask.euler_decomposition(x, "ZXZ")
 >>> lazy.angles.chunks[0], lazy.status.dtype
-((250, 250, 250, 250), dtype('<U11'))
+((250, 250, 250, 250), dtype('<U14'))
 >>> bool(np.array_equal(lazy.angles.compute(), dual_euler.euler_decomposition(m, "ZXZ").angles))
 True
 """
