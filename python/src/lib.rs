@@ -326,14 +326,10 @@ fn unit_axes<T: Real>(axes: &[Vector3<T>; 3]) -> PyResult<[Unit<Vector3<T>>; 3]>
     Ok(out)
 }
 
-/// The kinds, indexed by the kind codes the functions return (the library's order), with
-/// `invalid` at the code of failed items (the library's own `invalid` kind when it has one).
+/// The kinds, indexed by the kind codes the functions return (the library's order; failed
+/// items have `Kind::Invalid`'s code).
 fn kind_names() -> Vec<&'static str> {
-    let mut names: Vec<&'static str> = Kind::ALL.iter().map(|k| k.name()).collect();
-    if !names.contains(&"invalid") {
-        names.push("invalid");
-    }
-    names
+    Kind::ALL.iter().map(|k| k.name()).collect()
 }
 
 #[pymodule]

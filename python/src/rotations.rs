@@ -25,7 +25,7 @@ type Tol = Option<Vec<Option<f64>>>;
 pub fn rate_names() -> Vec<&'static str> {
     let mut names: Vec<&'static str> = RateKind::ALL.iter().map(|k| k.name()).collect();
     names.resize(usize::from(crate::run::invalid()), "");
-    names.push("invalid");
+    names.push(Kind::Invalid.name());
     names
 }
 

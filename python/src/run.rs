@@ -11,13 +11,9 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// The status code of an item that could not be answered: the library's kind named
-/// `invalid` when it has one, else the code after its kinds.
+/// The status code of an item that could not be answered: the library's `Kind::Invalid`.
 pub fn invalid() -> u8 {
-    let all = dual_euler::Kind::ALL;
-    all.iter()
-        .position(|k| k.name() == "invalid")
-        .unwrap_or(all.len()) as u8
+    dual_euler::Kind::Invalid as u8
 }
 
 /// Items per parallel task.
