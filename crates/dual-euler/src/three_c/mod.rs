@@ -245,8 +245,8 @@ impl<T: RealField + Copy> Inverse<T> {
         out
     }
 
-    /// The kind as it leaves the library: [`Kind::OutsideLimits`] when the outcome has exact
-    /// solutions and the joint limits drop every one, else the outcome's kind.
+    /// The kind as it leaves the library: [`crate::Kind::OutsideLimits`] when the outcome has
+    /// exact solutions and the joint limits drop every one, else the outcome's kind.
     pub fn kind(&self) -> crate::outcome::Kind {
         use crate::outcome::Kind;
         let kind = self.outcome.kind();
