@@ -28,7 +28,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         a: [T; 3],
         judge: &impl Judge<T>,
     ) -> GeneralizedDual<T> {
-        let (set, _) = self.min_norm_slides(t, &a);
+        let (set, u) = self.min_norm_slides(t, &a);
         // At a double root the angles along the null direction of the rotation are known only to
         // about sqrt(eps) from the orientation, but the translation pins them: refine all six
         // variables together, then take the minimum-norm slides again.
@@ -48,8 +48,43 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                 set: polished,
                 free_slides,
             },
-            [false, false] => GeneralizedDual::nearest([(set, res), (polished, res_p)]),
+            [false, false] => self
+                .split_fold(t, &a, &u, judge)
+                .unwrap_or(GeneralizedDual::nearest([(set, res), (polished, res_p)])),
         }
+    }
+
+    /// Just off the fold the pose has two roots on either side of the orientation's double
+    /// root `a`, along the null direction `u` of the joint axes, but a polish started at `a`
+    /// (where the Jacobian is singular) can slide along the flat valley away from both. Starts
+    /// at `a +- h u` for each `h` of `FOLD_STARTS` are polished; the first `h` from which a
+    /// start is certified exact ([`Judge::certifies`]) gives the answer: both exact are [`GeneralizedDual::Regular`], one is
+    /// [`GeneralizedDual::Single`] (roots off the fold have no free slide direction). `None`
+    /// when no start gets exact.
+    fn split_fold(
+        &self,
+        t: &Isometry3<T>,
+        a: &[T; 3],
+        u: &Vector3<T>,
+        judge: &impl Judge<T>,
+    ) -> Option<GeneralizedDual<T>> {
+        for h in FOLD_STARTS {
+            let h: T = nalgebra::convert(h);
+            let sets = [h, -h].map(|h| {
+                let (start, _) =
+                    self.min_norm_slides(t, &core::array::from_fn(|i| a[i] + h * u[i]));
+                self.polish(t, start, POLISH_STEPS_FOLD)
+            });
+            let r = sets.map(|s| judge.residual(&s));
+            // Certified only: from a start off the fold the polish can also run out along the
+            // valley to slides of `length / h` and more, whose residual computed in float64
+            // passes the bound while the true one does not (the reachability boundary of an
+            // unreachable pose is approached that way).
+            if (0..2).any(|k| judge.certifies(&sets[k], r[k])) {
+                return Some(GeneralizedDual::pair(sets, r, judge));
+            }
+        }
+        None
     }
 
     pub(super) fn unreachable(

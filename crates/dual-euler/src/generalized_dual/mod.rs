@@ -80,7 +80,10 @@
 //!      its residual), none is [`GeneralizedDual::Unreachable`] with the better set.
 //!    - **double root**: minimum-norm slides, a polish of all six variables
 //!      (`POLISH_STEPS_FOLD` steps), minimum-norm slides again: exact is
-//!      [`GeneralizedDual::DoubleRoot`] with the free slide direction, otherwise unreachable.
+//!      [`GeneralizedDual::DoubleRoot`] with the free slide direction. Otherwise the pose may
+//!      sit just off the fold, with two roots on either side of the double root: starts
+//!      `FOLD_STARTS` along the joint axes' null direction, polished, give
+//!      [`GeneralizedDual::Regular`] or [`GeneralizedDual::Single`]; none exact is unreachable.
 //!    - **gimbal lock**: the roots of `P cos a1 + Q sin a1 = C`. Two roots, or one tangent root
 //!      (within `sqrt(eps)` of tangency), are [`GeneralizedDual::GimbalLock`], each member
 //!      judged on its own (an inexact member is replaced by the exact one, none exact is
@@ -378,6 +381,13 @@ const POLISH_STEPS: usize = 10;
 /// Gauss-Newton budget at a double root, where the Jacobian is singular and the steps only
 /// about halve the error: 64 halvings take any start below rounding.
 const POLISH_STEPS_FOLD: usize = 64;
+
+/// The distances along the joint axes' null direction at which [`GeneralizedDualSolver`] starts
+/// the two roots just off a fold when the double root's own polish does not get exact: the
+/// band float64 cannot decide reaches to about `1e-6` (ACCURACY.md). On the 3C boundary cases
+/// that were unreachable the roots were `4.7e-8..9.4e-8` from the double root and every one
+/// was found from `1e-7`; `1e-6` is the band's edge.
+const FOLD_STARTS: [f64; 2] = [1e-7, 1e-6];
 
 /// `sqrt(eps)`: how far past tangency `|C| / sqrt(P^2 + Q^2)` of a lock's angle equation may be
 /// and still be one tangent root (a tangent root is known only to the square root of the
