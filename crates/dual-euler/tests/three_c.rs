@@ -467,10 +467,15 @@ fn reachable_just_off_the_fold_is_answered_exactly() {
 /// from the orientation's double root slid along the flat valley (to `theta2 = -5.6e-5` in the
 /// first), while the pose's two roots sit `5e-8..1e-7` either side of it. Each must be answered
 /// by sets that compose back within the bound.
+/// `(alpha, a)` of three links.
+type Links = [[f64; 2]; 3];
+/// The first three rows of a pose.
+type Rows = [[f64; 4]; 3];
+
 #[test]
 fn two_roots_just_off_the_fold_are_found() {
     #[rustfmt::skip]
-    let cases: [([[f64; 2]; 3], [[f64; 4]; 3]); 4] = [
+    let cases: [(Links, Rows); 4] = [
     (
         [[-1.220419978649326, 3.7839348169096336], [-2.838511144695746, -0.05534384477886434], [-1.9904797188913477, -2.8228739173583683]],
         [

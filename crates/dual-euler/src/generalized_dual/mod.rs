@@ -283,6 +283,15 @@ pub(crate) trait Judge<T: RealField + Copy> {
     }
     /// Whether `residual` is exact ([`Tolerances::is_exact`] at the problem's scale).
     fn is_exact(&self, residual: T) -> bool;
+    /// The problem's scale ([`crate::tolerance::motion_scale`]).
+    fn scale(&self) -> T;
+    /// Whether `residual` is within the rounding of composing a set back, `ROUNDING_ULPS`
+    /// times `eps` times the problem's scale (a numerical switch, not a kind: an answer above
+    /// it is still exact up to [`Judge::is_exact`]).
+    fn is_rounding(&self, residual: T) -> bool {
+        let ulps: T = nalgebra::convert(ROUNDING_ULPS);
+        residual <= T::default_epsilon() * ulps * self.scale()
+    }
 
     /// Whether `set` with its computed `residual` is certainly exact: the residual plus the
     /// rounding of computing it (composing a slide `d` rounds by about `eps |d|`, see
@@ -320,6 +329,12 @@ fn add_angles<T: RealField + Copy>((sa, ca): (T, T), (sb, cb): (T, T)) -> (T, T)
 /// translation sums a few rotated slide vectors, each rounded to about `eps |d|`.
 const EVAL_ULPS: f64 = 4.0;
 
+/// The residual of a closed-form set, in units of `eps` times the problem's scale, above
+/// which the regular solve solves its slides again ([`Judge::is_rounding`]): composing a set
+/// back rounds by a few `eps` per term at the problem's scale, and most closed-form sets
+/// compose back within that; the tail above it is where equation (6)'s rounding shows.
+const ROUNDING_ULPS: f64 = 16.0;
+
 /// The solver's own judge: [`motion_residual`] of the composed screws against `t`, at
 /// [`GeneralizedDualSolver::scale`].
 struct Own<'a, T: RealField + Copy> {
@@ -334,6 +349,9 @@ impl<T: RealField + Copy> Judge<T> for Own<'_, T> {
     }
     fn is_exact(&self, residual: T) -> bool {
         self.solver.tol.is_exact(residual, self.scale)
+    }
+    fn scale(&self) -> T {
+        self.scale
     }
 }
 

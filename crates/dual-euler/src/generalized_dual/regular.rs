@@ -42,8 +42,12 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                     let far_from_lock = z1.g1.0.abs() >= nalgebra::convert(B_SWITCH);
                     let quick = self.slide_system_trig(t, &trig);
                     let lu = solve_slides(&quick.m, &quick.r, self.tol.rank);
+                    // Nearly parallel lines are polished whatever the closed form gives (below):
+                    // they start from the composed system, as the accuracy figures of their
+                    // long slides were measured with.
                     if let (d, _, false) = lu
                         && far_from_lock
+                        && !self.rot.is_ill_conditioned()
                     {
                         (with(a, &[d.x, d.y, d.z]), Some(trig))
                     } else {
@@ -94,10 +98,27 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                     }
                 }
             };
-            let r = match &trig {
+            let mut r = match &trig {
                 Some(trig) => judge.residual_trig(&set, trig),
                 None => judge.residual(&set),
             };
+            // Equation (6) sums the dual parts of three triangles, each rounded on its own: a
+            // set composing back above the rounding of composition gets its slides solved
+            // again from the slide system (LU, backward stable), and the better one is kept.
+            let mut set = set;
+            if let Some(trig) = &trig
+                && !judge.is_rounding(r)
+                && let (d, _, false) = {
+                    let sys = self.slide_system_trig(t, trig);
+                    solve_slides(&sys.m, &sys.r, self.tol.rank)
+                }
+            {
+                let again = with(a, &[d.x, d.y, d.z]);
+                let r_again = judge.residual_trig(&again, trig);
+                if r_again < r {
+                    (set, r) = (again, r_again);
+                }
+            }
             (out[k], res[k]) = if judge.certifies(&set, r) && !self.rot.is_ill_conditioned() {
                 (set, r)
             } else {

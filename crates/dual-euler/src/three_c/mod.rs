@@ -723,6 +723,9 @@ impl<T: RealField + Copy> Judge<T> for PoseJudge<'_, T> {
             .tolerances()
             .is_exact(residual, self.scale)
     }
+    fn scale(&self) -> T {
+        self.scale
+    }
 }
 
 /// A rotation matrix as its three columns: the forward kinematics mixes columns.
