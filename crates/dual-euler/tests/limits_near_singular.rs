@@ -26,7 +26,7 @@ use dual_euler::screw::{Screw, motion_residual};
 use dual_euler::three_c::{
     Checked, Inverse, JointLimit, Joints, Link, RobotDescription, ThreeC, Variable,
 };
-use nalgebra::{Isometry3, Translation3};
+use nalgebra::{Isometry3, Translation3, Vector3};
 use rand::Rng;
 use rand::rngs::StdRng;
 use std::collections::BTreeMap;
@@ -571,9 +571,17 @@ fn judge(c: &Case, t: &mut Tally) -> Result<(), String> {
                             f64::max,
                         )
                     }
-                    _ => differences(&j, &rep)
-                        .iter()
-                        .fold(0.0, |m: f64, x| m.max(*x)),
+                    // A regular or single set may move its slides only (next to a lock or a
+                    // fold, along what the joint axes fix weakly): the angles stay, and the
+                    // move changes the end's position to first order by `[z1 z2 z3] dd`.
+                    _ => {
+                        let z = robot.frames(&rep).joints.map(|f| f.rotation * Vector3::z());
+                        let dd: [f64; 3] = core::array::from_fn(|i| j.slides[i] - rep.slides[i]);
+                        let moved = z[0] * dd[0] + z[1] * dd[1] + z[2] * dd[2];
+                        differences(&j, &rep)[..3]
+                            .iter()
+                            .fold(moved.amax(), |m: f64, x| m.max(*x))
+                    }
                 };
                 if keeps > 1e-9 {
                     return Err(failure(
@@ -784,8 +792,10 @@ fn following_through_the_lock_within_limits() {
                 // The known gap (see the first test's `ambiguous`): 1e-12 .. 1e-8 from the lock
                 // the answer is regular or single, and its split of d1 + s d3 is determined
                 // only to about eps * scale / t^2: the reported set can lie outside the limits
-                // while the generating solution is inside. Then nothing is accepted; anything
-                // else is a failure.
+                // while the generating solution is inside. The library moves the slides along
+                // the joint axes' weak direction into the limits when that still composes back
+                // (89 -> 53 such frames of 784); the others would need the angles moved with
+                // them. Then nothing is accepted; anything else is a failure.
                 assert!(
                     t != 0.0 && t.abs() <= 1e-8 && ik.accepted().next().is_none(),
                     "robot {robot_no}, t {t:e}: nothing within the limits: {ik:?}"

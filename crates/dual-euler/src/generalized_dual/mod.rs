@@ -136,7 +136,11 @@ mod regular;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum GeneralizedDual<T> {
     /// Two exact solutions `[(a1, d1), (a2, d2), (a3, d3)]`, in the order of
-    /// [`Davenport::Regular`] for the angles.
+    /// [`Davenport::Regular`] for the angles. Also the answer just off the reachability
+    /// boundary where the orientation alone reads as a double root but the translation
+    /// separates the two roots (within about `1e-6` of the fold, where float64 cannot tell the
+    /// kinds apart: ACCURACY.md); then they are in the order of the starts `+h`, `-h` along
+    /// the joint axes' null direction.
     Regular {
         /// The two solutions.
         sets: [[Screw<T>; 3]; 2],
@@ -144,7 +148,9 @@ pub enum GeneralizedDual<T> {
     /// One exact solution. The other root of the orientation has no slides that compose back
     /// within the exactness bound ([`GeneralizedDualSolver::is_exact`]): next to a gimbal lock
     /// (joint axes 1 and 3 nearly parallel) its slides grow like `1 / distance` and cannot be
-    /// composed back to the problem's rounding. It is reported with its residual.
+    /// composed back to the problem's rounding. Just off the reachability boundary (see
+    /// [`GeneralizedDual::Regular`]) it is the one root found exact. It is reported with its
+    /// residual.
     Single {
         /// The exact solution.
         set: [Screw<T>; 3],

@@ -7,7 +7,9 @@
 //!   (the smallest such). Without a limit angles are in `(-pi, pi]`.
 //! - A slide is accepted when it lies in its range.
 //! - A family: at a gimbal lock only `d1 + s d3` is determined, so the slides move along
-//!   `(1, 0, -s)`; at a double root along `free_slides`; when joint lines 1 and 3 coincide
+//!   `(1, 0, -s)`; at a double root along `free_slides`; next to either (a regular or single
+//!   answer) the slides are fixed only weakly along the joint axes' near-null direction, and
+//!   move along it; when joint lines 1 and 3 coincide
 //!   (`angle_free`) only `theta1 + s theta3` is determined as well. The member reported is the
 //!   one within every limit nearest the representative: the free slide parameter is clipped to
 //!   the interval the slide limits leave, and the free angle is tried at the representative and
@@ -92,7 +94,14 @@ impl<T: RealField + Copy> ThreeC<T> {
                 )
             }
             GeneralizedDual::DoubleRoot { free_slides, .. } => (Some(*free_slides), None),
-            _ => (None, None),
+            // Next to (not at) a lock or a fold the slides are fixed only weakly along the
+            // joint axes' near-null direction (the split of d1 + s d3 only to about
+            // eps / distance^2): the member moved along it into the limits is taken when it
+            // still composes back (`slide_member` judges it).
+            GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. } => {
+                (self.weak_slides(&j), None)
+            }
+            GeneralizedDual::Unreachable { .. } => (None, None),
         };
         let Some(dir) = slide_dir else {
             return plain;
@@ -133,6 +142,16 @@ impl<T: RealField + Copy> ThreeC<T> {
             return plain;
         }
         self.slide_member(&j, &dir, pose).unwrap_or(plain)
+    }
+
+    /// The slide direction the joint axes at `j` fix least: the right singular vector of the
+    /// smallest singular value of `[z1, z2, z3]` (the columns of the slide system), `None` if
+    /// the SVD fails.
+    fn weak_slides(&self, j: &Joints<T>) -> Option<[T; 3]> {
+        let w = crate::least_squares::joint_lines(&self.solver.lines(), &self.dh_screws(j)).w;
+        let m = Matrix3::from_columns(&w);
+        let cut = crate::least_squares::Cut::Absolute(T::zero());
+        crate::least_squares::min_norm3(&m, &Vector3::zeros(), cut).map(|s| s.null.into())
     }
 
     /// The member `j + lambda dir` within every limit with the smallest `|lambda|`, if any and
