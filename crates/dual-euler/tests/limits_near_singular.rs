@@ -574,13 +574,26 @@ fn judge(c: &Case, t: &mut Tally) -> Result<(), String> {
                     // A regular or single set may move its slides only (next to a lock or a
                     // fold, along what the joint axes fix weakly): the angles stay, and the
                     // move changes the end's position to first order by `[z1 z2 z3] dd`.
+                    // Next to a lock (z1, z3 within 1e-4 of parallel) a1 and a3 may move too,
+                    // within what the pose fixes of them (about eps * scale / sine), and what
+                    // it fixes well (a2, a1 + s a3, d2, d1 + s d3) by about the split's move
+                    // times the sine (the family holds to first order): 1e-6 here, where
+                    // the other root is about 1 away. Scaled to the 1e-9 below.
                     _ => {
                         let z = robot.frames(&rep).joints.map(|f| f.rotation * Vector3::z());
-                        let dd: [f64; 3] = core::array::from_fn(|i| j.slides[i] - rep.slides[i]);
-                        let moved = z[0] * dd[0] + z[1] * dd[1] + z[2] * dd[2];
-                        differences(&j, &rep)[..3]
-                            .iter()
-                            .fold(moved.amax(), |m: f64, x| m.max(*x))
+                        let sine = z[0].cross(&z[2]).norm();
+                        let diff = differences(&j, &rep);
+                        if sine < 1e-4 {
+                            let s = z[0].dot(&z[2]).signum();
+                            let allowed = (1e-15 / sine).max(1e-6);
+                            1e-9 * (lock_distance(&j, &rep, s, true) / 1e-6)
+                                .max(diff[0].max(diff[2]) / allowed)
+                        } else {
+                            let dd: [f64; 3] =
+                                core::array::from_fn(|i| j.slides[i] - rep.slides[i]);
+                            let moved = z[0] * dd[0] + z[1] * dd[1] + z[2] * dd[2];
+                            diff[..3].iter().fold(moved.amax(), |m: f64, x| m.max(*x))
+                        }
                     }
                 };
                 if keeps > 1e-9 {
@@ -793,9 +806,10 @@ fn following_through_the_lock_within_limits() {
                 // the answer is regular or single, and its split of d1 + s d3 is determined
                 // only to about eps * scale / t^2: the reported set can lie outside the limits
                 // while the generating solution is inside. The library moves the slides along
-                // the joint axes' weak direction into the limits when that still composes back
-                // (89 -> 53 such frames of 784); the others would need the angles moved with
-                // them. Then nothing is accepted; anything else is a failure.
+                // the joint axes' weak direction into the limits and polishes the other five
+                // variables with that split held, keeping the member when it composes back
+                // (89 -> 26 such frames of 784); for the rest the polish finds no such member.
+                // Then nothing is accepted; anything else is a failure.
                 assert!(
                     t != 0.0 && t.abs() <= 1e-8 && ik.accepted().next().is_none(),
                     "robot {robot_no}, t {t:e}: nothing within the limits: {ik:?}"

@@ -27,7 +27,36 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             3,
             steps,
             |x| motion_residual(&self.compose(to_set(x)), t),
-            |x| self.gauss_newton(t, &to_set(x)),
+            |x| self.gauss_newton(t, &to_set(x), None),
+        );
+        to_set(&x)
+    }
+
+    /// The polish with the slides held along `hold` (a unit vector of slide space): every
+    /// step's slide part is orthogonal to it, so `d . hold` keeps its start value. Next to a
+    /// lock the pose fixes the split of `d1 + s d3` only weakly: a set whose split is moved (to
+    /// meet a slide limit) is brought back onto the pose by the other five variables, when
+    /// they can (the caller judges the result).
+    pub(crate) fn polish_holding(
+        &self,
+        t: &Isometry3<T>,
+        set: [Screw<T>; 3],
+        hold: &Vector3<T>,
+    ) -> [Screw<T>; 3] {
+        let to_set = |x: &Vector6<T>| core::array::from_fn(|i| Screw::new(x[i], x[i + 3]));
+        let x = Vector6::from_fn(|i, _| {
+            if i < 3 {
+                set[i].angle
+            } else {
+                set[i - 3].slide
+            }
+        });
+        let x = least_squares::polish(
+            x,
+            3,
+            POLISH_STEPS,
+            |x| motion_residual(&self.compose(to_set(x)), t),
+            |x| self.gauss_newton(t, &to_set(x), Some(hold)),
         );
         to_set(&x)
     }
@@ -35,7 +64,13 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     /// One Gauss-Newton step (the change of angles, then slides): the twist Jacobian of the
     /// joint lines at the configuration ([`least_squares::twist_jacobian`], `v` at the current
     /// end point), against the rotation error and the translation error.
-    pub(super) fn gauss_newton(&self, t: &Isometry3<T>, set: &[Screw<T>; 3]) -> Option<Vector6<T>> {
+    /// With `hold`, the step's slide part is made orthogonal to it ([`Self::polish_holding`]).
+    pub(super) fn gauss_newton(
+        &self,
+        t: &Isometry3<T>,
+        set: &[Screw<T>; 3],
+        hold: Option<&Vector3<T>>,
+    ) -> Option<Vector6<T>> {
         let lines = least_squares::joint_lines(&self.lines, set);
         let tx = lines.end.translation.vector;
         let mut jac = least_squares::twist_jacobian(&lines.w, &lines.q, &tx);
@@ -67,7 +102,20 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             let f = scale[j];
             jac.column_mut(j).scale_mut(f);
         }
+        if let Some(v) = hold {
+            // The slide columns times (I - v v^T): no slide change along v enters the fit.
+            let block = jac.fixed_view::<6, 3>(0, 3) * (Matrix3::identity() - v * v.transpose());
+            jac.fixed_view_mut::<6, 3>(0, 3).copy_from(&block);
+        }
         let cut = least_squares::step_cut();
-        least_squares::min_norm6(&jac, &err, cut).map(|sol| sol.x.component_mul(&scale))
+        least_squares::min_norm6(&jac, &err, cut).map(|sol| {
+            let mut dx = sol.x.component_mul(&scale);
+            if let Some(v) = hold {
+                // Equilibration can tilt the step: held exactly.
+                let ds = dx.fixed_rows::<3>(3).into_owned();
+                dx.fixed_rows_mut::<3>(3).copy_from(&(ds - v * v.dot(&ds)));
+            }
+            dx
+        })
     }
 }

@@ -9,7 +9,8 @@
 //! - A family: at a gimbal lock only `d1 + s d3` is determined, so the slides move along
 //!   `(1, 0, -s)`; at a double root along `free_slides`; next to either (a regular or single
 //!   answer) the slides are fixed only weakly along the joint axes' near-null direction, and
-//!   move along it; when joint lines 1 and 3 coincide
+//!   move along it (next to a lock, `|z1 x z3| < NEAR_LOCK_SINE`, the other five variables are
+//!   then polished with that split held, since the angles move with it); when joint lines 1 and 3 coincide
 //!   (`angle_free`) only `theta1 + s theta3` is determined as well. The member reported is the
 //!   one within every limit nearest the representative: the free slide parameter is clipped to
 //!   the interval the slide limits leave, and the free angle is tried at the representative and
@@ -21,6 +22,12 @@
 //!   ([`ThreeC::with_degrees`]).
 
 use super::*;
+
+/// A regular or single set is next to a lock, for the held polish ([`ThreeC::held_member`]),
+/// when `|z1 x z3|` of its joint axes is below this: the lock families' widest distance
+/// (ACCURACY.md). There the angles `a1`, `a3` are known only to about `eps / sine` and move
+/// with the slides; next to a fold (axes 1 and 3 apart) a set keeps its angles.
+const NEAR_LOCK_SINE: f64 = 1e-4;
 
 impl<T: RealField + Copy> ThreeC<T> {
     /// Checks joint values against the limits; an accepted angle is moved into its range.
@@ -141,7 +148,46 @@ impl<T: RealField + Copy> ThreeC<T> {
             }
             return plain;
         }
-        self.slide_member(&j, &dir, pose).unwrap_or(plain)
+        if let Some(ok) = self.slide_member(&j, &dir, pose) {
+            return ok;
+        }
+        if matches!(
+            outcome,
+            GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
+        ) && self.lock_sine(&j) < nalgebra::convert(NEAR_LOCK_SINE)
+        {
+            return self.held_member(&j, &dir, pose).unwrap_or(plain);
+        }
+        plain
+    }
+
+    /// Next to a lock the weak slide direction holds only with the angles moved too: the member
+    /// `j + lambda dir` in the slide limits (as [`ThreeC::slide_member`]), polished on the other
+    /// five variables with `d . dir` held ([`GeneralizedDualSolver::polish_holding`]), accepted
+    /// when it is within every limit and composes back to `pose`.
+    fn held_member(&self, j: &Joints<T>, dir: &[T; 3], pose: &Isometry3<T>) -> Option<Checked<T>> {
+        let m = self.clipped_member(j, dir)?;
+        let target = self.base_inv * pose * self.right;
+        let v = Vector3::new(dir[0], dir[1], dir[2]);
+        let held = self.solver.polish_holding(&target, self.dh_screws(&m), &v);
+        let back = Joints {
+            angles: core::array::from_fn(|i| wrap(held[i].angle - self.offsets.angles[i])),
+            slides: core::array::from_fn(|i| held[i].slide - self.offsets.slides[i]),
+        };
+        match self.check(&back) {
+            Checked::Accepted(ok) => {
+                let residual = crate::screw::motion_residual(&self.forward(&ok), pose);
+                self.is_exact(residual, pose)
+                    .then_some(Checked::Accepted(ok))
+            }
+            Checked::Dropped { .. } => None,
+        }
+    }
+
+    /// `|z1 x z3|` of the joint axes at `j`: how far joint axes 1 and 3 are from parallel.
+    fn lock_sine(&self, j: &Joints<T>) -> T {
+        let w = crate::least_squares::joint_lines(&self.solver.lines(), &self.dh_screws(j)).w;
+        w[0].cross(&w[2]).norm()
     }
 
     /// The slide direction the joint axes at `j` fix least: the right singular vector of the
@@ -157,6 +203,20 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// The member `j + lambda dir` within every limit with the smallest `|lambda|`, if any and
     /// if it composes back to `pose` ([`ThreeC::is_exact`]).
     fn slide_member(&self, j: &Joints<T>, dir: &[T; 3], pose: &Isometry3<T>) -> Option<Checked<T>> {
+        let m = self.clipped_member(j, dir)?;
+        match self.check(&m) {
+            Checked::Accepted(ok) => {
+                let residual = crate::screw::motion_residual(&self.forward(&ok), pose);
+                self.is_exact(residual, pose)
+                    .then_some(Checked::Accepted(ok))
+            }
+            Checked::Dropped { .. } => None,
+        }
+    }
+
+    /// `j + lambda dir` with the smallest `|lambda|` that puts every slide in its range, if
+    /// any (the angles as in `j`).
+    fn clipped_member(&self, j: &Joints<T>, dir: &[T; 3]) -> Option<Joints<T>> {
         let (mut lo, mut hi) = (T::min_value()?, T::max_value()?);
         // Directions shorter than this do not move a slide (a unit direction's zero entries).
         let tiny = T::default_epsilon();
@@ -180,8 +240,8 @@ impl<T: RealField + Copy> ThreeC<T> {
         }
         let lambda = T::zero().max(lo).min(hi);
         // Clipped at an end of the interval, a slide can land one rounding outside its range:
-        // it is put on the end (a move of that rounding, within what the judge below allows).
-        let m = Joints {
+        // it is put on the end (a move of that rounding, within what the judge allows).
+        Some(Joints {
             angles: j.angles,
             slides: core::array::from_fn(|i| {
                 let d = j.slides[i] + dir[i] * lambda;
@@ -190,15 +250,7 @@ impl<T: RealField + Copy> ThreeC<T> {
                     None => d,
                 }
             }),
-        };
-        match self.check(&m) {
-            Checked::Accepted(ok) => {
-                let residual = crate::screw::motion_residual(&self.forward(&ok), pose);
-                self.is_exact(residual, pose)
-                    .then_some(Checked::Accepted(ok))
-            }
-            Checked::Dropped { .. } => None,
-        }
+        })
     }
 
     /// The violation of `v` outside `r`, in the robot's units.
