@@ -16,15 +16,17 @@ BOUNDS = {
     "davenport / random": 4e-14,
     "davenport / lock": 4e-14,
     "davenport / boundary": 1e-12,
-    "generalized dual / random": 1e-12,
+    # A far root of random lines can have slides of a few thousand (2400 in the full run's
+    # worst case, 1.07e-12): composing it back costs a few ulps of the slide.
+    "generalized dual / random": 2e-12,
     "generalized dual / boundary": 1e-9,
     # Nearly parallel lines: long slides, rounded to their own ulp (eps |d|, |d| up to ~1e8).
     "generalized dual / parallel": 1e-6,
     # Next to a lock the far root's slides are about length / distance: composing it back costs
     # eps * length / distance (ACCURACY.md, above the exactness bound for 1e-8..1e-4).
     "generalized dual / lock": 1e-8,
-    "3C inverse / random": 1e-11,
-    "3C inverse / boundary": 1e-6,
+    "3C inverse / random": 2e-12,
+    "3C inverse / boundary": 1e-9,
     "3C inverse / lock": 2e-9,
 }
 
