@@ -51,6 +51,11 @@ def main():
         ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
          "from_matrix(...).as_davenport (one set)",
          lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
+        # All cores against one, the same call: the ratio is the speed-up of workers=-1.
+        ("euler_angles ZXZ, workers=-1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=-1),
+         "euler_angles ZXZ, workers=1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=1)),
+        ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
+         "davenport_angles, workers=1", lambda: dual_euler.davenport_angles(m, axes, workers=1)),
     ]
     one = m[0]
     singles = [
