@@ -807,9 +807,10 @@ fn following_through_the_lock_within_limits() {
                 // only to about eps * scale / t^2: the reported set can lie outside the limits
                 // while the generating solution is inside. The library moves the slides along
                 // the joint axes' weak direction into the limits and polishes the other five
-                // variables with that split held, keeping the member when it composes back
-                // (89 -> 26 such frames of 784); for the rest the polish finds no such member.
-                // Then nothing is accepted; anything else is a failure.
+                // variables with the slide put on its limit held there, keeping the member when
+                // it composes back (89 such frames of 784 before, 9 now, held below); for the
+                // rest the polish finds no such member. Then nothing is accepted; anything else
+                // is a failure.
                 assert!(
                     t != 0.0 && t.abs() <= 1e-8 && ik.accepted().next().is_none(),
                     "robot {robot_no}, t {t:e}: nothing within the limits: {ik:?}"
@@ -849,4 +850,8 @@ fn following_through_the_lock_within_limits() {
         "{frames} frames, {at_lock} at the lock, {lost} with no accepted answer (d1 off by up to {worst_split:e})"
     );
     assert!(at_lock >= 16, "the lock was crossed {at_lock} times");
+    assert!(
+        lost <= 9,
+        "{lost} frames with no accepted answer (9 measured)"
+    );
 }

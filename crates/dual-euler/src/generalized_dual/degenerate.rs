@@ -58,7 +58,8 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     /// root `a`, along the null direction `u` of the joint axes, but a polish started at `a`
     /// (where the Jacobian is singular) can slide along the flat valley away from both. Starts
     /// at `a +- h u` for each `h` of `FOLD_STARTS` are polished; the first `h` from which a
-    /// start is certified exact ([`Judge::certifies`]) gives the answer: both exact are [`GeneralizedDual::Regular`], one is
+    /// start is certified exact ([`Judge::certifies`]) gives the answer: both exact are
+    /// [`GeneralizedDual::Regular`], one is
     /// [`GeneralizedDual::Single`] (roots off the fold have no free slide direction). `None`
     /// when no start gets exact.
     fn split_fold(

@@ -139,18 +139,19 @@ pub enum GeneralizedDual<T> {
     /// [`Davenport::Regular`] for the angles. Also the answer just off the reachability
     /// boundary where the orientation alone reads as a double root but the translation
     /// separates the two roots (within about `1e-6` of the fold, where float64 cannot tell the
-    /// kinds apart: ACCURACY.md); then they are in the order of the starts `+h`, `-h` along
-    /// the joint axes' null direction.
+    /// kinds apart: ACCURACY.md); the order of the two sets is then unspecified.
     Regular {
         /// The two solutions.
         sets: [[Screw<T>; 3]; 2],
     },
-    /// One exact solution. The other root of the orientation has no slides that compose back
-    /// within the exactness bound ([`GeneralizedDualSolver::is_exact`]): next to a gimbal lock
-    /// (joint axes 1 and 3 nearly parallel) its slides grow like `1 / distance` and cannot be
-    /// composed back to the problem's rounding. Just off the reachability boundary (see
-    /// [`GeneralizedDual::Regular`]) it is the one root found exact. It is reported with its
-    /// residual.
+    /// One exact solution. The other root of the orientation was not found exact: its best
+    /// slides do not compose back within the exactness bound
+    /// ([`GeneralizedDualSolver::is_exact`]), or do so only with their own rounding unaccounted
+    /// for (not certified): next to a gimbal lock (joint axes 1 and 3 nearly parallel) its
+    /// slides grow like `1 / distance` and cannot be composed back to the problem's rounding.
+    /// Just off the reachability boundary (see [`GeneralizedDual::Regular`]) `set` is the one
+    /// root found exact and `other` where the search for the second stopped, which need not be
+    /// a root. `other` is reported with its residual.
     Single {
         /// The exact solution.
         set: [Screw<T>; 3],

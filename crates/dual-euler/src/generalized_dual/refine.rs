@@ -80,6 +80,12 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         );
         let dt = t.translation.vector - tx;
         let err = Vector6::new(e.x, e.y, e.z, dt.x, dt.y, dt.z);
+        if let Some(v) = hold {
+            // The slide columns times (I - v v^T), before any equilibration: no slide change
+            // along v enters the fit.
+            let block = jac.fixed_view::<6, 3>(0, 3) * (Matrix3::identity() - v * v.transpose());
+            jac.fixed_view_mut::<6, 3>(0, 3).copy_from(&block);
+        }
         // With long slides the moment columns are many orders of magnitude longer than the
         // others, and a cut relative to the largest singular value would drop the rotation's
         // directions altogether: then the columns are equilibrated first. Only then, since at
@@ -101,11 +107,6 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         for j in 0..6 {
             let f = scale[j];
             jac.column_mut(j).scale_mut(f);
-        }
-        if let Some(v) = hold {
-            // The slide columns times (I - v v^T): no slide change along v enters the fit.
-            let block = jac.fixed_view::<6, 3>(0, 3) * (Matrix3::identity() - v * v.transpose());
-            jac.fixed_view_mut::<6, 3>(0, 3).copy_from(&block);
         }
         let cut = least_squares::step_cut();
         least_squares::min_norm6(&jac, &err, cut).map(|sol| {

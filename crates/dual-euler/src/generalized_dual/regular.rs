@@ -36,8 +36,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             // Computed once per set: the slides (transference or slide system) and the judge's
             // composition of the same angles use them; `None` once the angles are polished.
             let trig = a.map(|x| x.sin_cos());
-            let (set, trig) = match self.transference(&z1, &trig) {
-                Some(d) => (with(a, &d), Some(trig)),
+            // `from6`: the slides are equation (6)'s, which the tail check below may solve again.
+            let (set, trig, from6) = match self.transference(&z1, &trig) {
+                Some(d) => (with(a, &d), Some(trig), true),
                 None => {
                     let far_from_lock = z1.g1.0.abs() >= nalgebra::convert(B_SWITCH);
                     let quick = self.slide_system_trig(t, &trig);
@@ -49,7 +50,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                         && far_from_lock
                         && !self.rot.is_ill_conditioned()
                     {
-                        (with(a, &[d.x, d.y, d.z]), Some(trig))
+                        (with(a, &[d.x, d.y, d.z]), Some(trig), false)
                     } else {
                         // The refining branches below start Gauss-Newton next to a rank cut,
                         // where a rounding difference in the system can change which
@@ -64,8 +65,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                             (d, _, false) if !far_from_lock => (
                                 self.polish(t, with(a, &[d.x, d.y, d.z]), POLISH_STEPS),
                                 None,
+                                false,
                             ),
-                            (d, _, false) => (with(a, &[d.x, d.y, d.z]), None),
+                            (d, _, false) => (with(a, &[d.x, d.y, d.z]), None, false),
                             // Coplanar joint axes: where the two roots are about to merge, a
                             // double root.
                             (_, _, true)
@@ -107,6 +109,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             // again from the slide system (LU, backward stable), and the better one is kept.
             let mut set = set;
             if let Some(trig) = &trig
+                && from6
                 && !judge.is_rounding(r)
                 && let (d, _, false) = {
                     let sys = self.slide_system_trig(t, trig);

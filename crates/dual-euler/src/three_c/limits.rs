@@ -7,10 +7,11 @@
 //!   (the smallest such). Without a limit angles are in `(-pi, pi]`.
 //! - A slide is accepted when it lies in its range.
 //! - A family: at a gimbal lock only `d1 + s d3` is determined, so the slides move along
-//!   `(1, 0, -s)`; at a double root along `free_slides`; next to either (a regular or single
-//!   answer) the slides are fixed only weakly along the joint axes' near-null direction, and
-//!   move along it (next to a lock, `|z1 x z3| < NEAR_LOCK_SINE`, the other five variables are
-//!   then polished with that split held, since the angles move with it); when joint lines 1 and 3 coincide
+//!   `(1, 0, -s)`; at a double root along `free_slides`; a regular or single answer moves its
+//!   slides along the joint axes' near-null direction, which fixes them weakly next to either
+//!   (next to a lock, `|z1 x z3| < NEAR_LOCK_SINE`, the other five variables are then polished
+//!   with the slide put on its limit held there, since the angles move with it; far from a lock
+//!   or fold only a move of rounding size composes back); when joint lines 1 and 3 coincide
 //!   (`angle_free`) only `theta1 + s theta3` is determined as well. The member reported is the
 //!   one within every limit nearest the representative: the free slide parameter is clipped to
 //!   the interval the slide limits leave, and the free angle is tried at the representative and
@@ -101,10 +102,11 @@ impl<T: RealField + Copy> ThreeC<T> {
                 )
             }
             GeneralizedDual::DoubleRoot { free_slides, .. } => (Some(*free_slides), None),
-            // Next to (not at) a lock or a fold the slides are fixed only weakly along the
-            // joint axes' near-null direction (the split of d1 + s d3 only to about
-            // eps / distance^2): the member moved along it into the limits is taken when it
-            // still composes back (`slide_member` judges it).
+            // Any set: its slides are fixed least along the joint axes' near-null direction,
+            // weakly next to (not at) a lock or a fold (the split of d1 + s d3 only to about
+            // eps / distance^2). The member moved along it into the limits is taken when it
+            // still composes back (`slide_member` judges it): far from both only a move of
+            // rounding size passes.
             GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. } => {
                 (self.weak_slides(&j), None)
             }
@@ -151,10 +153,17 @@ impl<T: RealField + Copy> ThreeC<T> {
         if let Some(ok) = self.slide_member(&j, &dir, pose) {
             return ok;
         }
-        if matches!(
-            outcome,
-            GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
-        ) && self.lock_sine(&j) < nalgebra::convert(NEAR_LOCK_SINE)
+        // Only a slide limit can be met by moving the slides.
+        let slide_broken = matches!(
+            plain,
+            Checked::Dropped { violation, .. } if violation.variable == Variable::Slide
+        );
+        if slide_broken
+            && matches!(
+                outcome,
+                GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
+            )
+            && self.lock_sine(&j) < nalgebra::convert(NEAR_LOCK_SINE)
         {
             return self.held_member(&j, &dir, pose).unwrap_or(plain);
         }
@@ -163,12 +172,29 @@ impl<T: RealField + Copy> ThreeC<T> {
 
     /// Next to a lock the weak slide direction holds only with the angles moved too: the member
     /// `j + lambda dir` in the slide limits (as [`ThreeC::slide_member`]), polished on the other
-    /// five variables with `d . dir` held ([`GeneralizedDualSolver::polish_holding`]), accepted
-    /// when it is within every limit and composes back to `pose`.
+    /// five variables with the slide that `lambda` put on its limit held there
+    /// ([`GeneralizedDualSolver::polish_holding`]; holding `d . dir` instead lets that slide
+    /// drift past its limit by the polish's rounding), accepted when it is within every limit
+    /// and composes back to `pose`.
     fn held_member(&self, j: &Joints<T>, dir: &[T; 3], pose: &Isometry3<T>) -> Option<Checked<T>> {
         let m = self.clipped_member(j, dir)?;
+        // The slide on a limit that moves most along `dir` (none: nothing to hold).
+        let on_limit = |i: usize| {
+            self.limits[i]
+                .slide
+                .is_some_and(|r| m.slides[i] == r[0] || m.slides[i] == r[1])
+        };
+        let held_slide = (0..3)
+            .filter(|&i| on_limit(i) && m.slides[i] != j.slides[i])
+            .max_by(|&a, &b| {
+                dir[a]
+                    .abs()
+                    .partial_cmp(&dir[b].abs())
+                    .unwrap_or(core::cmp::Ordering::Equal)
+            })?;
         let target = self.base_inv * pose * self.right;
-        let v = Vector3::new(dir[0], dir[1], dir[2]);
+        let mut v = Vector3::zeros();
+        v[held_slide] = T::one();
         let held = self.solver.polish_holding(&target, self.dh_screws(&m), &v);
         let back = Joints {
             angles: core::array::from_fn(|i| wrap(held[i].angle - self.offsets.angles[i])),
