@@ -167,8 +167,9 @@ pub fn follow_dual<T: RealField + Copy>(
 
 /// The joint values of the next frame of a 3C trajectory nearest `prev`, within the robot's
 /// joint limits. The member [`follow_dual`] takes (in joint variables) when it is within every
-/// limit as unwrapped; otherwise that member checked as [`ThreeC::inverse`] checks a solution
-/// (angles moved into their ranges, a family's member within the limits); otherwise the
+/// limit as unwrapped and composes back to `ik.pose` ([`ThreeC::is_exact`]); otherwise that
+/// member checked as [`ThreeC::inverse`] checks a solution (angles moved into their ranges, a
+/// family's member within the limits, judged against `ik.pose`); otherwise the
 /// accepted solution of `ik` nearest `prev`. `None` when no solution is within the limits. For
 /// an unreachable pose the nearest solution is followed the same way (its kind is
 /// `ik.outcome.kind()`).
@@ -183,10 +184,20 @@ pub fn follow_three_c<T: RealField + Copy>(
         angles: f.map(|s| s.angle),
         slides: f.map(|s| s.slide),
     };
-    if robot.within_limits(&joints) {
+    // The member is exact by construction to first order only (a family's member moved to
+    // `prev`'s split): it is taken as it is when it composes back to the pose (for an
+    // unreachable pose, the nearest solution, as it is).
+    let composes = || {
+        !ik.outcome.kind().is_exact()
+            || robot.is_exact(
+                crate::screw::motion_residual(&robot.forward(&joints), &ik.pose),
+                &ik.pose,
+            )
+    };
+    if robot.within_limits(&joints) && composes() {
         return Some(joints);
     }
-    if let Checked::Accepted(j) = robot.check_solution(&ik.outcome, &f) {
+    if let Checked::Accepted(j) = robot.check_solution(&ik.outcome, &f, &ik.pose) {
         return Some(Joints {
             angles: unwrap_in_range(robot, prev.angles, j.angles),
             slides: j.slides,

@@ -70,23 +70,14 @@ impl<T: RealField + Copy> ThreeC<T> {
 
     /// Checks one solution of `outcome` (joint variables) against the limits, as a family when
     /// the outcome has one (module docs): the member within the limits nearest `set` that
-    /// composes back to what `set` composes to, or `set` dropped with the first limit it breaks.
+    /// composes back to `pose` (the pose `set` solves), or `set` dropped with the first limit it
+    /// breaks. Next to (not at) a lock or a fold a family is one only to first order: its
+    /// members far from `set` do not compose back.
     pub(crate) fn check_solution(
         &self,
         outcome: &GeneralizedDual<T>,
         set: &[Screw<T>; 3],
-    ) -> Checked<T> {
-        self.check_solution_at(outcome, set, None)
-    }
-
-    /// [`ThreeC::check_solution`], a family's member judged against `pose` (the pose `set`
-    /// solves; without it, the forward kinematics of `set`). Next to (not at) a lock or a fold
-    /// a family is one only to first order: its members far from `set` do not compose back.
-    pub(super) fn check_solution_at(
-        &self,
-        outcome: &GeneralizedDual<T>,
-        set: &[Screw<T>; 3],
-        pose: Option<&Isometry3<T>>,
+        pose: &Isometry3<T>,
     ) -> Checked<T> {
         let j = Joints::from_screws(set);
         let plain = self.check(&j);
@@ -114,14 +105,6 @@ impl<T: RealField + Copy> ThreeC<T> {
         };
         let Some(dir) = slide_dir else {
             return plain;
-        };
-        let own;
-        let pose = match pose {
-            Some(p) => p,
-            None => {
-                own = self.forward(&j);
-                &own
-            }
         };
         // The free angle: theta3 = s (v - theta1). Candidates (theta1, theta3) where a feasible
         // arc can start: the representative and the ends of the ranges, an end taken as it is

@@ -207,12 +207,15 @@ pub enum Checked<T> {
 /// The result of [`ThreeC::inverse`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Inverse<T> {
+pub struct Inverse<T: RealField> {
     /// The decomposition, in joint variables (offsets removed), before limits: its kind says
     /// whether the pose is regular, a double root, a gimbal lock or unreachable.
     pub outcome: GeneralizedDual<T>,
     /// Each exact solution of `outcome`, accepted or dropped with the reason.
     pub checked: [Option<Checked<T>>; 2],
+    /// The pose asked for: what every accepted member of a family is judged against, here and
+    /// when a trajectory is followed ([`crate::continuity::follow_three_c`]).
+    pub pose: Isometry3<T>,
 }
 
 impl<T: RealField + Copy> Inverse<T> {
@@ -558,9 +561,13 @@ impl<T: RealField + Copy> ThreeC<T> {
         let outcome = self.remove_offsets(self.solver.decompose_judged(&target, &judge));
         let mut checked = [None, None];
         for (slot, set) in checked.iter_mut().zip(outcome.sets()) {
-            *slot = Some(self.check_solution_at(&outcome, set, Some(pose)));
+            *slot = Some(self.check_solution(&outcome, set, pose));
         }
-        Inverse { outcome, checked }
+        Inverse {
+            outcome,
+            checked,
+            pose: *pose,
+        }
     }
 
     /// The lengths of the robot: link lengths, base and tool translations and slide offsets
