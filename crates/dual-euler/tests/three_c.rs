@@ -453,13 +453,22 @@ fn reachable_just_off_the_fold_is_answered_exactly() {
     let ik = robot.inverse(&pose);
     assert!(ik.outcome.kind().is_exact(), "{:?}", ik.outcome);
     assert!(!ik.outcome.sets().is_empty());
-    for s in ik.outcome.sets() {
+    assert_sets_compose_back(&robot, &ik.outcome, &pose);
+}
+
+/// Every returned set, through the forward kinematics, within the bound of `pose`.
+fn assert_sets_compose_back(
+    robot: &ThreeC<f64>,
+    outcome: &GeneralizedDual<f64>,
+    pose: &Isometry3<f64>,
+) {
+    for s in outcome.sets() {
         let j = Joints {
             angles: s.map(|x| x.angle),
             slides: s.map(|x| x.slide),
         };
-        let res = dual_euler::screw::motion_residual(&robot.forward(&j), &pose);
-        assert!(robot.is_exact(res, &pose), "{s:?}: {res:e}");
+        let res = dual_euler::screw::motion_residual(&robot.forward(&j), pose);
+        assert!(robot.is_exact(res, pose), "{s:?}: {res:e}");
     }
 }
 
@@ -603,13 +612,6 @@ fn two_roots_just_off_the_fold_are_found() {
         let ik = robot.inverse_matrix(&m).unwrap();
         assert_eq!(ik.outcome.kind(), kind, "{:?}", ik.outcome);
         let target: Isometry3<f64> = nalgebra::try_convert(m).unwrap();
-        for s in ik.outcome.sets() {
-            let j = Joints {
-                angles: s.map(|x| x.angle),
-                slides: s.map(|x| x.slide),
-            };
-            let res = dual_euler::screw::motion_residual(&robot.forward(&j), &target);
-            assert!(robot.is_exact(res, &target), "{s:?}: {res:e}");
-        }
+        assert_sets_compose_back(&robot, &ik.outcome, &target);
     }
 }

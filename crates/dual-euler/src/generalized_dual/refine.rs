@@ -14,22 +14,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         set: [Screw<T>; 3],
         steps: usize,
     ) -> [Screw<T>; 3] {
-        let to_set = |x: &Vector6<T>| core::array::from_fn(|i| Screw::new(x[i], x[i + 3]));
-        let x = Vector6::from_fn(|i, _| {
-            if i < 3 {
-                set[i].angle
-            } else {
-                set[i - 3].slide
-            }
-        });
-        let x = least_squares::polish(
-            x,
-            3,
-            steps,
-            |x| motion_residual(&self.compose(to_set(x)), t),
-            |x| self.gauss_newton(t, &to_set(x), None),
-        );
-        to_set(&x)
+        self.polish_with(t, set, steps, None)
     }
 
     /// The polish with the slides held along `hold` (a unit vector of slide space): every
@@ -43,6 +28,17 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         set: [Screw<T>; 3],
         hold: &Vector3<T>,
     ) -> [Screw<T>; 3] {
+        self.polish_with(t, set, POLISH_STEPS, Some(hold))
+    }
+
+    /// [`Self::polish`], the steps' slide part orthogonal to `hold` when given.
+    fn polish_with(
+        &self,
+        t: &Isometry3<T>,
+        set: [Screw<T>; 3],
+        steps: usize,
+        hold: Option<&Vector3<T>>,
+    ) -> [Screw<T>; 3] {
         let to_set = |x: &Vector6<T>| core::array::from_fn(|i| Screw::new(x[i], x[i + 3]));
         let x = Vector6::from_fn(|i, _| {
             if i < 3 {
@@ -54,9 +50,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         let x = least_squares::polish(
             x,
             3,
-            POLISH_STEPS,
+            steps,
             |x| motion_residual(&self.compose(to_set(x)), t),
-            |x| self.gauss_newton(t, &to_set(x), Some(hold)),
+            |x| self.gauss_newton(t, &to_set(x), hold),
         );
         to_set(&x)
     }

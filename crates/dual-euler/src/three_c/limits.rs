@@ -84,6 +84,12 @@ impl<T: RealField + Copy> ThreeC<T> {
         if matches!(plain, Checked::Accepted(_)) {
             return plain;
         }
+        // The joint axes at `j`, for a regular or single set (a family has its own direction).
+        let axes = matches!(
+            outcome,
+            GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
+        )
+        .then(|| self.joint_axes(&j));
         let (slide_dir, angle_family) = match outcome {
             GeneralizedDual::GimbalLock(lock) => {
                 let s: T = lock.rotation.combination.sign();
@@ -99,7 +105,7 @@ impl<T: RealField + Copy> ThreeC<T> {
             // still composes back (`slide_member` judges it): far from both only a move of
             // rounding size passes.
             GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. } => {
-                (self.weak_slides(&j), None)
+                (axes.as_ref().and_then(Self::weak_slides), None)
             }
             GeneralizedDual::Unreachable { .. } => (None, None),
         };
@@ -141,13 +147,11 @@ impl<T: RealField + Copy> ThreeC<T> {
             plain,
             Checked::Dropped { violation, .. } if violation.variable == Variable::Slide
         );
-        if slide_broken
-            && matches!(
-                outcome,
-                GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
-            )
-            && self.lock_sine(&j) < nalgebra::convert(NEAR_LOCK_SINE)
-        {
+        // A regular or single set next to a lock: |z1 x z3| (how far joint axes 1 and 3 are
+        // from parallel) below the switch.
+        let near_lock =
+            axes.is_some_and(|w| w[0].cross(&w[2]).norm() < nalgebra::convert(NEAR_LOCK_SINE));
+        if slide_broken && near_lock {
             return self.held_member(&j, &dir, pose).unwrap_or(plain);
         }
         plain
@@ -179,11 +183,13 @@ impl<T: RealField + Copy> ThreeC<T> {
         let mut v = Vector3::zeros();
         v[held_slide] = T::one();
         let held = self.solver.polish_holding(&target, self.dh_screws(&m), &v);
-        let back = Joints {
-            angles: core::array::from_fn(|i| wrap(held[i].angle - self.offsets.angles[i])),
-            slides: core::array::from_fn(|i| held[i].slide - self.offsets.slides[i]),
-        };
-        match self.check(&back) {
+        self.accepted_exact(&Joints::from_screws(&self.without_offsets(held)), pose)
+    }
+
+    /// `m` checked against the limits, kept when accepted and composing back to `pose`
+    /// ([`ThreeC::is_exact`]).
+    fn accepted_exact(&self, m: &Joints<T>, pose: &Isometry3<T>) -> Option<Checked<T>> {
+        match self.check(m) {
             Checked::Accepted(ok) => {
                 let residual = crate::screw::motion_residual(&self.forward(&ok), pose);
                 self.is_exact(residual, pose)
@@ -193,18 +199,16 @@ impl<T: RealField + Copy> ThreeC<T> {
         }
     }
 
-    /// `|z1 x z3|` of the joint axes at `j`: how far joint axes 1 and 3 are from parallel.
-    fn lock_sine(&self, j: &Joints<T>) -> T {
-        let w = crate::least_squares::joint_lines(&self.solver.lines(), &self.dh_screws(j)).w;
-        w[0].cross(&w[2]).norm()
+    /// The joint axes `[z1, z2, z3]` at `j` (unit, the base's frame).
+    fn joint_axes(&self, j: &Joints<T>) -> [Vector3<T>; 3] {
+        crate::least_squares::joint_lines(&self.solver.lines(), &self.dh_screws(j)).w
     }
 
-    /// The slide direction the joint axes at `j` fix least: the right singular vector of the
+    /// The slide direction the joint axes `w` fix least: the right singular vector of the
     /// smallest singular value of `[z1, z2, z3]` (the columns of the slide system), `None` if
     /// the SVD fails.
-    fn weak_slides(&self, j: &Joints<T>) -> Option<[T; 3]> {
-        let w = crate::least_squares::joint_lines(&self.solver.lines(), &self.dh_screws(j)).w;
-        let m = Matrix3::from_columns(&w);
+    fn weak_slides(w: &[Vector3<T>; 3]) -> Option<[T; 3]> {
+        let m = Matrix3::from_columns(w);
         let cut = crate::least_squares::Cut::Absolute(T::zero());
         crate::least_squares::min_norm3(&m, &Vector3::zeros(), cut).map(|s| s.null.into())
     }
@@ -212,15 +216,7 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// The member `j + lambda dir` within every limit with the smallest `|lambda|`, if any and
     /// if it composes back to `pose` ([`ThreeC::is_exact`]).
     fn slide_member(&self, j: &Joints<T>, dir: &[T; 3], pose: &Isometry3<T>) -> Option<Checked<T>> {
-        let m = self.clipped_member(j, dir)?;
-        match self.check(&m) {
-            Checked::Accepted(ok) => {
-                let residual = crate::screw::motion_residual(&self.forward(&ok), pose);
-                self.is_exact(residual, pose)
-                    .then_some(Checked::Accepted(ok))
-            }
-            Checked::Dropped { .. } => None,
-        }
+        self.accepted_exact(&self.clipped_member(j, dir)?, pose)
     }
 
     /// `j + lambda dir` with the smallest `|lambda|` that puts every slide in its range, if

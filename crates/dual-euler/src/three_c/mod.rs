@@ -646,16 +646,20 @@ impl<T: RealField + Copy> ThreeC<T> {
         })
     }
 
+    /// Solver screws (DH angles and slides, offsets included) as joint variables: the
+    /// inverse of [`ThreeC::dh_screws`], angles wrapped.
+    fn without_offsets(&self, s: [Screw<T>; 3]) -> [Screw<T>; 3] {
+        core::array::from_fn(|i| {
+            Screw::new(
+                wrap(s[i].angle - self.offsets.angles[i]),
+                s[i].slide - self.offsets.slides[i],
+            )
+        })
+    }
+
     /// Removes the offsets from every screw of a decomposition.
     fn remove_offsets(&self, g: GeneralizedDual<T>) -> GeneralizedDual<T> {
-        let off = |s: [Screw<T>; 3]| {
-            core::array::from_fn(|i| {
-                Screw::new(
-                    wrap(s[i].angle - self.offsets.angles[i]),
-                    s[i].slide - self.offsets.slides[i],
-                )
-            })
-        };
+        let off = |s: [Screw<T>; 3]| self.without_offsets(s);
         match g {
             GeneralizedDual::Regular { sets } => GeneralizedDual::Regular {
                 sets: sets.map(off),
