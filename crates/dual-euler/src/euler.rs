@@ -358,18 +358,20 @@ impl Convention {
     /// without branches (a select per angle; see [`matrix_lane`]).
     #[inline(always)]
     pub(crate) fn regular_sets<T: RealField + Copy>(&self, angles: [T; 3]) -> [[T; 3]; 2] {
-        let [a, b, c] = if self.frame == Frame::Extrinsic {
-            [angles[2], angles[1], angles[0]]
-        } else {
-            angles
-        };
-        let pi = T::pi();
-        let middle = if self.is_proper() {
-            -b
-        } else {
-            wrap_near(pi - b)
-        };
-        [[a, b, c], [wrap_near(a + pi), middle, wrap_near(c + pi)]]
+        match (self.frame == Frame::Extrinsic, self.is_proper()) {
+            (false, false) => regular_sets::<T, false, false>(angles),
+            (false, true) => regular_sets::<T, false, true>(angles),
+            (true, false) => regular_sets::<T, true, false>(angles),
+            (true, true) => regular_sets::<T, true, true>(angles),
+        }
+    }
+
+    /// Whether the angles are stored in reverse product order, and whether the axes are proper
+    /// (the first repeated): the two parameters of [`regular_sets`], for a vector loop to take
+    /// them as constants.
+    #[inline(always)]
+    pub(crate) fn set_parameters(&self) -> (bool, bool) {
+        (self.frame == Frame::Extrinsic, self.is_proper())
     }
 
     /// Turns angles of the product order into angles of the name's order, adds the alternate set.
@@ -602,6 +604,22 @@ pub(crate) fn matrix_args<T: RealField + Copy, const I: usize, const J: usize, c
         positive,
         lock: sb <= lock_tol,
     }
+}
+
+/// [`Convention::regular_sets`] for a convention whose angles are stored in reverse product order
+/// (`EXTRINSIC`) and whose axes are proper (`PROPER`).
+#[inline(always)]
+pub(crate) fn regular_sets<T: RealField + Copy, const EXTRINSIC: bool, const PROPER: bool>(
+    angles: [T; 3],
+) -> [[T; 3]; 2] {
+    let [a, b, c] = if EXTRINSIC {
+        [angles[2], angles[1], angles[0]]
+    } else {
+        angles
+    };
+    let pi = T::pi();
+    let middle = if PROPER { -b } else { wrap_near(pi - b) };
+    [[a, b, c], [wrap_near(a + pi), middle, wrap_near(c + pi)]]
 }
 
 /// The second half of [`matrix_lane`]: the angles from the three `atan2` `[b, a, t]`.

@@ -162,6 +162,22 @@ impl Kernels {
     }
 }
 
+/// Asks the CPU to bring the cache line holding `item` into the cache ahead of its use (the
+/// kernels fetch the next block's memory while a block computes, see `lanes::Ahead`). A hint
+/// only: no effect on any result; a no-op where there is no prefetch instruction.
+#[inline(always)]
+pub(super) fn prefetch_at<T>(item: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults and accesses no memory architecturally, whatever the
+    // address (the kernels' last part of a block may reach a few lines past their slices).
+    // SSE, which has `prefetcht0`, is part of baseline x86-64.
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(item.cast::<i8>())
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = item;
+}
+
 /// The kernels compiled for one instruction set: each wrapper only enables the features and
 /// inlines the generic kernel.
 macro_rules! compiled_for {

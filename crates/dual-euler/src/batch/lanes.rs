@@ -17,13 +17,14 @@
 // clearest form, and the one the vectorizer reads best.
 #![allow(clippy::needless_range_loop)]
 
+use super::dispatch::prefetch_at;
 use crate::angle::{Arctan, Lanes};
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::euler::{
     Convention, EulerAngles, matrix_args, matrix_finish, quaternion_args, quaternion_finish,
-    quaternion_lock,
+    quaternion_lock, regular_sets,
 };
-use crate::outcome::Kind;
+use crate::outcome::{Frame, Kind};
 use crate::rotation::{check_rotation_named, check_unit_quaternion_named, orthonormal_to_rounding};
 use crate::tolerance::Tolerances;
 use nalgebra::{Matrix3, Quaternion, RealField};
@@ -96,19 +97,108 @@ fn transpose<T: RealField + Copy, const N: usize>(items: &[[T; N]]) -> [[T; BLOC
     soa
 }
 
-/// `atan2` of every lane of `N` arrays of arguments, as one tight loop each.
+/// The memory of the next block (its inputs and outputs), fetched into the cache in parts while
+/// this block computes. The hardware prefetcher sees no access to these arrays while a block
+/// computes, so without this the next block's transposition and stores wait for memory: 1e6 ZXZ
+/// matrices (AVX-512) took 31 ms against 18 ns per matrix in the cache. Fetching the whole next
+/// block at the start of each block saved only 5% (the requests queue behind the core's few
+/// line-fill buffers); spread over the `atan2` loops, as here, the kernel takes 22 ms
+/// (BENCHMARKS.md, "The bulk path").
+struct Ahead {
+    /// Per span (input, outputs): its first byte and how many lines each part fetches.
+    spans: [(*const u8, usize); 2],
+}
+
+impl Ahead {
+    const LINE: usize = 64;
+
+    /// Nothing to fetch.
+    const NONE: Ahead = Ahead {
+        spans: [(core::ptr::null(), 0); 2],
+    };
+
+    /// Block `b + 1` of `input` and `out`, in `parts` parts (nothing past their end).
+    fn new<A, B>(input: &[A], out: &[B], b: usize, parts: usize) -> Self {
+        let span = |start: *const u8, bytes: usize| (start, bytes.div_ceil(Self::LINE * parts));
+        let next = |len: usize| {
+            let start = ((b + 1) * BLOCK).min(len);
+            start..(start + BLOCK).min(len)
+        };
+        let (i, o) = (next(input.len()), next(out.len()));
+        Ahead {
+            spans: [
+                span(input[i.start..].as_ptr().cast(), size_of_val(&input[i])),
+                span(out[o.start..].as_ptr().cast(), size_of_val(&out[o])),
+            ],
+        }
+    }
+
+    /// Fetches part `c` of every span.
+    #[inline(always)]
+    fn part(&self, c: usize) {
+        for &(start, lines) in &self.spans {
+            for line in c * lines..(c + 1) * lines {
+                prefetch_at(start.wrapping_add(line * Self::LINE));
+            }
+        }
+    }
+}
+
+/// Lanes per chunk of [`atan2_block`]'s loops.
+const CHUNK: usize = 8;
+
+/// `atan2` of the first `chunks` chunks of [`CHUNK`] lanes of `N` arrays of arguments, as one
+/// tight loop each; each chunk fetches its share of the next block's memory (`ahead`, in
+/// `N * BLOCK / CHUNK` parts).
 #[inline(always)]
 fn atan2_block<T: RealField + Copy, const N: usize>(
     ys: &[[T; BLOCK]; N],
     xs: &[[T; BLOCK]; N],
+    chunks: usize,
+    ahead: &Ahead,
 ) -> [[T; BLOCK]; N] {
     let mut ts = [[T::zero(); BLOCK]; N];
     for i in 0..N {
-        for k in 0..BLOCK {
-            ts[i][k] = Lanes::atan2(ys[i][k], xs[i][k]);
+        for c in 0..chunks.min(BLOCK / CHUNK) {
+            ahead.part(i * (BLOCK / CHUNK) + c);
+            for k in c * CHUNK..(c + 1) * CHUNK {
+                ts[i][k] = Lanes::atan2(ys[i][k], xs[i][k]);
+            }
         }
     }
     ts
+}
+
+/// Both sets of every lane of a block from its three `atan2` and `finish` (the closed form's
+/// second half): the convention's order and alternate set as constants of the loop, so that
+/// it vectorizes (with them read from `conv` in the loop it ran scalar, with branches).
+#[inline(always)]
+fn block_sets<T: RealField + Copy>(
+    conv: Convention,
+    ts: &[[T; BLOCK]; 3],
+    fast: &[bool; BLOCK],
+    finish: impl Fn([T; 3], usize) -> [T; 3],
+) -> Sets<T> {
+    match conv.set_parameters() {
+        (false, false) => sets_of::<T, false, false>(ts, fast, finish),
+        (false, true) => sets_of::<T, false, true>(ts, fast, finish),
+        (true, false) => sets_of::<T, true, false>(ts, fast, finish),
+        (true, true) => sets_of::<T, true, true>(ts, fast, finish),
+    }
+}
+
+#[inline(always)]
+fn sets_of<T: RealField + Copy, const EXTRINSIC: bool, const PROPER: bool>(
+    ts: &[[T; BLOCK]; 3],
+    fast: &[bool; BLOCK],
+    finish: impl Fn([T; 3], usize) -> [T; 3],
+) -> Sets<T> {
+    let mut sets = Sets::new();
+    for k in 0..BLOCK {
+        let angles = finish([ts[0][k], ts[1][k], ts[2][k]], k);
+        sets.store(k, regular_sets::<T, EXTRINSIC, PROPER>(angles), fast[k]);
+    }
+    sets
 }
 
 /// Both sets of every lane of a block, and which lanes they answer.
@@ -231,11 +321,10 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
 ) {
     let accept = Accept::rotation(tol);
     let lock_tol = tol.gimbal_lock;
-    let blocks = rotations
-        .chunks(BLOCK)
-        .zip(out.chunks_mut(BLOCK))
-        .zip(kinds.chunks_mut(BLOCK));
-    for ((ms, out), kinds) in blocks {
+    for (b, ms) in rotations.chunks(BLOCK).enumerate() {
+        let here = b * BLOCK..b * BLOCK + ms.len();
+        let ahead = Ahead::new(rotations, out, b, 3 * BLOCK / CHUNK);
+        let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
         let soa = transpose(ms);
         // Three loops (the arguments, the atan2, the angles) rather than one: the single loop
         // spilled registers (1e6 ZXZ matrices with AVX-512: 66 ns per matrix, 55 as three).
@@ -253,13 +342,9 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
             case[1][k] = g.positive;
             fast[k] = rotation_lane(&m, accept) & !g.lock;
         }
-        let ts = atan2_block(&ys, &xs);
-        let mut sets = Sets::new();
-        for k in 0..BLOCK {
-            let t = [ts[0][k], ts[1][k], ts[2][k]];
-            let angles = matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
-            sets.store(k, conv.regular_sets(angles), fast[k]);
-        }
+        let ts = atan2_block(&ys, &xs, BLOCK / CHUNK, &ahead);
+        let finish = |t, k: usize| matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
+        let sets = block_sets(conv, &ts, &fast, finish);
         for (k, m) in ms.iter().enumerate() {
             (out[k], kinds[k]) = if sets.fast[k] {
                 (sets.get(k), Kind::Regular)
@@ -298,11 +383,10 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
 ) {
     let accept = Accept::quaternion(tol);
     let lock_tol = tol.gimbal_lock;
-    let blocks = quaternions
-        .chunks(BLOCK)
-        .zip(out.chunks_mut(BLOCK))
-        .zip(kinds.chunks_mut(BLOCK));
-    for ((qs, out), kinds) in blocks {
+    for (b, qs) in quaternions.chunks(BLOCK).enumerate() {
+        let ahead = Ahead::new(quaternions, out, b, 3 * BLOCK / CHUNK);
+        let here = b * BLOCK..b * BLOCK + qs.len();
+        let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
         let soa = transpose(qs);
         // Three loops, as for matrices. The two block loops are written out twice on purpose:
         // one generic loop over a trait for both closed forms cost the matrix kernel 37%
@@ -320,12 +404,8 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
             }
             fast[k] = unit & !quaternion_lock(sin_mid, lock_tol);
         }
-        let ts = atan2_block(&ys, &xs);
-        let mut sets = Sets::new();
-        for k in 0..BLOCK {
-            let angles = quaternion_finish::<T, I, J, TB>([ts[0][k], ts[1][k], ts[2][k]]);
-            sets.store(k, conv.regular_sets(angles), fast[k]);
-        }
+        let ts = atan2_block(&ys, &xs, BLOCK / CHUNK, &ahead);
+        let sets = block_sets(conv, &ts, &fast, |t, _| quaternion_finish::<T, I, J, TB>(t));
         for (k, q) in qs.iter().enumerate() {
             (out[k], kinds[k]) = if sets.fast[k] {
                 (sets.get(k), Kind::Regular)
@@ -334,6 +414,21 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
             };
         }
     }
+}
+
+/// Both Davenport sets of lane `k` from its six `atan2` (product order, the first three the
+/// first set), in the solver's order ([`DavenportSolver::order`], written as a select).
+#[inline(always)]
+fn davenport_sets<T: Copy>(ts: &[[T; BLOCK]; 6], k: usize, extrinsic: bool) -> [[T; 3]; 2] {
+    let set = |i: usize| {
+        let [a1, a2, a3] = [ts[i][k], ts[i + 1][k], ts[i + 2][k]];
+        if extrinsic {
+            [a3, a2, a1]
+        } else {
+            [a1, a2, a3]
+        }
+    };
+    [set(0), set(3)]
 }
 
 /// The stored outcome of a Davenport decomposition: both slots, kind, residual.
@@ -356,12 +451,16 @@ pub(super) fn davenport<T: RealField + Copy>(
     residuals: &mut [T],
 ) {
     let accept = Accept::rotation(solver.tolerances());
-    let blocks = rotations
-        .chunks(BLOCK)
-        .zip(out.chunks_mut(BLOCK))
-        .zip(kinds.chunks_mut(BLOCK))
-        .zip(residuals.chunks_mut(BLOCK));
-    for (((ms, out), kinds), residuals) in blocks {
+    for (b, ms) in rotations.chunks(BLOCK).enumerate() {
+        // The kinds are one line per block and the residuals are written only for the rare
+        // lanes of the scalar path: the hardware prefetcher keeps up with both.
+        let ahead = Ahead::new(rotations, out, b, 6 * BLOCK / CHUNK);
+        let here = b * BLOCK..b * BLOCK + ms.len();
+        let (out, kinds, residuals) = (
+            &mut out[here.clone()],
+            &mut kinds[here.clone()],
+            &mut residuals[here],
+        );
         let soa = transpose(ms);
         let mut sets = Sets::new();
         let mut needs_refit = [false; BLOCK];
@@ -379,21 +478,22 @@ pub(super) fn davenport<T: RealField + Copy>(
             fast[k] = ok & !lane.near_lock;
             needs_refit[k] = ok & lane.near_lock;
         }
-        let ts = atan2_block(&ys, &xs);
+        let ts = atan2_block(&ys, &xs, BLOCK / CHUNK, &ahead);
+        let extrinsic = solver.frame() == Frame::Extrinsic;
         for k in 0..BLOCK {
-            let first = solver.order([ts[0][k], ts[1][k], ts[2][k]]);
-            let second = solver.order([ts[3][k], ts[4][k], ts[5][k]]);
-            sets.store(k, [first, second], fast[k]);
+            sets.store(k, davenport_sets(&ts, k, extrinsic), fast[k]);
         }
         // The lanes that need `a3` refitted, compacted (a separate loop: the running count
-        // would stop the one above from vectorizing) and run again with the refit.
+        // would stop the one above from vectorizing) and run again with the refit, in the
+        // block's own loops over whole chunks (the lanes past `count` are zero matrices,
+        // computed and ignored).
         let mut near = [0usize; BLOCK];
         let mut count = 0;
         for k in 0..ms.len() {
             near[count] = k;
             count += usize::from(needs_refit[k]);
         }
-        let mut refit = Sets::new();
+        let chunks = count.div_ceil(CHUNK);
         let picked: [[T; BLOCK]; 9] = core::array::from_fn(|e| {
             core::array::from_fn(|j| {
                 if j < count {
@@ -403,14 +503,16 @@ pub(super) fn davenport<T: RealField + Copy>(
                 }
             })
         });
-        for j in 0..count {
+        for j in 0..chunks * CHUNK {
             let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
-            let (both, _) = solver.regular_lane::<Lanes, true>(|r, c| m[3 * r + c]);
-            refit.store(j, both, true);
+            let (z, _) = solver.regular_args::<true>(|r, c| m[3 * r + c]);
+            for i in 0..6 {
+                (xs[i][j], ys[i][j]) = z[i / 3][i % 3];
+            }
         }
+        let ts = atan2_block(&ys, &xs, chunks, &Ahead::NONE);
         for j in 0..count {
-            let k = near[j];
-            sets.store(k, refit.get(j), true);
+            sets.store(near[j], davenport_sets(&ts, j, extrinsic), true);
         }
         for (k, m) in ms.iter().enumerate() {
             (out[k], kinds[k], residuals[k]) = if sets.fast[k] {
