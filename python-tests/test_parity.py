@@ -213,6 +213,15 @@ def test_quaternions_rotations_and_degrees():
         assert np.array_equal(qs, np.roll(qq, 1, axis=1))
     # A single Rotation, and the Rotation read through as_quat (never as_matrix).
     assert de.euler_angles(r[0], "ZXZ").shape == (3,)
+    # A stack is read in place from SciPy's own array, single and N-d ones through as_quat():
+    # the same answers, the same shapes, and SciPy's array untouched.
+    stored = r._quat.copy()
+    for rr in (r, r[0], r[:1], Rotation.from_quat(q.reshape(10, 100, 4))):
+        want = de.euler_angles(rr.as_quat(), "zyx", both=True)
+        assert np.array_equal(de.euler_angles(rr, "zyx", both=True), want, equal_nan=True)
+        ours = de.davenport_angles(rr, [[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+        assert np.array_equal(ours.angles, de.davenport_angles(rr.as_quat(), np.eye(3)[[2, 0, 1]]).angles)
+    assert np.array_equal(r._quat, stored)
 
     class OnlyQuat:
         def __init__(self, rr):

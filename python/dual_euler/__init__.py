@@ -421,7 +421,7 @@ def _rotations(x: Any, name: str, scalar_first: Any) -> tuple[np.ndarray, tuple[
     quaternions): ``(flat items, leading shape, scalar_first)``."""
     sf = bool(scalar_first)
     if hasattr(x, "as_quat") and callable(x.as_quat) and not isinstance(x, np.ndarray):
-        x, sf = x.as_quat(), False
+        x, sf = _rotation_quaternions(x), False
     a = _data(x, name)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         flat, lead = _items(a, name, (3, 3))
@@ -432,6 +432,24 @@ def _rotations(x: Any, name: str, scalar_first: Any) -> tuple[np.ndarray, tuple[
             f"{name}: expected shape (..., 3, 3) (matrices) or (..., 4) (quaternions), got {a.shape}"
         )
     return flat, lead, sf
+
+
+def _rotation_quaternions(r: Any) -> np.ndarray:
+    """The quaternions of a SciPy ``Rotation`` (scalar last), read in place where SciPy keeps a
+    stack of them as a float64 array ``(N, 4)``: its ``as_quat()`` copies that stack (4.4 ns per
+    rotation of 1e6, BENCHMARKS.md), and the values are the same. Anything else (a single
+    rotation, whose stored array is ``(1, 4)`` where ``as_quat()`` gives ``(4,)``; another
+    SciPy; another class with ``as_quat``) goes through ``as_quat()``."""
+    q = getattr(r, "_quat", None)
+    if (
+        isinstance(q, np.ndarray)
+        and getattr(r, "single", True) is False
+        and q.dtype == np.float64
+        and q.ndim == 2
+        and q.shape == (len(r), 4)
+    ):
+        return q
+    return r.as_quat()
 
 
 def _as_rotation(quaternions: np.ndarray) -> Any:
@@ -485,7 +503,9 @@ def _flag(x: np.ndarray, lead: tuple[int, ...]) -> Any:
 
 
 def _combination(x: np.ndarray, lead: tuple[int, ...]) -> Any:
-    names = _COMBINATIONS[np.nan_to_num(x, nan=0.0).astype(np.intp)]
+    # The codes are 0, 1, 2 or NaN (an invalid item): fmax maps NaN to 0 in one pass
+    # (nan_to_num took 9 us on a single item).
+    names = _COMBINATIONS[np.fmax(x, 0.0).astype(np.intp)]
     return str(names[0]) if lead == () else names.reshape(lead)
 
 

@@ -33,6 +33,12 @@ use nalgebra::{Matrix3, Quaternion, RealField};
 /// (9 arrays in, 6 out) to stay in the L1 cache.
 pub(super) const BLOCK: usize = 64;
 
+/// Blocks shorter than this go through the scalar path item by item (the same kinds and bits):
+/// a block's loops compute all [`BLOCK`] lanes, about 1.2 us with AVX-512, and the scalar path
+/// costs about 0.1 us per item. A single `(3, 3)` matrix from Python took 3.5 us in the native
+/// call, most of it that block.
+const VECTOR_FROM: usize = 12;
+
 /// How much stricter than the scalar check the fast lanes' acceptance is, in `eps`: the
 /// orthonormality deviation and the determinant are summed in another order here, which moves
 /// them by a few `eps` at most; inputs within this margin of a threshold go to the scalar path.
@@ -325,6 +331,12 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
         let here = b * BLOCK..b * BLOCK + ms.len();
         let ahead = Ahead::new(rotations, out, b, 3 * BLOCK / CHUNK);
         let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
+        if ms.len() < VECTOR_FROM {
+            for (k, m) in ms.iter().enumerate() {
+                (out[k], kinds[k]) = euler_scalar(conv, m, tol);
+            }
+            continue;
+        }
         let soa = transpose(ms);
         // Three loops (the arguments, the atan2, the angles) rather than one: the single loop
         // spilled registers (1e6 ZXZ matrices with AVX-512: 66 ns per matrix, 55 as three).
@@ -387,6 +399,12 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
         let ahead = Ahead::new(quaternions, out, b, 3 * BLOCK / CHUNK);
         let here = b * BLOCK..b * BLOCK + qs.len();
         let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
+        if qs.len() < VECTOR_FROM {
+            for (k, q) in qs.iter().enumerate() {
+                (out[k], kinds[k]) = euler_quaternion_scalar(conv, q, scalar_first, tol);
+            }
+            continue;
+        }
         let soa = transpose(qs);
         // Three loops, as for matrices. The two block loops are written out twice on purpose:
         // one generic loop over a trait for both closed forms cost the matrix kernel 37%
@@ -441,6 +459,17 @@ pub(super) fn davenport_outcome<T: RealField + Copy>(d: Davenport<T>) -> ([[T; 3
     }
 }
 
+/// The scalar path for one matrix: checked, decomposed, or invalid.
+fn davenport_scalar<T: RealField + Copy>(
+    solver: &DavenportSolver<T>,
+    m: &[T; 9],
+) -> ([[T; 3]; 2], Kind, T) {
+    match solver.decompose_matrix(&Matrix3::from_row_slice(m)) {
+        Ok(d) => davenport_outcome(d),
+        Err(_) => (nan_sets(), Kind::Invalid, nalgebra::convert(f64::NAN)),
+    }
+}
+
 /// Davenport angles of row-major matrices, per item (see [`super::davenport_each`]).
 #[inline(always)]
 pub(super) fn davenport<T: RealField + Copy>(
@@ -461,6 +490,12 @@ pub(super) fn davenport<T: RealField + Copy>(
             &mut kinds[here.clone()],
             &mut residuals[here],
         );
+        if ms.len() < VECTOR_FROM {
+            for (k, m) in ms.iter().enumerate() {
+                (out[k], kinds[k], residuals[k]) = davenport_scalar(solver, m);
+            }
+            continue;
+        }
         let soa = transpose(ms);
         let mut sets = Sets::new();
         let mut needs_refit = [false; BLOCK];
@@ -518,10 +553,7 @@ pub(super) fn davenport<T: RealField + Copy>(
             (out[k], kinds[k], residuals[k]) = if sets.fast[k] {
                 (sets.get(k), Kind::Regular, T::zero())
             } else {
-                match solver.decompose_matrix(&Matrix3::from_row_slice(m)) {
-                    Ok(d) => davenport_outcome(d),
-                    Err(_) => (nan_sets(), Kind::Invalid, nalgebra::convert(f64::NAN)),
-                }
+                davenport_scalar(solver, m)
             };
         }
     }
