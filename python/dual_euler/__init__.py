@@ -190,6 +190,7 @@ def _tol(tolerances: Any) -> Any:
 _STATUS_ARRAY = np.array(STATUSES)
 _RATE_ARRAY = np.array(_native.RATE_NAMES)
 _COMBINATIONS = np.array(["", "sum", "difference"])
+_GIMBAL_LOCK = STATUSES.index("gimbal_lock")
 _VARIABLES = ("angle", "slide")
 
 
@@ -502,10 +503,15 @@ def _flag(x: np.ndarray, lead: tuple[int, ...]) -> Any:
     return bool(b[0]) if lead == () else b.reshape(lead)
 
 
-def _combination(x: np.ndarray, lead: tuple[int, ...]) -> Any:
-    # The codes are 0, 1, 2 or NaN (an invalid item): fmax maps NaN to 0 in one pass
-    # (nan_to_num took 9 us on a single item).
-    names = _COMBINATIONS[np.fmax(x, 0.0).astype(np.intp)]
+def _combination(x: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> Any:
+    """The lock combination's names from its record column ``x`` (codes 1, 2), ``""`` for the
+    items that are not a gimbal lock (the only kind with a combination). Only the lock items'
+    values are read: ``x`` is a column of the whole record, and reading all of it read the
+    whole record (16 of 19 ns per rotation for ``davenport_angles``'s combination)."""
+    names = np.full(codes.shape, "", dtype=_COMBINATIONS.dtype)
+    lock = codes == _GIMBAL_LOCK
+    if lock.any():
+        names[lock] = _COMBINATIONS[x[lock].astype(np.intp)]
     return str(names[0]) if lead == () else names.reshape(lead)
 
 
@@ -646,7 +652,7 @@ def euler_decomposition(
     return EulerResult(
         rec[:, :6].reshape(lead + (2, 3)),
         _status(codes, lead),
-        _combination(rec[:, 6], lead),
+        _combination(rec[:, 6], codes, lead),
         _scalar(rec[:, 7], lead),
         _scalar(rec[:, 8], lead),
     )
@@ -744,7 +750,7 @@ def davenport_angles(
         rec[:, :6].reshape(lead + (2, 3)),
         _status(codes, lead),
         _scalar(rec[:, 8], lead),
-        _combination(rec[:, 6], lead),
+        _combination(rec[:, 6], codes, lead),
         _scalar(rec[:, 7], lead),
     )
 
@@ -811,7 +817,7 @@ def dual_zxz_angles(
         rec[:, :6].reshape(lead + (2, 3)),
         rec[:, 6:12].reshape(lead + (2, 3)),
         _status(codes, lead),
-        _combination(rec[:, 12], lead),
+        _combination(rec[:, 12], codes, lead),
         _scalar(rec[:, 13], lead),
         _scalar(rec[:, 14], lead),
         _flag(rec[:, 15], lead),
@@ -847,7 +853,7 @@ def _screw_result(rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> 
         rec[:, 6:12].reshape(lead + (2, 3)),
         _status(codes, lead),
         _scalar(rec[:, 14], lead),
-        _combination(rec[:, 12], lead),
+        _combination(rec[:, 12], codes, lead),
         _scalar(rec[:, 13], lead),
         rec[:, 15:18].reshape(lead + (3,)),
         _flag(rec[:, 18], lead),

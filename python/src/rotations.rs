@@ -42,17 +42,16 @@ fn angle_record<T: Real>(
     residual: T,
     u: Units,
 ) {
-    let mut full = [T::zero(); 9];
-    for s in 0..2 {
-        for j in 0..3 {
-            full[3 * s + j] = u.out(sets[s][j]);
-        }
+    // Each value stored on its own: a record built whole and copied was a call to `memcpy` per
+    // item (8% of `davenport_angles` on 1e6 rotations, twice that with the width unknown).
+    for (k, r) in rec.iter_mut().enumerate() {
+        *r = match k {
+            0..6 => u.out(sets[k / 3][k % 3]),
+            6 => combination_code(lock.map(|l| l.0)),
+            7 => lock.map_or(nan(), |l| u.out(l.1)),
+            _ => residual,
+        };
     }
-    full[6] = combination_code(lock.map(|l| l.0));
-    full[7] = lock.map_or(nan(), |l| u.out(l.1));
-    full[8] = residual;
-    let k = rec.len();
-    rec.copy_from_slice(&full[..k]);
 }
 
 type Parts<T> = ([[T; 3]; 2], Option<(Combination, T)>);
