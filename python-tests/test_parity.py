@@ -120,6 +120,29 @@ def test_a_gap_is_one_invalid_item(case):
         f(*bad, errors="raise")
 
 
+def test_status_strings_built_in_threads_are_the_same():
+    # From 2**16 items on, workers > 1 builds the status strings in the native threads.
+    n = 70000
+    m = Rotation.random(n, random_state=9).as_matrix()
+    m[5] = de.from_euler_angles([0.3, 0.0, 0.2], "ZXZ")  # a gimbal lock
+    m[n - 1, 0, 0] = np.nan  # invalid
+    m[n // 2] *= 1.5  # not a rotation
+    axes = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]]
+    for f, kinds in ((lambda **kw: de.euler_decomposition(m, "ZXZ", **kw), {"gimbal_lock"}),
+                     (lambda **kw: de.davenport_angles(m, axes, **kw), set())):
+        one, two = f(workers=1), f(workers=2)
+        assert two.status.dtype == one.status.dtype == np.dtype("<U14")
+        assert np.array_equal(two.status, one.status)
+        assert {"regular", "invalid"} | kinds <= set(np.unique(one.status))
+    a = np.random.default_rng(1).normal(size=(n, 3))
+    w = np.random.default_rng(2).normal(size=(n, 3))
+    a[7] = [0.1, 0.0, 0.2]  # singular (ZXZ lock)
+    one = de.angle_rates(a, w, "ZXZ", workers=1)
+    two = de.angle_rates(a, w, "ZXZ", workers=2)
+    assert two.status.dtype == one.status.dtype
+    assert np.array_equal(two.status, one.status) and two.status[7] == "singular"
+
+
 def test_not_a_rotation_is_invalid_and_a_single_item_too():
     r = Rotation.random(5, random_state=3).as_matrix()
     r[1] = np.diag([1.0, 1.0, -1.0])  # a reflection

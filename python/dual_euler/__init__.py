@@ -5,8 +5,9 @@ arrays.
 Conventions are named as SciPy names them ("ZXZ" intrinsic, "zxz" extrinsic), angles are in
 radians (``degrees=True`` wherever angles go in or out) and in SciPy's ranges. Rotations are
 ``(..., 3, 3)`` matrices, ``(..., 4)`` quaternions in SciPy's order ``[x, y, z, w]``
-(``scalar_first=True`` for ``[w, x, y, z]``) or SciPy ``Rotation`` objects (read through
-``as_quat()``). Every function works on a single input as well as on any stack of them.
+(``scalar_first=True`` for ``[w, x, y, z]``) or SciPy ``Rotation`` objects (their quaternions:
+a stack read in place, else through ``as_quat()``). Every function works on a single input as well
+as on any stack of them.
 
 Gaps are data: an item that is non-finite or not a rotation (a rigid motion, ...) gives NaN and
 the status ``"invalid"`` for that item only; ``errors="raise"`` raises instead, naming the first
@@ -191,6 +192,8 @@ _STATUS_ARRAY = np.array(STATUSES)
 _RATE_ARRAY = np.array(_native.RATE_NAMES)
 _COMBINATIONS = np.array(["", "sum", "difference"])
 _GIMBAL_LOCK = STATUSES.index("gimbal_lock")
+# From this many items on, `workers` threads build the status strings (below: one thread).
+_PARALLEL_NAMES = 1 << 16
 _VARIABLES = ("angle", "slide")
 
 
@@ -488,9 +491,17 @@ def _call(fn: Any, name: str, lead: tuple[int, ...], errors: Any, *args: Any) ->
     return (rec, codes, *rest)
 
 
-def _status(codes: np.ndarray, lead: tuple[int, ...], names: np.ndarray = _STATUS_ARRAY) -> Any:
+def _status(
+    codes: np.ndarray, lead: tuple[int, ...], names: np.ndarray = _STATUS_ARRAY, workers: int = 1
+) -> Any:
     if lead == ():
         return str(names[int(codes[0])])
+    if workers != 1 and codes.size >= _PARALLEL_NAMES:
+        # The names' rows copied in the native threads (numpy's take is one thread).
+        out = np.empty(codes.shape, names.dtype)
+        rows = names.view(np.uint32).reshape(len(names), -1)
+        _native.fill_names(codes, rows, out.view(np.uint32).reshape(codes.size, -1), workers)
+        return out.reshape(lead)
     return names[codes].reshape(lead)
 
 
@@ -651,7 +662,7 @@ def euler_decomposition(
     )
     return EulerResult(
         rec[:, :6].reshape(lead + (2, 3)),
-        _status(codes, lead),
+        _status(codes, lead, workers=_workers(workers)),
         _combination(rec[:, 6], codes, lead),
         _scalar(rec[:, 7], lead),
         _scalar(rec[:, 8], lead),
@@ -748,7 +759,7 @@ def davenport_angles(
     )
     return DavenportResult(
         rec[:, :6].reshape(lead + (2, 3)),
-        _status(codes, lead),
+        _status(codes, lead, workers=_workers(workers)),
         _scalar(rec[:, 8], lead),
         _combination(rec[:, 6], codes, lead),
         _scalar(rec[:, 7], lead),
@@ -816,7 +827,7 @@ def dual_zxz_angles(
     return DualZxzResult(
         rec[:, :6].reshape(lead + (2, 3)),
         rec[:, 6:12].reshape(lead + (2, 3)),
-        _status(codes, lead),
+        _status(codes, lead, workers=_workers(workers)),
         _combination(rec[:, 12], codes, lead),
         _scalar(rec[:, 13], lead),
         _scalar(rec[:, 14], lead),
@@ -1031,7 +1042,7 @@ def angle_rates(
     )
     return RatesResult(
         rec[:, :3].reshape(lead + (3,)),
-        _status(codes, lead, _RATE_ARRAY),
+        _status(codes, lead, _RATE_ARRAY, _workers(workers)),
         rec[:, 3:6].reshape(lead + (3,)),
         _scalar(rec[:, 6], lead),
     )

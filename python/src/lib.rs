@@ -339,6 +339,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::NativeThreeC>()?;
     m.add_function(wrap_pyfunction!(resolve_tolerances, m)?)?;
     m.add_function(wrap_pyfunction!(scipy_tolerances, m)?)?;
+    m.add_function(wrap_pyfunction!(run::fill_names, m)?)?;
     m.add("TOLERANCE_FIELDS", TOLERANCE_FIELDS.to_vec())?;
     m.add("KIND_NAMES", kind_names())?;
     m.add("INVALID", run::invalid())?;

@@ -4,7 +4,10 @@
 
 use crate::{Real, nan};
 use dual_euler::Error;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2,
+    PyUntypedArrayMethods,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -159,4 +162,71 @@ where
         })
     };
     Ok((out.into_any(), codes, failure))
+}
+
+/// `out[i] = table[codes[i]]`, rows of `u32`, in `workers` threads: the status strings of a
+/// result (`'<U14'` viewed as 14 `u32` per item, filled in place). numpy's `take` of the names
+/// runs on one thread after the parallel call, about 14 ns per rotation of 1e6, which bounded the
+/// speed-up of `workers=-1`.
+#[pyfunction]
+pub fn fill_names(
+    py: Python<'_>,
+    codes: PyReadonlyArray1<'_, u8>,
+    table: PyReadonlyArray2<'_, u32>,
+    mut out: PyReadwriteArray2<'_, u32>,
+    workers: i64,
+) -> PyResult<()> {
+    let internal = |what: &str| PyValueError::new_err(format!("internal: names ({what})"));
+    let width = table.shape()[1];
+    let codes = codes.as_slice().map_err(|_| internal("codes"))?;
+    let table = table.as_slice().map_err(|_| internal("table"))?;
+    let out = out.as_slice_mut().map_err(|_| internal("output"))?;
+    if out.len() != codes.len() * width || width == 0 {
+        return Err(internal("shapes"));
+    }
+    if codes
+        .iter()
+        .any(|&c| (c as usize + 1) * width > table.len())
+    {
+        return Err(internal("code"));
+    }
+    let threads = threads(workers)?;
+    py.detach(|| match width {
+        // The status names' width: rows copied as arrays of constant length (a copy of unknown
+        // length is a `memcpy` call per item).
+        14 => fill_rows::<14>(threads, codes, table, out),
+        8 => fill_rows::<8>(threads, codes, table, out),
+        w => {
+            for (c, o) in codes.iter().zip(out.chunks_exact_mut(w)) {
+                o.copy_from_slice(&table[*c as usize * w..(*c as usize + 1) * w]);
+            }
+            Ok(())
+        }
+    })
+}
+
+fn fill_rows<const W: usize>(
+    threads: usize,
+    codes: &[u8],
+    table: &[u32],
+    out: &mut [u32],
+) -> PyResult<()> {
+    let (table, _) = table.as_chunks::<W>();
+    let (out, _) = out.as_chunks_mut::<W>();
+    let fill = |(codes, out): (&[u8], &mut [[u32; W]])| {
+        for (c, o) in codes.iter().zip(out.iter_mut()) {
+            *o = table[*c as usize];
+        }
+    };
+    if threads > 1 && codes.len() > CHUNK {
+        pool(threads)?.install(|| {
+            codes
+                .par_chunks(CHUNK)
+                .zip(out.par_chunks_mut(CHUNK))
+                .for_each(fill)
+        });
+    } else {
+        fill((codes, out));
+    }
+    Ok(())
 }

@@ -6,7 +6,9 @@
 //! acceptance test then run over the whole block as one loop without calls, which the compiler
 //! turns into vector code for the instruction set [`super::dispatch`] compiled it for. The lanes
 //! the closed form does not answer (gimbal locks, double roots, inputs that need checking,
-//! projecting or rejecting) are handed to the scalar path, one by one.
+//! projecting or rejecting) are handed to the scalar path, one by one. While a block computes,
+//! the next block's inputs and outputs are fetched into the cache in parts ([`Ahead`]); a block
+//! of fewer than [`VECTOR_FROM`] items goes to the scalar path whole.
 //!
 //! The fast lanes run the same code the scalar path runs, and every threshold they test is
 //! either the scalar path's own (the lock and fold tests, on the same bits) or stricter than it
