@@ -152,12 +152,21 @@ impl Ahead {
     }
 }
 
-/// Lanes per chunk of [`atan2_block`]'s loops.
-const CHUNK: usize = 8;
+/// Lanes per chunk of [`atan2_block`]'s loops: one 64-byte vector of AVX-512 (8 `f64`, 16
+/// `f32`; two or four vectors of narrower instruction sets). With 8 `f32` lanes the `f32`
+/// kernel ran on half vectors (1e6 ZXZ matrices: 23.8 ms, slower than `f64`'s 21.9).
+#[inline(always)]
+const fn chunk<T>() -> usize {
+    if core::mem::size_of::<T>() == 4 {
+        16
+    } else {
+        8
+    }
+}
 
-/// `atan2` of the first `chunks` chunks of [`CHUNK`] lanes of `N` arrays of arguments, as one
+/// `atan2` of the first `chunks` chunks of [`chunk`] lanes of `N` arrays of arguments, as one
 /// tight loop each; each chunk fetches its share of the next block's memory (`ahead`, in
-/// `N * BLOCK / CHUNK` parts).
+/// `N * BLOCK / chunk` parts).
 #[inline(always)]
 fn atan2_block<T: RealField + Copy, const N: usize>(
     ys: &[[T; BLOCK]; N],
@@ -167,9 +176,10 @@ fn atan2_block<T: RealField + Copy, const N: usize>(
 ) -> [[T; BLOCK]; N] {
     let mut ts = [[T::zero(); BLOCK]; N];
     for i in 0..N {
-        for c in 0..chunks.min(BLOCK / CHUNK) {
-            ahead.part(i * (BLOCK / CHUNK) + c);
-            for k in c * CHUNK..(c + 1) * CHUNK {
+        let chunk = chunk::<T>();
+        for c in 0..chunks.min(BLOCK / chunk) {
+            ahead.part(i * (BLOCK / chunk) + c);
+            for k in c * chunk..(c + 1) * chunk {
                 ts[i][k] = Lanes::atan2(ys[i][k], xs[i][k]);
             }
         }
@@ -331,7 +341,7 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
     let lock_tol = tol.gimbal_lock;
     for (b, ms) in rotations.chunks(BLOCK).enumerate() {
         let here = b * BLOCK..b * BLOCK + ms.len();
-        let ahead = Ahead::new(rotations, out, b, 3 * BLOCK / CHUNK);
+        let ahead = Ahead::new(rotations, out, b, 3 * BLOCK / chunk::<T>());
         let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
         if ms.len() < VECTOR_FROM {
             for (k, m) in ms.iter().enumerate() {
@@ -356,7 +366,7 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
             case[1][k] = g.positive;
             fast[k] = rotation_lane(&m, accept) & !g.lock;
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / CHUNK, &ahead);
+        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead);
         let finish = |t, k: usize| matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
         let sets = block_sets(conv, &ts, &fast, finish);
         for (k, m) in ms.iter().enumerate() {
@@ -398,7 +408,7 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
     let accept = Accept::quaternion(tol);
     let lock_tol = tol.gimbal_lock;
     for (b, qs) in quaternions.chunks(BLOCK).enumerate() {
-        let ahead = Ahead::new(quaternions, out, b, 3 * BLOCK / CHUNK);
+        let ahead = Ahead::new(quaternions, out, b, 3 * BLOCK / chunk::<T>());
         let here = b * BLOCK..b * BLOCK + qs.len();
         let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
         if qs.len() < VECTOR_FROM {
@@ -424,7 +434,7 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
             }
             fast[k] = unit & !quaternion_lock(sin_mid, lock_tol);
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / CHUNK, &ahead);
+        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead);
         let sets = block_sets(conv, &ts, &fast, |t, _| quaternion_finish::<T, I, J, TB>(t));
         for (k, q) in qs.iter().enumerate() {
             (out[k], kinds[k]) = if sets.fast[k] {
@@ -485,7 +495,7 @@ pub(super) fn davenport<T: RealField + Copy>(
     for (b, ms) in rotations.chunks(BLOCK).enumerate() {
         // The kinds are one line per block and the residuals are written only for the rare
         // lanes of the scalar path: the hardware prefetcher keeps up with both.
-        let ahead = Ahead::new(rotations, out, b, 6 * BLOCK / CHUNK);
+        let ahead = Ahead::new(rotations, out, b, 6 * BLOCK / chunk::<T>());
         let here = b * BLOCK..b * BLOCK + ms.len();
         let (out, kinds, residuals) = (
             &mut out[here.clone()],
@@ -515,7 +525,7 @@ pub(super) fn davenport<T: RealField + Copy>(
             fast[k] = ok & !lane.near_lock;
             needs_refit[k] = ok & lane.near_lock;
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / CHUNK, &ahead);
+        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead);
         let extrinsic = solver.frame() == Frame::Extrinsic;
         for k in 0..BLOCK {
             sets.store(k, davenport_sets(&ts, k, extrinsic), fast[k]);
@@ -530,7 +540,7 @@ pub(super) fn davenport<T: RealField + Copy>(
             near[count] = k;
             count += usize::from(needs_refit[k]);
         }
-        let chunks = count.div_ceil(CHUNK);
+        let chunks = count.div_ceil(chunk::<T>());
         let picked: [[T; BLOCK]; 9] = core::array::from_fn(|e| {
             core::array::from_fn(|j| {
                 if j < count {
@@ -540,7 +550,7 @@ pub(super) fn davenport<T: RealField + Copy>(
                 }
             })
         });
-        for j in 0..chunks * CHUNK {
+        for j in 0..(chunks * chunk::<T>()).min(BLOCK) {
             let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
             let (z, _) = solver.regular_args::<true>(|r, c| m[3 * r + c]);
             for i in 0..6 {
