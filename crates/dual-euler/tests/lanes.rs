@@ -263,18 +263,51 @@ fn euler_quaternions_match_the_scalar_path_bit_for_bit() {
     }
 }
 
-fn davenport_reference(
-    s: &DavenportSolver<f64>,
-    m: &[f64; 9],
-) -> Option<([[f64; 3]; 2], Kind, f64)> {
+fn davenport_reference<T: RealField + Copy>(
+    s: &DavenportSolver<T>,
+    m: &[T; 9],
+) -> Option<([[T; 3]; 2], Kind, T)> {
     let d = s.decompose_matrix(&Matrix3::from_row_slice(m)).ok()?;
     let kind = d.kind();
     Some(match d {
-        Davenport::Regular { sets } => (sets, kind, 0.0),
-        Davenport::DoubleRoot { set } => ([set; 2], kind, 0.0),
-        Davenport::GimbalLock(l) => ([l.representative; 2], kind, 0.0),
+        Davenport::Regular { sets } => (sets, kind, T::zero()),
+        Davenport::DoubleRoot { set } => ([set; 2], kind, T::zero()),
+        Davenport::GimbalLock(l) => ([l.representative; 2], kind, T::zero()),
         Davenport::Unreachable { nearest, residual } => ([nearest; 2], kind, residual),
     })
+}
+
+/// Every kernel's Davenport answers against the scalar path, bit for bit; the kinds seen.
+fn davenport_kernels_match<T: RealField + Copy + Into<f64>>(
+    solver: &DavenportSolver<T>,
+    input: &[[T; 9]],
+    label: &str,
+    kinds_seen: &mut std::collections::BTreeMap<&'static str, usize>,
+) {
+    for k in kernels() {
+        let len = input.len();
+        let mut out = vec![[[T::zero(); 3]; 2]; len];
+        let mut kinds = vec![Kind::Regular; len];
+        let mut res = vec![T::zero(); len];
+        k.davenport_each(solver, input, &mut out, &mut kinds, &mut res)
+            .unwrap();
+        for i in 0..len {
+            let res_i: f64 = res[i].into();
+            match davenport_reference(solver, &input[i]) {
+                Some((sets, kind, r)) => {
+                    assert_eq!(kinds[i], kind, "{label} {:?} {i}", k.isa());
+                    assert!(same_bits(&out[i], &sets), "{label} {:?} {i}", k.isa());
+                    assert_eq!(res_i.to_bits(), r.into().to_bits(), "{label} {i}");
+                    *kinds_seen.entry(kind.name()).or_insert(0) += 1;
+                }
+                None => {
+                    assert_eq!(kinds[i], Kind::Invalid);
+                    assert!(res_i.is_nan());
+                    *kinds_seen.entry("invalid").or_insert(0) += 1;
+                }
+            }
+        }
+    }
 }
 
 #[test]
@@ -292,7 +325,12 @@ fn davenport_matches_the_scalar_path_bit_for_bit() {
             1 => random_axes(&mut g, 0.2),
             _ => random_axes(&mut g, 0.01),
         };
-        let solver = DavenportSolver::new(axes).unwrap();
+        // Both frames: the extrinsic sets are stored in the reverse order.
+        let solver = if case % 2 == 0 {
+            DavenportSolver::new(axes).unwrap()
+        } else {
+            DavenportSolver::extrinsic(axes).unwrap()
+        };
         let n = per_family() / 4;
         let mut input = Vec::new();
         for _ in 0..n {
@@ -325,29 +363,17 @@ fn davenport_matches_the_scalar_path_bit_for_bit() {
             m[4] = f64::NAN;
             input.push(m);
         }
-        for k in kernels() {
-            let len = input.len();
-            let mut out = vec![[[0.0; 3]; 2]; len];
-            let mut kinds = vec![Kind::Regular; len];
-            let mut res = vec![0.0; len];
-            k.davenport_each(&solver, &input, &mut out, &mut kinds, &mut res)
-                .unwrap();
-            for i in 0..len {
-                match davenport_reference(&solver, &input[i]) {
-                    Some((sets, kind, r)) => {
-                        assert_eq!(kinds[i], kind, "case {case} {:?} {i}", k.isa());
-                        assert!(same_bits(&out[i], &sets), "case {case} {:?} {i}", k.isa());
-                        assert_eq!(res[i].to_bits(), r.to_bits());
-                        *kinds_seen.entry(kind.name()).or_insert(0) += 1;
-                    }
-                    None => {
-                        assert_eq!(kinds[i], Kind::Invalid);
-                        assert!(res[i].is_nan());
-                        *kinds_seen.entry("invalid").or_insert(0) += 1;
-                    }
-                }
-            }
-        }
+        davenport_kernels_match(&solver, &input, &format!("case {case}"), &mut kinds_seen);
+        // The same inputs in f32, on f32 lanes.
+        let axes32 = axes.map(|a| a.map(|x| x as f32));
+        let solver32 = if case % 2 == 0 {
+            DavenportSolver::new(axes32).unwrap()
+        } else {
+            DavenportSolver::extrinsic(axes32).unwrap()
+        };
+        let input32: Vec<[f32; 9]> = input.iter().map(|m| m.map(|x| x as f32)).collect();
+        let label = format!("f32 case {case}");
+        davenport_kernels_match(&solver32, &input32, &label, &mut kinds_seen);
     }
     eprintln!("davenport kinds: {kinds_seen:?}");
     for kind in ["regular", "gimbal_lock", "invalid"] {

@@ -169,8 +169,8 @@ impl Kernels {
 pub(super) fn prefetch_at<T>(item: *const T) {
     #[cfg(target_arch = "x86_64")]
     // SAFETY: a prefetch never faults and accesses no memory architecturally, whatever the
-    // address (the kernels' last part of a block may reach a few lines past their slices).
-    // SSE, which has `prefetcht0`, is part of baseline x86-64.
+    // address (the kernels pass the cache lines their next block's items touch). SSE, which
+    // has `prefetcht0`, is part of baseline x86-64.
     unsafe {
         core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(item.cast::<i8>())
     };
