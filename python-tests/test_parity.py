@@ -133,6 +133,7 @@ def test_status_strings_built_in_threads_are_the_same():
         one, two = f(workers=1), f(workers=2)
         assert two.status.dtype == one.status.dtype == np.dtype("<U14")
         assert np.array_equal(two.status, one.status)
+        assert np.array_equal(two.lock_combination, one.lock_combination)
         assert {"regular", "invalid"} | kinds <= set(np.unique(one.status))
     a = np.random.default_rng(1).normal(size=(n, 3))
     w = np.random.default_rng(2).normal(size=(n, 3))
@@ -239,7 +240,14 @@ def test_quaternions_rotations_and_degrees():
     # A stack is read in place from SciPy's own array, single and N-d ones through as_quat():
     # the same answers, the same shapes, and SciPy's array untouched.
     stored = r._quat.copy()
-    for rr in (r, r[0], r[:1], Rotation.from_quat(q.reshape(10, 100, 4))):
+    assert de._rotation_quaternions(r) is r._quat  # no copy of a stack
+    assert de._rotation_quaternions(r[0]).shape == (4,)  # a single one: as_quat()
+    stacks = [r, r[0], r[:1]]
+    try:
+        stacks.append(Rotation.from_quat(q.reshape(10, 100, 4)))  # N-d: SciPy >= 1.16
+    except ValueError:
+        pass
+    for rr in stacks:
         want = de.euler_angles(rr.as_quat(), "zyx", both=True)
         assert np.array_equal(de.euler_angles(rr, "zyx", both=True), want, equal_nan=True)
         ours = de.davenport_angles(rr, [[0, 0, 1], [1, 0, 0], [0, 1, 0]])

@@ -858,11 +858,13 @@ def from_dual_zxz_angles(
     return rec.reshape(lead + (4, 4))
 
 
-def _screw_result(rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> tuple:
+def _screw_result(
+    rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...], workers: int = 1
+) -> tuple:
     return (
         rec[:, :6].reshape(lead + (2, 3)),
         rec[:, 6:12].reshape(lead + (2, 3)),
-        _status(codes, lead),
+        _status(codes, lead, workers=workers),
         _scalar(rec[:, 14], lead),
         _combination(rec[:, 12], codes, lead),
         _scalar(rec[:, 13], lead),
@@ -903,7 +905,7 @@ def screw_angles(
         _native.screw_angles, "transforms", lead, errors,
         flat, d, p, bool(degrees), _workers(workers), _tol(tolerances)
     )
-    return ScrewResult(*_screw_result(rec, codes, lead))
+    return ScrewResult(*_screw_result(rec, codes, lead, _workers(workers)))
 
 
 def from_screw_angles(
@@ -1470,7 +1472,7 @@ class ThreeC:
         for index, slot, message in dropped:
             reasons[index, slot] = message
         return InverseResult(
-            *_screw_result(rec, codes, lead),
+            *_screw_result(rec, codes, lead, _workers(workers)),
             (rec[:, 19:21] == 1.0).reshape(lead + (2,)),
             reasons.reshape(lead + (2,)),
         )
