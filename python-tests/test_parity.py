@@ -253,6 +253,19 @@ def test_quaternions_rotations_and_degrees():
         ours = de.davenport_angles(rr, [[0, 0, 1], [1, 0, 0], [0, 1, 0]])
         assert np.array_equal(ours.angles, de.davenport_angles(rr.as_quat(), np.eye(3)[[2, 0, 1]]).angles)
     assert np.array_equal(r._quat, stored)
+    # Davenport angles of a quaternion stack (the library's quaternion kernels) equal those of
+    # the single items, bit for bit: normalized, unit only within the tolerance, not finite.
+    qq = q[:300].copy()
+    qq[5] *= 1 + 1e-9
+    qq[7, 1] = np.nan
+    dav_axes = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]]
+    for sf, x in ((False, qq), (True, np.roll(qq, 1, axis=1))):
+        stack = de.davenport_angles(x, dav_axes, scalar_first=sf)
+        assert stack.status[7] == "invalid" and stack.status[5] != "invalid"
+        for i in range(0, 300, 7):
+            one = de.davenport_angles(x[i], dav_axes, scalar_first=sf)
+            assert one.status == stack.status[i]
+            assert np.array_equal(one.angles, stack.angles[i], equal_nan=True), i
 
     class OnlyQuat:
         def __init__(self, rr):

@@ -305,33 +305,37 @@ fn davenport_t<'py, T: Real>(
     let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     let u = Units { degrees };
-    let Rotations::Matrices(m) = rots else {
-        return compute(py, threads(workers)?, rots.len(), 9, |i, rec| {
-            let d = decompose_davenport(&s, &rots, i)?;
-            let ((sets, lock), residual) = davenport_parts(&d);
-            angle_record(rec, sets, lock, residual, u);
-            Ok(d.kind() as u8)
-        });
-    };
-    // Matrices a range at a time through the library's vector kernels (as `euler_t`).
-    compute_ranges(py, threads(workers)?, m.len(), 9, |start, recs, codes| {
-        let n = codes.len();
-        let mut sets = vec![[[T::zero(); 3]; 2]; n];
-        let mut kinds = vec![Kind::Invalid; n];
-        let mut residuals = vec![T::zero(); n];
-        let range = &m[start..start + n];
-        if let Err(e) = batch::davenport_each(&s, range, &mut sets, &mut kinds, &mut residuals) {
-            return Some((start, e.to_string()));
-        }
-        let single =
-            |j: usize| decompose_davenport(&s, &rots, start + j).map(|d| davenport_parts(&d));
-        let answered = Answered {
-            sets: &sets,
-            kinds: &kinds,
-            residuals: Some(&residuals),
-        };
-        write_records(start, 9, recs, codes, answered, true, u, single)
-    })
+    // A range at a time through the library's vector kernels (as `euler_t`).
+    compute_ranges(
+        py,
+        threads(workers)?,
+        rots.len(),
+        9,
+        |start, recs, codes| {
+            let n = codes.len();
+            let mut sets = vec![[[T::zero(); 3]; 2]; n];
+            let mut kinds = vec![Kind::Invalid; n];
+            let mut residuals = vec![T::zero(); n];
+            let (o, k, r) = (&mut sets, &mut kinds, &mut residuals);
+            let done = match &rots {
+                Rotations::Matrices(m) => batch::davenport_each(&s, &m[start..start + n], o, k, r),
+                Rotations::Quaternions(q, sf) => {
+                    batch::davenport_quaternions_each(&s, &q[start..start + n], *sf, o, k, r)
+                }
+            };
+            if let Err(e) = done {
+                return Some((start, e.to_string()));
+            }
+            let single =
+                |j: usize| decompose_davenport(&s, &rots, start + j).map(|d| davenport_parts(&d));
+            let answered = Answered {
+                sets: &sets,
+                kinds: &kinds,
+                residuals: Some(&residuals),
+            };
+            write_records(start, 9, recs, codes, answered, true, u, single)
+        },
+    )
 }
 
 /// What the library's per-item kernels returned for a range.

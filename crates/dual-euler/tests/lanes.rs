@@ -385,6 +385,118 @@ fn davenport_matches_the_scalar_path_bit_for_bit() {
 }
 
 #[test]
+fn davenport_quaternions_match_the_scalar_path_bit_for_bit() {
+    let mut g = rng(301);
+    let mut kinds_seen = std::collections::BTreeMap::new();
+    for case in 0..6 {
+        let axes = match case % 3 {
+            0 => [Vector3::z(), Vector3::x(), Vector3::z()],
+            1 => random_axes(&mut g, 0.2),
+            _ => random_axes(&mut g, 0.01),
+        };
+        let solver = if case % 2 == 0 {
+            DavenportSolver::new(axes).unwrap()
+        } else {
+            DavenportSolver::extrinsic(axes).unwrap()
+        };
+        let mut input: Vec<[f64; 4]> = Vec::new();
+        for i in 0..per_family() / 2 {
+            let u = if i % 5 == 0 {
+                // Next to or at a lock: a2 at the axes' lock angle plus 0, 1e-12 .. 1e-4.
+                let r = solver.compose([random_angle(&mut g), 0.0, random_angle(&mut g)]);
+                let pull = Rotation3::rotation_between(&(r * axes[2]), &axes[0])
+                    .unwrap_or_else(Rotation3::identity);
+                let e = [0.0, 1e-12, 1e-8, 1e-4][(i / 5) % 4];
+                let tilt = Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_normalize(random_unit(&mut g)),
+                    e,
+                );
+                UnitQuaternion::from_rotation_matrix(&(tilt * pull * r))
+            } else {
+                UnitQuaternion::from_rotation_matrix(&random_rotation(&mut g))
+            };
+            let q = [u.i, u.j, u.k, u.w];
+            // Unit within the tolerance but not to rounding (the scalar path), not unit,
+            // not finite.
+            let scale = match i % 7 {
+                1 => 1.0 + 1e-9,
+                2 => 1.1,
+                _ => 1.0,
+            };
+            let mut q = q.map(|x| x * scale);
+            if i % 11 == 3 {
+                q[2] = f64::NAN;
+            }
+            input.push(q);
+        }
+        for scalar_first in [false, true] {
+            let input: Vec<[f64; 4]> = if scalar_first {
+                input.iter().map(|q| [q[3], q[0], q[1], q[2]]).collect()
+            } else {
+                input.clone()
+            };
+            for k in kernels() {
+                let len = input.len();
+                let mut out = vec![[[0.0; 3]; 2]; len];
+                let mut kinds = vec![Kind::Regular; len];
+                let mut res = vec![0.0; len];
+                k.davenport_quaternions_each(
+                    &solver,
+                    &input,
+                    scalar_first,
+                    &mut out,
+                    &mut kinds,
+                    &mut res,
+                )
+                .unwrap();
+                for i in 0..len {
+                    let q = input[i];
+                    let [w, x, y, z] = if scalar_first {
+                        q
+                    } else {
+                        [q[3], q[0], q[1], q[2]]
+                    };
+                    let tol = solver.tolerances();
+                    match dual_euler::rotation::check_unit_quaternion(
+                        &Quaternion::new(w, x, y, z),
+                        tol,
+                    ) {
+                        Ok(u) => {
+                            let d = solver.decompose_quaternion(&u);
+                            let kind = d.kind();
+                            let (sets, r) = match d {
+                                Davenport::Regular { sets } => (sets, 0.0),
+                                Davenport::DoubleRoot { set } => ([set; 2], 0.0),
+                                Davenport::GimbalLock(l) => ([l.representative; 2], 0.0),
+                                Davenport::Unreachable { nearest, residual } => {
+                                    ([nearest; 2], residual)
+                                }
+                            };
+                            assert_eq!(kinds[i], kind, "case {case} {:?} {i}", k.isa());
+                            assert!(same_bits(&out[i], &sets), "case {case} {:?} {i}", k.isa());
+                            assert_eq!(res[i].to_bits(), r.to_bits());
+                            *kinds_seen.entry(kind.name()).or_insert(0) += 1;
+                        }
+                        Err(_) => {
+                            assert_eq!(kinds[i], Kind::Invalid, "case {case} {i}");
+                            assert!(res[i].is_nan());
+                            *kinds_seen.entry("invalid").or_insert(0) += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("davenport quaternion kinds: {kinds_seen:?}");
+    for kind in ["regular", "gimbal_lock", "invalid"] {
+        assert!(
+            kinds_seen.get(kind).copied().unwrap_or(0) > 0,
+            "{kind}: {kinds_seen:?}"
+        );
+    }
+}
+
+#[test]
 fn one_bad_item_changes_nothing_else() {
     let conv = Convention::parse("ZXZ").unwrap();
     let tol = Tolerances::default();

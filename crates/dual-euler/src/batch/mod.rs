@@ -131,7 +131,97 @@ pub fn davenport_each<T: RealField + Copy>(
     Kernels::best().davenport_each(solver, rotations, out, kinds, residuals)
 }
 
+/// Davenport angles of quaternions (`[x, y, z, w]`, or `[w, x, y, z]` when `scalar_first`),
+/// every item answered on its own (see [`euler_quaternions_each`]): each as
+/// [`DavenportSolver::decompose_quaternion`] answers it, bit for bit.
+pub fn davenport_quaternions_each<T: RealField + Copy>(
+    solver: &DavenportSolver<T>,
+    quaternions: &[[T; 4]],
+    scalar_first: bool,
+    out: &mut [[[T; 3]; 2]],
+    kinds: &mut [Kind],
+    residuals: &mut [T],
+) -> Result<()> {
+    Kernels::best().davenport_quaternions_each(
+        solver,
+        quaternions,
+        scalar_first,
+        out,
+        kinds,
+        residuals,
+    )
+}
+
+/// A quaternion whose norm is within this many `eps` of 1 makes a matrix that is a rotation to
+/// rounding (orthonormality deviation about twice the norm's, far under
+/// [`crate::rotation`]'s 1024 `eps`), which the matrix kernels decompose as given, as
+/// [`DavenportSolver::decompose_quaternion`] does. Other unit quaternions (within the
+/// tolerance, not to rounding) go through the scalar path.
+const QUATERNION_TO_ROUNDING_ULPS: f64 = 64.0;
+
 impl Kernels {
+    /// [`davenport_quaternions_each`] on these kernels: each quaternion becomes its matrix
+    /// (`check_unit_quaternion`, then `to_rotation_matrix`, as the scalar path does), a block
+    /// at a time, and the matrices go through the matrix kernels.
+    pub fn davenport_quaternions_each<T: RealField + Copy>(
+        &self,
+        solver: &DavenportSolver<T>,
+        quaternions: &[[T; 4]],
+        scalar_first: bool,
+        out: &mut [[[T; 3]; 2]],
+        kinds: &mut [Kind],
+        residuals: &mut [T],
+    ) -> Result<()> {
+        check_len("out", quaternions.len(), out.len())?;
+        check_len("kinds", quaternions.len(), kinds.len())?;
+        check_len("residuals", quaternions.len(), residuals.len())?;
+        let tol = solver.tolerances();
+        let to_rounding = T::default_epsilon() * nalgebra::convert(QUATERNION_TO_ROUNDING_ULPS);
+        let nan: T = nalgebra::convert(f64::NAN);
+        const BLOCK: usize = 4 * lanes::BLOCK;
+        let mut matrices = [[T::zero(); 9]; BLOCK];
+        let mut scalar = [false; BLOCK];
+        for (start, qs) in (0..).step_by(BLOCK).zip(quaternions.chunks(BLOCK)) {
+            let n = qs.len();
+            for (j, q) in qs.iter().enumerate() {
+                let [w, x, y, z] = if scalar_first {
+                    *q
+                } else {
+                    [q[3], q[0], q[1], q[2]]
+                };
+                let q = nalgebra::Quaternion::new(w, x, y, z);
+                let unit = crate::rotation::check_unit_quaternion(&q, tol);
+                scalar[j] = unit.is_ok() && (q.norm() - T::one()).abs() > to_rounding;
+                matrices[j] = match unit {
+                    Ok(u) if !scalar[j] => {
+                        let r = u.to_rotation_matrix();
+                        core::array::from_fn(|k| r[(k / 3, k % 3)])
+                    }
+                    // Invalid (the kernels say so), or answered below.
+                    _ => [nan; 9],
+                };
+            }
+            let range = start..start + n;
+            let (o, k, r) = (
+                &mut out[range.clone()],
+                &mut kinds[range.clone()],
+                &mut residuals[range],
+            );
+            self.davenport(solver, &matrices[..n], o, k, r);
+            for j in (0..n).filter(|&j| scalar[j]) {
+                let [w, x, y, z] = if scalar_first {
+                    qs[j]
+                } else {
+                    [qs[j][3], qs[j][0], qs[j][1], qs[j][2]]
+                };
+                let u =
+                    nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
+                (o[j], k[j], r[j]) = lanes::davenport_outcome(solver.decompose_quaternion(&u));
+            }
+        }
+        Ok(())
+    }
+
     /// [`euler_each`] on these kernels.
     pub fn euler_each<T: RealField + Copy>(
         &self,
