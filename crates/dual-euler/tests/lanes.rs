@@ -263,24 +263,34 @@ fn euler_quaternions_match_the_scalar_path_bit_for_bit() {
     }
 }
 
-fn davenport_reference<T: RealField + Copy>(
-    s: &DavenportSolver<T>,
-    m: &[T; 9],
-) -> Option<([[T; 3]; 2], Kind, T)> {
-    let d = s.decompose_matrix(&Matrix3::from_row_slice(m)).ok()?;
+/// What the batch entry points store for a Davenport answer: both slots, kind, residual.
+fn davenport_parts<T: RealField + Copy>(d: Davenport<T>) -> ([[T; 3]; 2], Kind, T) {
     let kind = d.kind();
-    Some(match d {
+    match d {
         Davenport::Regular { sets } => (sets, kind, T::zero()),
         Davenport::DoubleRoot { set } => ([set; 2], kind, T::zero()),
         Davenport::GimbalLock(l) => ([l.representative; 2], kind, T::zero()),
         Davenport::Unreachable { nearest, residual } => ([nearest; 2], kind, residual),
-    })
+    }
 }
 
-/// Every kernel's Davenport answers against the scalar path, bit for bit; the kinds seen.
-fn davenport_kernels_match<T: RealField + Copy + Into<f64>>(
-    solver: &DavenportSolver<T>,
-    input: &[[T; 9]],
+fn davenport_reference<T: RealField + Copy>(
+    s: &DavenportSolver<T>,
+    m: &[T; 9],
+) -> Option<([[T; 3]; 2], Kind, T)> {
+    Some(davenport_parts(
+        s.decompose_matrix(&Matrix3::from_row_slice(m)).ok()?,
+    ))
+}
+
+type DavenportRun<'a, T, I> = &'a dyn Fn(&Kernels, &[I], &mut [[[T; 3]; 2]], &mut [Kind], &mut [T]);
+
+/// Every kernel's Davenport answers (`run`) against the scalar path (`reference`, `None` for an
+/// invalid item), bit for bit; the kinds seen.
+fn davenport_kernels_match<T: RealField + Copy + Into<f64>, I>(
+    input: &[I],
+    run: DavenportRun<'_, T, I>,
+    reference: impl Fn(&I) -> Option<([[T; 3]; 2], Kind, T)>,
     label: &str,
     kinds_seen: &mut std::collections::BTreeMap<&'static str, usize>,
 ) {
@@ -289,11 +299,10 @@ fn davenport_kernels_match<T: RealField + Copy + Into<f64>>(
         let mut out = vec![[[T::zero(); 3]; 2]; len];
         let mut kinds = vec![Kind::Regular; len];
         let mut res = vec![T::zero(); len];
-        k.davenport_each(solver, input, &mut out, &mut kinds, &mut res)
-            .unwrap();
+        run(&k, input, &mut out, &mut kinds, &mut res);
         for i in 0..len {
             let res_i: f64 = res[i].into();
-            match davenport_reference(solver, &input[i]) {
+            match reference(&input[i]) {
                 Some((sets, kind, r)) => {
                     assert_eq!(kinds[i], kind, "{label} {:?} {i}", k.isa());
                     assert!(same_bits(&out[i], &sets), "{label} {:?} {i}", k.isa());
@@ -301,12 +310,35 @@ fn davenport_kernels_match<T: RealField + Copy + Into<f64>>(
                     *kinds_seen.entry(kind.name()).or_insert(0) += 1;
                 }
                 None => {
-                    assert_eq!(kinds[i], Kind::Invalid);
+                    assert_eq!(kinds[i], Kind::Invalid, "{label} {i}");
                     assert!(res_i.is_nan());
                     *kinds_seen.entry("invalid").or_insert(0) += 1;
                 }
             }
         }
+    }
+}
+
+/// Davenport angles of row-major matrices through every kernel against the scalar path.
+fn davenport_matrices_match<T: RealField + Copy + Into<f64>>(
+    solver: &DavenportSolver<T>,
+    input: &[[T; 9]],
+    label: &str,
+    kinds_seen: &mut std::collections::BTreeMap<&'static str, usize>,
+) {
+    let run: DavenportRun<'_, T, [T; 9]> =
+        &|k, input, out, kinds, res| k.davenport_each(solver, input, out, kinds, res).unwrap();
+    let reference = |m: &[T; 9]| davenport_reference(solver, m);
+    davenport_kernels_match(input, run, reference, label, kinds_seen);
+}
+
+/// Every kind in `kinds` was seen.
+fn assert_seen(kinds_seen: &std::collections::BTreeMap<&'static str, usize>, kinds: &[&str]) {
+    for kind in kinds {
+        assert!(
+            kinds_seen.get(kind).copied().unwrap_or(0) > 0,
+            "{kind}: {kinds_seen:?}"
+        );
     }
 }
 
@@ -363,7 +395,7 @@ fn davenport_matches_the_scalar_path_bit_for_bit() {
             m[4] = f64::NAN;
             input.push(m);
         }
-        davenport_kernels_match(&solver, &input, &format!("case {case}"), &mut kinds_seen);
+        davenport_matrices_match(&solver, &input, &format!("case {case}"), &mut kinds_seen);
         // The same inputs in f32, on f32 lanes.
         let axes32 = axes.map(|a| a.map(|x| x as f32));
         let solver32 = if case % 2 == 0 {
@@ -373,15 +405,10 @@ fn davenport_matches_the_scalar_path_bit_for_bit() {
         };
         let input32: Vec<[f32; 9]> = input.iter().map(|m| m.map(|x| x as f32)).collect();
         let label = format!("f32 case {case}");
-        davenport_kernels_match(&solver32, &input32, &label, &mut kinds_seen);
+        davenport_matrices_match(&solver32, &input32, &label, &mut kinds_seen);
     }
     eprintln!("davenport kinds: {kinds_seen:?}");
-    for kind in ["regular", "gimbal_lock", "invalid"] {
-        assert!(
-            kinds_seen.get(kind).copied().unwrap_or(0) > 0,
-            "{kind}: {kinds_seen:?}"
-        );
-    }
+    assert_seen(&kinds_seen, &["regular", "gimbal_lock", "invalid"]);
 }
 
 #[test]
@@ -435,65 +462,27 @@ fn davenport_quaternions_match_the_scalar_path_bit_for_bit() {
             } else {
                 input.clone()
             };
-            for k in kernels() {
-                let len = input.len();
-                let mut out = vec![[[0.0; 3]; 2]; len];
-                let mut kinds = vec![Kind::Regular; len];
-                let mut res = vec![0.0; len];
-                k.davenport_quaternions_each(
-                    &solver,
-                    &input,
-                    scalar_first,
-                    &mut out,
-                    &mut kinds,
-                    &mut res,
-                )
-                .unwrap();
-                for i in 0..len {
-                    let q = input[i];
-                    let [w, x, y, z] = if scalar_first {
-                        q
-                    } else {
-                        [q[3], q[0], q[1], q[2]]
-                    };
-                    let tol = solver.tolerances();
-                    match dual_euler::rotation::check_unit_quaternion(
-                        &Quaternion::new(w, x, y, z),
-                        tol,
-                    ) {
-                        Ok(u) => {
-                            let d = solver.decompose_quaternion(&u);
-                            let kind = d.kind();
-                            let (sets, r) = match d {
-                                Davenport::Regular { sets } => (sets, 0.0),
-                                Davenport::DoubleRoot { set } => ([set; 2], 0.0),
-                                Davenport::GimbalLock(l) => ([l.representative; 2], 0.0),
-                                Davenport::Unreachable { nearest, residual } => {
-                                    ([nearest; 2], residual)
-                                }
-                            };
-                            assert_eq!(kinds[i], kind, "case {case} {:?} {i}", k.isa());
-                            assert!(same_bits(&out[i], &sets), "case {case} {:?} {i}", k.isa());
-                            assert_eq!(res[i].to_bits(), r.to_bits());
-                            *kinds_seen.entry(kind.name()).or_insert(0) += 1;
-                        }
-                        Err(_) => {
-                            assert_eq!(kinds[i], Kind::Invalid, "case {case} {i}");
-                            assert!(res[i].is_nan());
-                            *kinds_seen.entry("invalid").or_insert(0) += 1;
-                        }
-                    }
-                }
-            }
+            let run: DavenportRun<'_, f64, [f64; 4]> = &|k, input, out, kinds, res| {
+                k.davenport_quaternions_each(&solver, input, scalar_first, out, kinds, res)
+                    .unwrap()
+            };
+            let reference = |q: &[f64; 4]| {
+                let [w, x, y, z] = if scalar_first {
+                    *q
+                } else {
+                    [q[3], q[0], q[1], q[2]]
+                };
+                let q = Quaternion::new(w, x, y, z);
+                let u =
+                    dual_euler::rotation::check_unit_quaternion(&q, solver.tolerances()).ok()?;
+                Some(davenport_parts(solver.decompose_quaternion(&u)))
+            };
+            let label = format!("quaternions case {case} {scalar_first}");
+            davenport_kernels_match(&input, run, reference, &label, &mut kinds_seen);
         }
     }
     eprintln!("davenport quaternion kinds: {kinds_seen:?}");
-    for kind in ["regular", "gimbal_lock", "invalid"] {
-        assert!(
-            kinds_seen.get(kind).copied().unwrap_or(0) > 0,
-            "{kind}: {kinds_seen:?}"
-        );
-    }
+    assert_seen(&kinds_seen, &["regular", "gimbal_lock", "invalid"]);
 }
 
 #[test]

@@ -308,7 +308,7 @@ fn euler_scalar<T: RealField + Copy>(
 
 /// `[w, x, y, z]` of a stored quaternion.
 #[inline(always)]
-fn wxyz<T: Copy>(q: &[T; 4], scalar_first: bool) -> [T; 4] {
+pub(super) fn wxyz<T: Copy>(q: &[T; 4], scalar_first: bool) -> [T; 4] {
     if scalar_first {
         *q
     } else {

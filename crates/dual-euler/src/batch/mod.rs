@@ -24,7 +24,7 @@ use crate::rotation::check_rotation_named;
 use crate::screw::Screw;
 use crate::three_c::{Joints, ThreeC};
 use crate::tolerance::Tolerances;
-use nalgebra::{Matrix3, Matrix4, RealField};
+use nalgebra::{Matrix3, Matrix4, Quaternion, RealField};
 
 pub use crate::outcome::Kind;
 pub use dispatch::{Isa, Kernels};
@@ -45,6 +45,18 @@ fn check_len(what: &'static str, expected: usize, got: usize) -> Result<()> {
             got,
         })
     }
+}
+
+/// The three outputs of a Davenport entry point have the input's length `n`.
+fn check_davenport_lens<T>(
+    n: usize,
+    out: &[[[T; 3]; 2]],
+    kinds: &[Kind],
+    residuals: &[T],
+) -> Result<()> {
+    check_len("out", n, out.len())?;
+    check_len("kinds", n, kinds.len())?;
+    check_len("residuals", n, residuals.len())
 }
 
 fn lengths(what: &[(&'static str, usize)], n: usize) -> BatchResult {
@@ -172,28 +184,24 @@ impl Kernels {
         kinds: &mut [Kind],
         residuals: &mut [T],
     ) -> Result<()> {
-        check_len("out", quaternions.len(), out.len())?;
-        check_len("kinds", quaternions.len(), kinds.len())?;
-        check_len("residuals", quaternions.len(), residuals.len())?;
+        check_davenport_lens(quaternions.len(), out, kinds, residuals)?;
         let tol = solver.tolerances();
         let to_rounding = T::default_epsilon() * nalgebra::convert(QUATERNION_TO_ROUNDING_ULPS);
         let nan: T = nalgebra::convert(f64::NAN);
         const BLOCK: usize = 4 * lanes::BLOCK;
         let mut matrices = [[T::zero(); 9]; BLOCK];
         let mut scalar = [false; BLOCK];
+        let mut units = [None; BLOCK];
         for (start, qs) in (0..).step_by(BLOCK).zip(quaternions.chunks(BLOCK)) {
             let n = qs.len();
             for (j, q) in qs.iter().enumerate() {
-                let [w, x, y, z] = if scalar_first {
-                    *q
-                } else {
-                    [q[3], q[0], q[1], q[2]]
-                };
-                let q = nalgebra::Quaternion::new(w, x, y, z);
-                let unit = crate::rotation::check_unit_quaternion(&q, tol);
-                scalar[j] = unit.is_ok() && (q.norm() - T::one()).abs() > to_rounding;
-                matrices[j] = match unit {
-                    Ok(u) if !scalar[j] => {
+                let [w, x, y, z] = lanes::wxyz(q, scalar_first);
+                let unit =
+                    crate::rotation::check_unit_quaternion(&Quaternion::new(w, x, y, z), tol);
+                units[j] = unit.ok();
+                scalar[j] = units[j].is_some_and(|u| (u.norm() - T::one()).abs() > to_rounding);
+                matrices[j] = match units[j] {
+                    Some(u) if !scalar[j] => {
                         let r = u.to_rotation_matrix();
                         core::array::from_fn(|k| r[(k / 3, k % 3)])
                     }
@@ -209,14 +217,9 @@ impl Kernels {
             );
             self.davenport(solver, &matrices[..n], o, k, r);
             for j in (0..n).filter(|&j| scalar[j]) {
-                let [w, x, y, z] = if scalar_first {
-                    qs[j]
-                } else {
-                    [qs[j][3], qs[j][0], qs[j][1], qs[j][2]]
-                };
-                let u =
-                    nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
-                (o[j], k[j], r[j]) = lanes::davenport_outcome(solver.decompose_quaternion(&u));
+                if let Some(u) = units[j] {
+                    (o[j], k[j], r[j]) = lanes::davenport_outcome(solver.decompose_quaternion(&u));
+                }
             }
         }
         Ok(())
@@ -263,9 +266,7 @@ impl Kernels {
         kinds: &mut [Kind],
         residuals: &mut [T],
     ) -> Result<()> {
-        check_len("out", rotations.len(), out.len())?;
-        check_len("kinds", rotations.len(), kinds.len())?;
-        check_len("residuals", rotations.len(), residuals.len())?;
+        check_davenport_lens(rotations.len(), out, kinds, residuals)?;
         self.davenport(solver, rotations, out, kinds, residuals);
         Ok(())
     }
