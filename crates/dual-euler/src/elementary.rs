@@ -30,9 +30,12 @@
 // 2. `atan(t) = A + atan(u)` with fdlibm's breakpoints: `t < 7/16`: `A = 0`, `u = num / den`;
 //    `7/16 <= t < 11/16`: `A = atan(1/2)`, `u = (2 num - den) / (2 den + num)`; `t >= 11/16`:
 //    `A = pi/4`, `u = (num - den) / (num + den)`. The numerators are exact (Sterbenz), so each
-//    region costs one division and `|u| <= 7/16`. The rounding of that division and of its
-//    denominator is corrected through the exact remainder (else up to 1.45 ulps where `t` is
-//    just above a power of two and `atan(t)` just below it).
+//    region costs one division and `|u| <= 7/16`. Where the result is `atan(u)` itself (the
+//    first region, `|y| <= |x|`, `x >= 0`), the rounding of that division is corrected through
+//    the exact remainder: there the result's ulp is `u`'s, and without it the error reaches 1.45
+//    ulps where `t` is just above a power of two and `atan(t)` just below it. Everywhere else
+//    the constant added (`atan(1/2)`, `pi/4`, `pi/2`, `pi`) makes the result's ulp at least
+//    twice `u`'s, and the division's rounding stays below a quarter of an ulp without it.
 // 3. `atan(u) = u + u z P(z)`, `z = u^2`, with `P` a polynomial fitted to
 //    `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]` (Chebyshev fit by mpmath, see
 //    `crates/elementary-accuracy/fit.py`).
@@ -180,22 +183,38 @@ fn recip32(d: f32) -> f32 {
     inv * (2.0 - d * inv)
 }
 
-/// `P(z)` in `f64`, Horner from the top coefficient.
+/// `P(z)` in `f64` by Estrin's scheme: pairs `c_k + c_(k+1) z` combined with `z^2`, `z^4`,
+/// `z^8`, four levels of dependent operations where Horner has twenty. A decomposition's
+/// `atan2` calls are a dependency chain (the matrix, `sqrt`, `atan2`, the angles), so its
+/// latency, not the count of operations (the same), is what scalar code waits for: the scalar
+/// ZXZ decomposition took 12% less time with it (BENCHMARKS.md, "The library's own `atan2`").
+/// Its rounding differs from Horner's only far below the result's (`P` enters as `u^3 P`,
+/// `|u^3 P| <= 0.03 |u|`).
 #[inline(always)]
 fn poly64(z: f64) -> f64 {
-    let mut p = P64[10];
-    let mut k = 10;
-    while k > 0 {
-        k -= 1;
-        p = p * z + P64[k];
-    }
-    p
+    let c = &P64;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let z8 = z4 * z4;
+    let p01 = c[0] + c[1] * z;
+    let p23 = c[2] + c[3] * z;
+    let p45 = c[4] + c[5] * z;
+    let p67 = c[6] + c[7] * z;
+    let p89 = c[8] + c[9] * z;
+    let p03 = p01 + p23 * z2;
+    let p47 = p45 + p67 * z2;
+    let p8a = p89 + c[10] * z2;
+    (p03 + p47 * z4) + p8a * z8
 }
 
-/// `P(z)` in `f32`, Horner from the top coefficient.
+/// `P(z)` in `f32` by Estrin's scheme (as [`poly64`]): three levels where Horner has eight.
 #[inline(always)]
 fn poly32(z: f32) -> f32 {
-    (((P32[4] * z + P32[3]) * z + P32[2]) * z + P32[1]) * z + P32[0]
+    let c = &P32;
+    let z2 = z * z;
+    let p01 = c[0] + c[1] * z;
+    let p23 = c[2] + c[3] * z;
+    (p01 + p23 * z2) + c[4] * (z2 * z2)
 }
 
 /// `K = base + s A` as a double word `(k_hi, k_lo)`: a fast two-sum (`|base| >= |A|` or
@@ -303,10 +322,11 @@ fn atan2f_cold(y: f32, x: f32) -> f32 {
 /// `atan(t) = A + atan(u)` with fdlibm's breakpoints (`A` = 0, `atan(1/2)` or `pi/4` for
 /// `t < 7/16`, `< 11/16`, `<= 1`; `u = num/den`, `(2 num - den)/(2 den + num)` or
 /// `(num - den)/(num + den)`, one division, `|u| <= 7/16`); `atan(u) = u + u z P(z)`, `z = u^2`,
-/// the rounding of the division and of its denominator corrected through the exact remainder
-/// `n - u d` (operands split at half their bits, no FMA); `P` of degree 10, our own Chebyshev fit (mpmath `chebyfit` of
-/// `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]`, relative error 2^-55.4 with the
-/// coefficients rounded; `crates/elementary-accuracy/fit.py`); the quadrant
+/// where the result is `atan(u)` itself (`|y| <= |x|`, `x >= 0`, first region) the rounding of
+/// the division corrected through the exact remainder `n - u d` (operands split at half their
+/// bits, no FMA); `P` of degree 10 evaluated by Estrin's scheme, our own Chebyshev fit (mpmath
+/// `chebyfit` of `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]`, relative error 2^-55.4
+/// with the coefficients rounded; `crates/elementary-accuracy/fit.py`); the quadrant
 /// (`pi/2 - ..`, `pi - ..`) added with double-word constants; the sign of `y` copied last.
 /// Branch-free and without FMA: the same bits on every instruction set ([module docs](self)).
 ///
@@ -344,7 +364,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 
     let half = num > 0.4375 * den;
     let one = num > 0.6875 * den;
-    // n = c - e exactly (Sterbenz), d = a + b rounded; d_err = (a + b) - d exactly.
+    // n = c - e exactly (Sterbenz), d = a + b rounded.
     let twice = half && !one;
     let c = if twice { 2.0 * num } else { num };
     let a = if twice { 2.0 * den } else { den };
@@ -352,19 +372,23 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let b = if half { num } else { 0.0 };
     let n = c - e;
     let d = a + b;
-    let d_err = b - (d - a);
     let u = n / d;
-    // The rounding of the division and of d, as a correction du to u: the exact quotient is
-    // u + (rem - u d_err) / d with rem = n - u d.
-    let du = (remainder64(n, u, d) - u * d_err) * recip64(d);
-    // Below this, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
-    // above) the split products cannot underflow above it.
-    let du = if u.abs() < 1e-12 { 0.0 } else { du };
+    let x_neg = x.is_sign_negative();
+    // Where the result is atan(u) itself (the first region, not swapped, x >= 0; there n = num
+    // and d = den exactly), the rounding of the division as a correction du to u: the exact
+    // quotient is u + rem / d with rem = n - u d. Elsewhere the result's ulp is at least twice
+    // u's (method, step 2). Below |u| = 1e-12, atan(u) = u (1 - u^2/3) leaves nothing to
+    // correct, and (with the scaling above) the split products cannot underflow above it.
+    let du = remainder64(n, u, d) * recip64(d);
+    let du = if half || swap || x_neg || u.abs() < 1e-12 {
+        0.0
+    } else {
+        du
+    };
     let z = u * u;
     let tail = u * (z * poly64(z));
 
     // result = K + s atan(u), K = base + s A, s = -1 iff exactly one of (swap, x < 0).
-    let x_neg = x.is_sign_negative();
     let s = if swap != x_neg { -1.0 } else { 1.0 };
     let a_hi = if one {
         PI_4_HI
@@ -403,8 +427,8 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// real branches, so that only the work of the input's region is done. The rare inputs (NaN,
 /// zeros, infinities, and a larger operand beyond `[1e-270, 1e270]`, where [`atan2`] scales)
 /// leave at once for [`atan2`] itself, out of line; on the others one of the three reductions
-/// is computed, the polynomial once, and the remainder correction is skipped where [`atan2`]
-/// discards it (`|u| < 1e-12`). The arithmetic of each region is [`atan2`]'s, operation for
+/// is computed, the polynomial once, and the remainder correction only where [`atan2`] keeps
+/// it (the result `atan(u)` itself, `|u| >= 1e-12`). The arithmetic of each region is [`atan2`]'s, operation for
 /// operation (the helpers of this module, shared by both), and the quadrant's double-word
 /// constant is read from a table that the same operations compute at compile time. About 100
 /// instructions per call against [`atan2`]'s 160 and glibc's 146 (BENCHMARKS.md, "The
@@ -432,34 +456,14 @@ pub fn atan2_scalar(y: f64, x: f64) -> f64 {
         return atan2_cold(y, x);
     }
     let (region, u, du) = if num > 0.6875 * den {
-        let n = num - den;
-        let d = den + num;
-        let d_err = num - (d - den);
-        let u = n / d;
-        // u <= 0 here (num <= den), so u > -1e-12 is |u| < 1e-12.
-        let du = if u > -1e-12 {
-            0.0
-        } else {
-            (remainder64(n, u, d) - u * d_err) * recip64(d)
-        };
-        (2, u, du)
+        // atan2's n and d of the region; no correction outside the first (see there).
+        (2, (num - den) / (den + num), 0.0)
     } else if num > 0.4375 * den {
-        let n = 2.0 * num - den;
-        let a = 2.0 * den;
-        let d = a + num;
-        let d_err = num - (d - a);
-        let u = n / d;
-        let du = if u.abs() < 1e-12 {
-            0.0
-        } else {
-            (remainder64(n, u, d) - u * d_err) * recip64(d)
-        };
-        (1, u, du)
+        (1, (2.0 * num - den) / (2.0 * den + num), 0.0)
     } else {
-        // atan2's n = num - 0 = num, d = den + 0 = den, d_err = +0 and u d_err = +0 (u >= 0),
-        // so rem - u d_err = rem: the same bits.
+        // atan2's n = num - 0 = num and d = den + 0 = den: the same bits.
         let u = num / den;
-        let du = if u < 1e-12 {
+        let du = if swap || x.is_sign_negative() || u < 1e-12 {
             0.0
         } else {
             remainder64(num, u, den) * recip64(den)
@@ -507,7 +511,7 @@ pub fn atan2f(y: f32, x: f32) -> f32 {
 
     let half = num > 0.4375 * den;
     let one = num > 0.6875 * den;
-    // n = c - e exactly (Sterbenz), d = a + b rounded; d_err = (a + b) - d exactly.
+    // n = c - e exactly (Sterbenz), d = a + b rounded.
     let twice = half && !one;
     let c = if twice { 2.0 * num } else { num };
     let a = if twice { 2.0 * den } else { den };
@@ -515,17 +519,20 @@ pub fn atan2f(y: f32, x: f32) -> f32 {
     let b = if half { num } else { 0.0 };
     let n = c - e;
     let d = a + b;
-    let d_err = b - (d - a);
     let u = n / d;
-    // The rounding of the division and of d, as a correction du to u (as in `atan2`).
-    let du = (remainder32(n, u, d) - u * d_err) * recip32(d);
-    // Below this, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
+    let x_neg = x.is_sign_negative();
+    // The division's correction where the result is atan(u) itself (as in `atan2`). Below
+    // |u| = 1e-4, atan(u) = u (1 - u^2/3) leaves nothing to correct, and (with the scaling
     // above) the split products cannot underflow above it.
-    let du = if u.abs() < 1e-4 { 0.0 } else { du };
+    let du = remainder32(n, u, d) * recip32(d);
+    let du = if half || swap || x_neg || u.abs() < 1e-4 {
+        0.0
+    } else {
+        du
+    };
     let z = u * u;
     let tail = u * (z * poly32(z));
 
-    let x_neg = x.is_sign_negative();
     let s = if swap != x_neg { -1.0 } else { 1.0 };
     let a_hi = if one {
         PI_4_HI_F
@@ -584,33 +591,14 @@ pub fn atan2f_scalar(y: f32, x: f32) -> f32 {
         return atan2f_cold(y, x);
     }
     let (region, u, du) = if num > 0.6875 * den {
-        let n = num - den;
-        let d = den + num;
-        let d_err = num - (d - den);
-        let u = n / d;
-        // u <= 0 here (num <= den), so u > -1e-4 is |u| < 1e-4.
-        let du = if u > -1e-4 {
-            0.0
-        } else {
-            (remainder32(n, u, d) - u * d_err) * recip32(d)
-        };
-        (2, u, du)
+        // atan2's n and d of the region; no correction outside the first (see there).
+        (2, (num - den) / (den + num), 0.0)
     } else if num > 0.4375 * den {
-        let n = 2.0 * num - den;
-        let a = 2.0 * den;
-        let d = a + num;
-        let d_err = num - (d - a);
-        let u = n / d;
-        let du = if u.abs() < 1e-4 {
-            0.0
-        } else {
-            (remainder32(n, u, d) - u * d_err) * recip32(d)
-        };
-        (1, u, du)
+        (1, (2.0 * num - den) / (2.0 * den + num), 0.0)
     } else {
-        // As in atan2_scalar: d_err = +0, so rem - u d_err = rem.
+        // atan2's n = num - 0 = num and d = den + 0 = den: the same bits.
         let u = num / den;
-        let du = if u < 1e-4 {
+        let du = if swap || x.is_sign_negative() || u < 1e-4 {
             0.0
         } else {
             remainder32(num, u, den) * recip32(den)
