@@ -390,6 +390,63 @@ fn b_stepped_toward_zero() {
     }
 }
 
+/// The largest wrapped angle difference between two angle triples.
+fn angle_gap(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).fold(0.0, |m, i| {
+        let d = (a[i] - b[i]).rem_euclid(std::f64::consts::TAU);
+        m.max(d.min(std::f64::consts::TAU - d))
+    })
+}
+
+#[test]
+fn both_roots_next_to_the_fold_are_kept_apart() {
+    // 1e-9..1e-6 from the coplanar configuration the orientation's two sets are still apart
+    // (by more than the 1e-6 at which the solver takes them for one double root), and each is
+    // exact with its own slides, some long. The polish of all six variables could carry one
+    // set to the other's root: a regular answer holding one root twice (before `unmerge`:
+    // 6 of 816 regular answers of 2000 cases built as ACCURACY.md's boundary family, and here
+    // a first failure at 3.7e-7 from the fold). Every regular answer's sets must be at least
+    // half as far apart as the orientation's.
+    let mut rng = rng(36);
+    let (mut regular, mut checked) = (0, 0);
+    for case in 0..3000 {
+        let lines = random_lines(&mut rng);
+        let n = lines.map(|l| l.direction().into_inner());
+        let solver = GeneralizedDualSolver::new(lines).unwrap();
+        let davenport = DavenportSolver::new(n).unwrap();
+        let mut known = [0; 3].map(|_| random_screw(&mut rng));
+        let off = 10f64.powf(rng.random_range(-9.0..-6.0));
+        let sign = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+        known[1].angle = coplanar_a2(&n) + sign * off;
+        let m = product(&lines, known);
+        let t = iso(&m);
+        let out = solver.decompose(&t);
+        assert!(out.is_reachable(), "case {case}: {out:?}");
+        for set in out.sets() {
+            let res = motion_residual(&solver.compose(*set), &t);
+            assert!(solver.is_exact(res, &t), "case {case}: {res:e} {set:?}");
+        }
+        let Davenport::Regular { sets: orientation } = davenport.decompose(&t.rotation.into())
+        else {
+            continue;
+        };
+        let apart = angle_gap(orientation[0], orientation[1]);
+        if let GeneralizedDual::Regular { sets } = out {
+            regular += 1;
+            if apart >= 1e-6 {
+                checked += 1;
+                let gap = angle_gap(sets[0].map(|s| s.angle), sets[1].map(|s| s.angle));
+                assert!(
+                    2.0 * gap >= apart,
+                    "case {case}, {off:e} off the fold: sets {gap:e} apart, orientation {apart:e}: {sets:?}"
+                );
+            }
+        }
+    }
+    println!("{regular} regular answers, {checked} with the orientation's sets apart");
+    assert!(checked > 500, "{checked}");
+}
+
 #[test]
 fn gimbal_lock_fixes_the_angle_split_by_the_translation() {
     let mut rng = rng(35);

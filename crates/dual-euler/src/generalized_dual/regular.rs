@@ -130,7 +130,40 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
                 (p, judge.residual(&p))
             };
         }
+        let (out, res) = self.unmerge(t, &sets, out, res, judge);
         GeneralizedDual::pair(out, res, judge)
+    }
+
+    /// Two polished sets that ran to one root. Next to the reachability boundary (the joint
+    /// axes nearly coplanar at both orientation sets, further apart than `SET_GAP`) the polish
+    /// of all six variables can carry one set's angles to the other's root, away from its own
+    /// exact orientation: the answer then held one root twice and lost the other (6 of 816
+    /// regular answers in 2000 cases built as ACCURACY.md's boundary family, 1e-8 to 3e-8 from
+    /// the fold; `tests/generalized_dual.rs` finds them up to 4e-7). The set that moved
+    /// is replaced by its own angles with the slide system's full solve (every singular value),
+    /// unpolished, and judged like every other: exact, the answer is regular with both roots;
+    /// not, it is single with that set as the other root.
+    fn unmerge(
+        &self,
+        t: &Isometry3<T>,
+        sets: &[[T; 3]; 2],
+        mut out: [[Screw<T>; 3]; 2],
+        mut res: [T; 2],
+        judge: &impl Judge<T>,
+    ) -> ([[Screw<T>; 3]; 2], [T; 2]) {
+        // Merged: the two answers closer than half the gap between their own orientations.
+        let angles = |s: &[Screw<T>; 3]| s.map(|x| x.angle);
+        let two: T = nalgebra::convert(2.0);
+        let (found, given) = (angles(&out[0]), angles(&out[1]));
+        if two * set_gap(&found, &given) >= set_gap(&sets[0], &sets[1]) {
+            return (out, res);
+        }
+        let k = usize::from(set_gap(&given, &sets[1]) > set_gap(&found, &sets[0]));
+        let sys = self.slide_system(t, &sets[k]);
+        let (d, _, _) = min_norm(&sys.m, &sys.r, T::default_epsilon());
+        out[k] = core::array::from_fn(|i| Screw::new(sets[k][i], d[i]));
+        res[k] = judge.residual(&out[k]);
+        (out, res)
     }
 
     /// What the transference needs of the dual ZXZ angles `(beta_1, gamma_1, delta_1)` of
