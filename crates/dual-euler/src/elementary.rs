@@ -35,7 +35,10 @@
 //    the exact remainder: there the result's ulp is `u`'s, and without it the error reaches 1.45
 //    ulps where `t` is just above a power of two and `atan(t)` just below it. Everywhere else
 //    the constant added (`atan(1/2)`, `pi/4`, `pi/2`, `pi`) makes the result's ulp at least
-//    twice `u`'s, and the division's rounding stays below a quarter of an ulp without it.
+//    four times `u`'s (region 1: `u <= 0.14` where the result is above 1/2, `u < 0.038` below;
+//    region 2: `|u| <= 0.19`, result above 0.6; swapped or `x < 0`: result above 1.1), so the
+//    division's rounding and that of `d` (together under 1.5 ulps of `u`) stay under 3/8 of an
+//    ulp without it.
 // 3. `atan(u) = u + u z P(z)`, `z = u^2`, with `P` a polynomial fitted to
 //    `(atan(sqrt z) - sqrt z) / z^(3/2)` on `[0, (7/16)^2]` (Chebyshev fit by mpmath, see
 //    `crates/elementary-accuracy/fit.py`).
@@ -337,7 +340,7 @@ fn atan2f_cold(y: f32, x: f32) -> f32 {
 /// either input is NaN; subnormal inputs and results are computed, not flushed.
 ///
 /// **Accuracy**: within 1 ulp of the correctly rounded result on every input measured; largest
-/// error 0.81 ulp against `atan2l` (x87, 64-bit), over 5 x 10^8 inputs (five families of 10^8:
+/// error 0.88 ulp against `atan2l` (x87, 64-bit), over 5 x 10^8 inputs (five families of 10^8:
 /// the unit circle, log-uniform operands with subnormals, near the axes, near `|y| = |x|`, tiny
 /// and huge ratios) plus 900 special pairs (ACCURACY.md, "Elementary functions":
 /// `cargo run --release -p elementary-accuracy -- 1e8`).
@@ -376,8 +379,8 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let x_neg = x.is_sign_negative();
     // Where the result is atan(u) itself (the first region, not swapped, x >= 0; there n = num
     // and d = den exactly), the rounding of the division as a correction du to u: the exact
-    // quotient is u + rem / d with rem = n - u d. Elsewhere the result's ulp is at least twice
-    // u's (method, step 2). Below |u| = 1e-12, atan(u) = u (1 - u^2/3) leaves nothing to
+    // quotient is u + rem / d with rem = n - u d. Elsewhere the result's ulp is at least four
+    // times u's (method, step 2). Below |u| = 1e-12, atan(u) = u (1 - u^2/3) leaves nothing to
     // correct, and (with the scaling above) the split products cannot underflow above it.
     let du = remainder64(n, u, d) * recip64(d);
     let du = if half || swap || x_neg || u.abs() < 1e-12 {
@@ -486,7 +489,7 @@ pub fn atan2_scalar(y: f64, x: f64) -> f64 {
 /// [`atan2`].
 ///
 /// **Accuracy**: within 1 `f32` ulp of the correctly rounded result on every input measured;
-/// largest error 0.75 ulp against `f64` libm `atan2`, over 5 x 10^8 inputs (the five families
+/// largest error 0.88 ulp against `f64` libm `atan2`, over 5 x 10^8 inputs (the five families
 /// of [`atan2`]) plus 900 special pairs (ACCURACY.md, "Elementary functions":
 /// `cargo run --release -p elementary-accuracy -- 1e8`).
 ///
