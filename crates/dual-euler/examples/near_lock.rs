@@ -26,9 +26,9 @@ fn main() {
         .unwrap_or(10_000);
     let mut g = StdRng::seed_from_u64(13);
     println!(
-        "| family | cases | unreachable | missing the generating solution | not exact | largest residual | kinds |"
+        "| family | cases | unreachable | missing the generating solution | not exact | one root twice | largest residual | kinds |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     near_lock::davenport(n, &mut g).line("davenport");
     near_lock::screw(n, true, &mut g).line("screw / line 3 parallel to line 1");
     near_lock::screw(n, false, &mut g).line("screw / general lock geometry");

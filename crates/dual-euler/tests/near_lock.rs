@@ -25,6 +25,10 @@ fn assert_clean(t: &near_lock::Tally, family: &str, must: &[&str]) {
         t.kinds
     );
     assert_eq!(t.not_exact, 0, "{family}: a returned solution is not exact");
+    assert_eq!(
+        t.doubled, 0,
+        "{family}: a regular answer holds one root twice"
+    );
     for k in must {
         assert!(
             t.kinds.get(k).copied().unwrap_or(0) > 0,

@@ -134,12 +134,15 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         GeneralizedDual::pair(out, res, judge)
     }
 
-    /// Two polished sets that ran to one root. Next to the reachability boundary (the joint
-    /// axes nearly coplanar at both orientation sets, further apart than `SET_GAP`) the polish
-    /// of all six variables can carry one set's angles to the other's root, away from its own
-    /// exact orientation: the answer then held one root twice and lost the other (6 of 816
+    /// Two polished sets that ran to one root: closer than `SET_GAP` while their orientation
+    /// sets are not. Next to the reachability boundary (the joint axes nearly coplanar at both
+    /// orientation sets) the polish of all six variables can carry one set's angles to the
+    /// other's root, away from its own exact orientation: the answer then held one root twice
+    /// and lost the other (6 of 816
     /// regular answers in 2000 cases built as ACCURACY.md's boundary family, 1e-8 to 3e-8 from
-    /// the fold; `tests/generalized_dual.rs` finds them up to 4e-7). The set that moved
+    /// the fold; `tests/generalized_dual.rs` finds them up to 4e-7). Next to a lock it happens
+    /// too, where the far root's polish runs to the near one (209 of the 30000 screw and 3C
+    /// cases of `examples/near_lock`). The set that moved
     /// is replaced by its own angles with the slide system's full solve (every singular value),
     /// unpolished, and judged like every other: exact, the answer is regular with both roots;
     /// not, it is single with that set as the other root.
@@ -151,11 +154,14 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         mut res: [T; 2],
         judge: &impl Judge<T>,
     ) -> ([[Screw<T>; 3]; 2], [T; 2]) {
-        // Merged: the two answers closer than half the gap between their own orientations.
+        // Merged: the two answers one root (closer than `SET_GAP`, where the solver takes two
+        // sets for one) while their orientations are not. Not a fraction of the orientations'
+        // gap: next to a lock the translation moves `a1` and `a3` far along the lock's family
+        // (1.5 rad of the orientations' pi), and both roots are exact and distinct there.
         let angles = |s: &[Screw<T>; 3]| s.map(|x| x.angle);
-        let two: T = nalgebra::convert(2.0);
+        let one_root = |x: &[T; 3], y: &[T; 3]| set_gap(x, y) < nalgebra::convert(SET_GAP);
         let (found, given) = (angles(&out[0]), angles(&out[1]));
-        if two * set_gap(&found, &given) >= set_gap(&sets[0], &sets[1]) {
+        if !one_root(&found, &given) || one_root(&sets[0], &sets[1]) {
             return (out, res);
         }
         let k = usize::from(set_gap(&given, &sets[1]) > set_gap(&found, &sets[0]));

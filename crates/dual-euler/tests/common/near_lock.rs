@@ -55,6 +55,9 @@ pub struct Tally {
     pub unreachable: usize,
     pub missing: usize,
     pub not_exact: usize,
+    /// Regular answers whose two sets are one root (within `1e-6`, the solver's own gap for
+    /// one double root): one root held twice, the other lost.
+    pub doubled: usize,
     pub worst: f64,
     pub cases: usize,
 }
@@ -63,11 +66,12 @@ impl Tally {
     pub fn line(&self, name: &str) {
         let kinds: Vec<String> = self.kinds.iter().map(|(k, v)| format!("{k} {v}")).collect();
         println!(
-            "| {name} | {} | {} | {} | {} | {:.1e} | {} |",
+            "| {name} | {} | {} | {} | {} | {} | {:.1e} | {} |",
             self.cases,
             self.unreachable,
             self.missing,
             self.not_exact,
+            self.doubled,
             self.worst,
             kinds.join(", ")
         );
@@ -157,6 +161,11 @@ fn judge_dual(
     }
     if let GeneralizedDual::GimbalLock(lock) = out {
         found |= lock_holds(lock, known, scale);
+    }
+    if let GeneralizedDual::Regular { sets } = out
+        && (0..3).all(|i| dist(sets[0][i].angle, sets[1][i].angle) < 1e-6)
+    {
+        t.doubled += 1;
     }
     if !found {
         t.missing += 1;
