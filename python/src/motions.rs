@@ -8,7 +8,7 @@ use crate::{
     Real, Units, by_dtype, combination_code, cv, finite, flag, lines, matrix4, nan, rows, same_len,
     store_matrix4, tolerances, typed, value_error,
 };
-use dual_euler::continuity::follow_dual;
+use dual_euler::continuity::{first_dual, follow_dual};
 use dual_euler::euler::Combination;
 use dual_euler::generalized_dual::GeneralizedDual;
 use dual_euler::nearest::{PoseFit, PoseMetric};
@@ -640,10 +640,7 @@ fn follow_screw_t<'py, T: Real>(
             let g = solver.decompose_matrix(&matrix4(&t[i]))?;
             let s = match prev {
                 Some(p) => follow_dual(unpack(&p), &g),
-                None => match &g {
-                    GeneralizedDual::Unreachable { nearest, .. } => *nearest,
-                    other => other.sets()[0],
-                },
+                None => first_dual(&g),
             };
             Ok((pack(&s), g.kind() as u8, true))
         },

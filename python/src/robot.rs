@@ -12,7 +12,7 @@ use crate::{
     Real, Units, by_dtype, cv, flag, matrix4, nan, rows, same_len, store_matrix4, tolerances,
     typed, value_error,
 };
-use dual_euler::continuity::follow_three_c;
+use dual_euler::continuity::{first_three_c, follow_three_c};
 use dual_euler::nearest::PoseMetric;
 use dual_euler::screw::check_rigid;
 use dual_euler::three_c::{Checked, JointLimit, Joints, Link, ThreeC as Robot, Variable};
@@ -315,12 +315,14 @@ fn follow_t<'py, T: Scalar>(
         seed,
         |i, prev: Option<[T; 7]>| {
             let ik = robot.inverse_matrix(&matrix4(&p[i]))?;
-            let seed = match prev {
-                Some(q) => joints([q[0], q[1], q[2]], [q[3], q[4], q[5]]),
-                None => ik.accepted().next().copied().unwrap_or(Joints::zero()),
+            let next = match prev {
+                Some(q) => {
+                    follow_three_c(robot, &joints([q[0], q[1], q[2]], [q[3], q[4], q[5]]), &ik)
+                }
+                None => first_three_c(robot, &ik),
             };
             let kind = ik.outcome.kind() as u8;
-            Ok(match follow_three_c(robot, &seed, &ik) {
+            Ok(match next {
                 Some(j) => {
                     let (a, s) = (j.angles, j.slides);
                     ([a[0], a[1], a[2], s[0], s[1], s[2], one], kind, true)

@@ -8,7 +8,7 @@ use crate::{
     three_vectors, tolerances, typed, unit_axes, value_error,
 };
 use dual_euler::batch::{self, Kind};
-use dual_euler::continuity::{follow_davenport, follow_euler};
+use dual_euler::continuity::{first_davenport, first_euler, follow_davenport, follow_euler};
 use dual_euler::euler::{Combination, EulerAngles, Frame};
 use dual_euler::rates::{AngleRates, angle_rates as lib_angle_rates, angular_velocity as lib_av};
 use dual_euler::{Convention, Davenport, DavenportSolver, Error, RateKind, Tolerances};
@@ -771,7 +771,7 @@ fn follow_euler_t<'py, T: Real>(
             let e = decompose_euler(conv, &rots, i, &tol)?;
             let a = match prev {
                 Some(p) => follow_euler(p, &e),
-                None => e.primary(),
+                None => first_euler(&e),
             };
             Ok((a, e.kind() as u8, true))
         },
@@ -840,7 +840,7 @@ fn follow_davenport_t<'py, T: Real>(
             let d = decompose_davenport(&s, &rots, i)?;
             let a = match prev {
                 Some(p) => follow_davenport(p, &d),
-                None => davenport_parts(&d).0.0[0],
+                None => first_davenport(&d),
             };
             Ok((a, d.kind() as u8, true))
         },

@@ -24,12 +24,15 @@
 //! with kind `invalid` and empty values, its message goes to standard error, and the run goes on;
 //! a robot pose with no solution within the joint limits gets kind `outside_limits`.
 
-use dual_euler::continuity::{follow_davenport, follow_dual, follow_euler, follow_three_c};
+use dual_euler::continuity::{
+    first_davenport, first_dual, first_euler, first_three_c, follow_davenport, follow_dual,
+    follow_euler, follow_three_c,
+};
 use dual_euler::generalized_dual::GeneralizedDual;
 use dual_euler::rotation::check_unit_quaternion;
 use dual_euler::screw::{Screw, check_rigid};
-use dual_euler::three_c::{Checked, Joints};
-use dual_euler::{Convention, Davenport, DavenportSolver, GeneralizedDualSolver, Kind, ThreeC};
+use dual_euler::three_c::Joints;
+use dual_euler::{Convention, DavenportSolver, GeneralizedDualSolver, Kind, ThreeC};
 use nalgebra::{Matrix3, Matrix4, Quaternion};
 
 /// What each pose is decomposed into.
@@ -214,7 +217,7 @@ impl Follower {
                     .map_err(|e| e.to_string())?;
                 let angles = match prev_angles {
                     Some(p) => follow_euler(p, &e),
-                    None => e.primary(),
+                    None => first_euler(&e),
                 };
                 let kind = RowKind::Outcome(e.kind());
                 self.prev = Some(Previous::Angles(angles));
@@ -230,14 +233,9 @@ impl Follower {
                 let d = solver
                     .decompose_matrix(&rotation)
                     .map_err(|e| e.to_string())?;
-                let first = match &d {
-                    Davenport::GimbalLock(l) => l.representative,
-                    Davenport::Unreachable { nearest, .. } => *nearest,
-                    other => other.sets().first().copied().unwrap_or([f64::NAN; 3]),
-                };
                 let angles = match prev_angles {
                     Some(p) => follow_davenport(p, &d),
-                    None => first,
+                    None => first_davenport(&d),
                 };
                 let (kind, residual) = (RowKind::Outcome(d.kind()), d.unreachable_residual());
                 self.prev = Some(Previous::Angles(angles));
@@ -263,18 +261,7 @@ impl Follower {
                 // Within the joint limits, angles in the joint ranges (the library's rule).
                 let next = match &prev {
                     Some(p) => follow_three_c(robot, p, &ik),
-                    None => match &ik.outcome {
-                        GeneralizedDual::Unreachable { nearest, .. } => {
-                            match robot.check(&Joints {
-                                angles: nearest.map(|s| s.angle),
-                                slides: nearest.map(|s| s.slide),
-                            }) {
-                                Checked::Accepted(j) => Some(j),
-                                Checked::Dropped { .. } => None,
-                            }
-                        }
-                        _ => ik.accepted().next().copied(),
-                    },
+                    None => first_three_c(robot, &ik),
                 };
                 let (kind, residual) = kind_of_dual(&ik.outcome);
                 match next {
@@ -304,17 +291,9 @@ impl Follower {
     }
 
     fn dual_row(&mut self, t: f64, prev: Option<[Screw<f64>; 3]>, d: &GeneralizedDual<f64>) -> Row {
-        let first = match d {
-            GeneralizedDual::Unreachable { nearest, .. } => *nearest,
-            other => other
-                .sets()
-                .first()
-                .copied()
-                .unwrap_or([Screw::new(f64::NAN, f64::NAN); 3]),
-        };
         let s = match prev {
             Some(p) => follow_dual(p, d),
-            None => first,
+            None => first_dual(d),
         };
         self.prev = Some(Previous::Screws(s));
         let (kind, residual) = kind_of_dual(d);

@@ -6,6 +6,10 @@
 //! not determined (singular slide systems at a double root, `d1 + s d3` at a gimbal lock) the
 //! member of the family with the slides nearest the previous frame's is taken.
 //!
+//! A trajectory's first frame has no previous frame to follow: [`first_euler`],
+//! [`first_davenport`], [`first_dual`] and [`first_three_c`] choose its answer, the same in
+//! the CLI's `series` and the Python followers.
+//!
 //! Distances are the largest per-angle difference. Unwrapping moves each angle by a multiple
 //! of `2 pi` onto the value nearest the previous one, so the output is continuous but no longer
 //! wrapped to `(-pi, pi]`.
@@ -57,6 +61,50 @@ pub fn lock_member<T: RealField + Copy>(prev: [T; 3], lock: &GimbalLock<T>) -> [
     let third = prev[2] + s * gap * half;
     let first = prev[0] + gap * half;
     [first, unwrap_angle(prev[1], lock.representative[1]), third]
+}
+
+/// The standard Euler angles of a trajectory's first frame: the primary set, or the lock's
+/// representative ([`EulerAngles::primary`]).
+pub fn first_euler<T: RealField + Copy>(first: &EulerAngles<T>) -> [T; 3] {
+    first.primary()
+}
+
+/// The generalized Euler angles of a trajectory's first frame: the first set, the double root,
+/// the lock's representative, or an unreachable frame's nearest set.
+pub fn first_davenport<T: RealField + Copy>(first: &Davenport<T>) -> [T; 3] {
+    match first {
+        Davenport::Regular { sets } => sets[0],
+        Davenport::DoubleRoot { set } => *set,
+        Davenport::GimbalLock(lock) => lock.representative,
+        Davenport::Unreachable { nearest, .. } => *nearest,
+    }
+}
+
+/// The screws of a trajectory's first frame: the first set (of a lock family, its first
+/// member), or an unreachable frame's nearest set.
+pub fn first_dual<T: RealField + Copy>(first: &GeneralizedDual<T>) -> [Screw<T>; 3] {
+    match first {
+        GeneralizedDual::Regular { sets } => sets[0],
+        GeneralizedDual::Single { set, .. } | GeneralizedDual::DoubleRoot { set, .. } => *set,
+        GeneralizedDual::GimbalLock(lock) => lock.sets[0],
+        GeneralizedDual::Unreachable { nearest, .. } => *nearest,
+    }
+}
+
+/// The joint values of a 3C trajectory's first frame: the first solution accepted within the
+/// joint limits; for an unreachable pose its nearest solution, checked against the limits as a
+/// solution is ([`ThreeC::check`]). `None` when none is within the limits.
+pub fn first_three_c<T: RealField + Copy>(robot: &ThreeC<T>, ik: &Inverse<T>) -> Option<Joints<T>> {
+    match &ik.outcome {
+        GeneralizedDual::Unreachable { nearest, .. } => match robot.check(&Joints {
+            angles: nearest.map(|s| s.angle),
+            slides: nearest.map(|s| s.slide),
+        }) {
+            Checked::Accepted(j) => Some(j),
+            Checked::Dropped { .. } => None,
+        },
+        _ => ik.accepted().next().copied(),
+    }
 }
 
 /// The standard Euler angles of the next frame nearest `prev` (either set, or the lock member).

@@ -251,3 +251,74 @@ fn drop_reasons_are_in_the_robots_units() {
         "{reasons:?}"
     );
 }
+
+#[test]
+fn the_first_frame_of_a_trajectory_is_within_the_limits() {
+    use dual_euler::continuity::first_three_c;
+    use dual_euler::generalized_dual::GeneralizedDual;
+    use nalgebra::{Translation3, UnitQuaternion, Vector3};
+    // A reachable pose with two roots: the first accepted (without limits), the one within the
+    // limits, or none.
+    let robot = paper_robot();
+    let known = Joints {
+        angles: [deg(43.0), deg(-75.0), deg(120.0)],
+        slides: [10.0, 20.0, 30.0],
+    };
+    let pose = robot.forward(&known);
+    for (range, expect) in [
+        (None, None),
+        (Some([0.0, 100.0]), Some(43.0)),
+        (Some([300.0, 310.0]), None),
+    ] {
+        let limited = match range {
+            Some(r) => robot.with_limits(theta1_limit(r)).unwrap(),
+            None => robot,
+        };
+        let ik = limited.inverse(&pose);
+        assert_eq!(ik.outcome.kind(), Kind::Regular, "{ik:?}");
+        let first = first_three_c(&limited, &ik);
+        assert_eq!(first, ik.accepted().next().copied(), "{range:?}");
+        match (first, range, expect) {
+            (Some(j), _, Some(t1)) => {
+                assert_accepted_ok(&limited, &pose, &j);
+                assert!((j.angles[0] - deg(t1)).abs() < 1e-9, "{j:?}");
+            }
+            (Some(j), None, None) => assert_accepted_ok(&limited, &pose, &j),
+            (None, Some(_), None) => {}
+            other => panic!("{range:?}: {other:?}"),
+        }
+    }
+    // An unreachable orientation: its nearest solution, when it is within the limits.
+    let twisted = ThreeC::new([
+        Link::new(deg(20.0), 5.0),
+        Link::new(deg(30.0), 3.0),
+        Link::new(deg(90.0), 1.0),
+    ])
+    .unwrap();
+    let pose = Isometry3::from_parts(
+        Translation3::new(1.0, 2.0, 3.0),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), deg(150.0)),
+    );
+    let ik = twisted.inverse(&pose);
+    let GeneralizedDual::Unreachable { nearest, .. } = ik.outcome else {
+        panic!("{:?}", ik.outcome);
+    };
+    let j = first_three_c(&twisted, &ik).expect("the nearest solution, no limits");
+    for i in 0..3 {
+        assert!(
+            (j.slides[i] - nearest[i].slide).abs() < 1e-12,
+            "{j:?} {nearest:?}"
+        );
+    }
+    let d1 = nearest[0].slide;
+    let outside = [
+        JointLimit {
+            angle: None,
+            slide: Some([d1 + 1.0, d1 + 2.0]),
+        },
+        JointLimit::default(),
+        JointLimit::default(),
+    ];
+    let limited = twisted.with_limits(outside).unwrap();
+    assert_eq!(first_three_c(&limited, &limited.inverse(&pose)), None);
+}
