@@ -1585,7 +1585,8 @@ class ThreeC:
         """Joint values along trajectories of poses ``(..., T, 4, 4)``: the solution nearest
         the previous frame's within the joint limits, unwrapped (``found`` is False, and the
         joint values NaN, where no solution is within the limits). ``start`` is ``(angles,
-        slides)`` before the first frame (default: the first pose's first accepted solution).
+        slides)`` before the first frame (default: the first pose's first accepted solution;
+        for an unreachable first pose, its nearest solution when it is within the limits).
 
         >>> import numpy as np, dual_euler
         >>> robot = dual_euler.ThreeC([[0.7, 3.0], [-1.2, 1.0], [2.0, -2.0]])
