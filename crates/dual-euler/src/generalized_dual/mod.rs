@@ -75,7 +75,9 @@
 //!        (cut at `eps` and at [`Tolerances::rank`]), each polished, the better kept.
 //!
 //!      A closed-form set that is not exact, or any set of an ill-conditioned axis triple, is
-//!      polished. Then each set is judged on its own: two exact sets are
+//!      polished. Two polished sets that ran to one root (closer than `SET_GAP` while their
+//!      orientation sets are not) are kept apart: the one that moved gets its own orientation
+//!      back with the slide system's full solve. Then each set is judged on its own: two exact sets are
 //!      [`GeneralizedDual::Regular`], one is [`GeneralizedDual::Single`] (with the other root and
 //!      its residual), none is [`GeneralizedDual::Unreachable`] with the better set.
 //!    - **double root**: minimum-norm slides, a polish of all six variables

@@ -135,17 +135,16 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     }
 
     /// Two polished sets that ran to one root: closer than `SET_GAP` while their orientation
-    /// sets are not. Next to the reachability boundary (the joint axes nearly coplanar at both
-    /// orientation sets) the polish of all six variables can carry one set's angles to the
-    /// other's root, away from its own exact orientation: the answer then held one root twice
-    /// and lost the other (6 of 816
-    /// regular answers in 2000 cases built as ACCURACY.md's boundary family, 1e-8 to 3e-8 from
-    /// the fold; `tests/generalized_dual.rs` finds them up to 4e-7). Next to a lock it happens
-    /// too, where the far root's polish runs to the near one (209 of the 30000 screw and 3C
-    /// cases of `examples/near_lock`). The set that moved
-    /// is replaced by its own angles with the slide system's full solve (every singular value),
-    /// unpolished, and judged like every other: exact, the answer is regular with both roots;
-    /// not, it is single with that set as the other root.
+    /// sets are not. The polish of all six variables can carry one set's angles to the other's
+    /// root, away from its own exact orientation, and the answer then held one root twice and
+    /// lost the other. Before this check: next to the reachability boundary 6 of 816 regular
+    /// answers in 2000 cases built as ACCURACY.md's boundary family (1e-8 to 3e-8 from the fold;
+    /// `tests/generalized_dual.rs` finds them up to 4e-7), next to a lock 209 of the 30000 screw
+    /// and 3C cases of `examples/near_lock`, and with nearly parallel lines 94 of 3000 (the lost
+    /// root the far one, with slides of 1e6 to 3.5e8). The set that moved farther from its own
+    /// orientation gets that orientation back, with the slide system's full solve (every
+    /// singular value), unpolished, and is judged like every other: exact, the answer is
+    /// regular with both roots; not, it is single with that set as the other root.
     fn unmerge(
         &self,
         t: &Isometry3<T>,
@@ -160,11 +159,11 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         // (1.5 rad of the orientations' pi), and both roots are exact and distinct there.
         let angles = |s: &[Screw<T>; 3]| s.map(|x| x.angle);
         let one_root = |x: &[T; 3], y: &[T; 3]| set_gap(x, y) < nalgebra::convert(SET_GAP);
-        let (found, given) = (angles(&out[0]), angles(&out[1]));
-        if !one_root(&found, &given) || one_root(&sets[0], &sets[1]) {
+        let (first, second) = (angles(&out[0]), angles(&out[1]));
+        if !one_root(&first, &second) || one_root(&sets[0], &sets[1]) {
             return (out, res);
         }
-        let k = usize::from(set_gap(&given, &sets[1]) > set_gap(&found, &sets[0]));
+        let k = usize::from(set_gap(&second, &sets[1]) > set_gap(&first, &sets[0]));
         let sys = self.slide_system(t, &sets[k]);
         let (d, _, _) = min_norm(&sys.m, &sys.r, T::default_epsilon());
         out[k] = core::array::from_fn(|i| Screw::new(sets[k][i], d[i]));
