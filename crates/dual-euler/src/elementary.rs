@@ -190,7 +190,8 @@ fn recip32(d: f32) -> f32 {
 /// `z^8`, four levels of dependent operations where Horner has twenty. A decomposition's
 /// `atan2` calls are a dependency chain (the matrix, `sqrt`, `atan2`, the angles), so its
 /// latency, not the count of operations (the same), is what scalar code waits for: the scalar
-/// ZXZ decomposition took 12% less time with it (BENCHMARKS.md, "The library's own `atan2`").
+/// ZXZ decomposition took 12% less time with it and the narrower correction of step 2 of the
+/// method (BENCHMARKS.md, "The library's own `atan2`").
 /// Its rounding differs from Horner's only far below the result's (`P` enters as `u^3 P`,
 /// `|u^3 P| <= 0.03 |u|`).
 #[inline(always)]
@@ -431,11 +432,12 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// zeros, infinities, and a larger operand beyond `[1e-270, 1e270]`, where [`atan2`] scales)
 /// leave at once for [`atan2`] itself, out of line; on the others one of the three reductions
 /// is computed, the polynomial once, and the remainder correction only where [`atan2`] keeps
-/// it (the result `atan(u)` itself, `|u| >= 1e-12`). The arithmetic of each region is [`atan2`]'s, operation for
-/// operation (the helpers of this module, shared by both), and the quadrant's double-word
-/// constant is read from a table that the same operations compute at compile time. About 100
-/// instructions per call against [`atan2`]'s 160 and glibc's 146 (BENCHMARKS.md, "The
-/// library's own `atan2`"), but it does not vectorize: use [`atan2`] in loops over lanes.
+/// it (the result `atan(u)` itself, `|u| >= 1e-12`). The arithmetic of each region is
+/// [`atan2`]'s, operation for operation (the helpers of this module, shared by both), and the
+/// quadrant's double-word constant is read from a table that the same operations compute at
+/// compile time. About 82 instructions per call against [`atan2`]'s 141 and glibc's 146
+/// (BENCHMARKS.md, "The library's own `atan2`"), but it does not vectorize: use [`atan2`] in
+/// loops over lanes.
 ///
 /// The identity is checked bit for bit (NaN results too) on 10^8 inputs per input family and on
 /// the special pairs by `crates/elementary-accuracy` (ACCURACY.md, "Elementary functions").
