@@ -121,6 +121,42 @@ pub(crate) fn min_norm3<T: RealField + Copy>(
     Some(apply(&svd.u?, &svd.singular_values, &svd.v_t?, r, cut))
 }
 
+/// The largest condition a polish step solves directly: with `|M|_F` bounding `s1` and
+/// `2 |det M| / |M|_F^2` bounding `s3` from below (`s1 s2 <= |M|_F^2 / 2`), a step whose bound
+/// on `s3 / s1` is at least `1e-6` has no singular value near any cut, so its minimum-norm
+/// solution is `M^-1 r`, and cofactors give it (forward error about `1e6 eps` of the step at
+/// worst, far below what the polish removes).
+const DIRECT_SOLVE_CONDITION: f64 = 1e-6;
+
+/// The minimum-norm least-squares solution of [`min_norm3`] for a polish step: `M^-1 r` by
+/// cofactors when `M` is far from singular ([`DIRECT_SOLVE_CONDITION`]; 40 operations against
+/// the SVD's thousands of instructions), the SVD otherwise; `None` when the SVD fails.
+pub(crate) fn step3<T: RealField + Copy>(
+    m: &Matrix3<T>,
+    r: &Vector3<T>,
+    cut: Cut<T>,
+) -> Option<Vector3<T>> {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    let (x12, x20, x01) = (c1.cross(&c2), c2.cross(&c0), c0.cross(&c1));
+    let det = c0.dot(&x12);
+    let f2 = m.norm_squared();
+    let f = f2.sqrt();
+    let two: T = nalgebra::convert(2.0);
+    // A lower bound on s3, and what it must clear.
+    let s3_at_least = two * det.abs() / f2;
+    let cut_at_most = match cut {
+        Cut::Relative(c) => c * f,
+        Cut::Absolute(c) => c,
+    };
+    if s3_at_least >= nalgebra::convert::<f64, T>(DIRECT_SOLVE_CONDITION) * f
+        && s3_at_least > cut_at_most
+    {
+        // The rows of M^-1 are the columns' cross products over det.
+        return Some(Vector3::new(x12.dot(r), x20.dot(r), x01.dot(r)) / det);
+    }
+    min_norm3(m, r, cut).map(|sol| sol.x)
+}
+
 /// Minimum-norm least-squares solution of a 6x6 system (module docs); `None` when the SVD
 /// fails (non-finite entries).
 pub(crate) fn min_norm6<T: RealField + Copy>(

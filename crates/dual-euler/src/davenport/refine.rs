@@ -34,7 +34,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     }
 
     /// One Gauss-Newton step: `w da = e` with the space-frame rates `w` and the rotation error
-    /// `e` ([`crate::least_squares::rotation_error`]), minimum-norm.
+    /// `e` ([`crate::least_squares::rotation_error`]), minimum-norm ([`least_squares::step3`]).
     pub(super) fn gauss_newton(&self, m: &Matrix3<T>, a: [T; 3]) -> Option<Vector3<T>> {
         let r1 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n1), a[0]);
         let r2 = Rotation3::from_axis_angle(&Unit::new_unchecked(self.n2), a[1]);
@@ -43,6 +43,6 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let err = least_squares::rotation_error(m, (r12 * r3).matrix());
         let w = Matrix3::from_columns(&[self.n1, r1 * self.n2, r12 * self.n3]);
         let cut = least_squares::step_cut();
-        least_squares::min_norm3(&w, &err, cut).map(|sol| sol.x)
+        least_squares::step3(&w, &err, cut)
     }
 }
