@@ -46,6 +46,51 @@ fn main() {
         DavenportSolver::new([Vector3::z(), Vector3::x(), Vector3::new(0.0, 0.6, 0.8)]).unwrap();
     let t = median(|| batch::davenport(&solver, &rows, &mut out, &mut kinds, &mut res).unwrap());
     println!("batch::davenport: {:.1} ns/rotation", t * 1e9 / n as f64);
+    // The same rotations by their case in the kernel (`c1 = n1 . R n3`): the closed form alone,
+    // `a3` refitted (`sin^2 g1 < 1/4`), polished on the scalar path (`sin^2 g1 < 0.01`).
+    let (n1, n3) = (Vector3::<f64>::z(), Vector3::<f64>::new(0.0, 0.6, 0.8));
+    let c1 = |m: &[f64; 9]| {
+        (0..3)
+            .map(|i| n1[i] * (0..3).map(|j| m[3 * i + j] * n3[j]).sum::<f64>())
+            .sum::<f64>()
+    };
+    for (name, lo, hi) in [
+        ("closed form", 0.0, 0.866),
+        ("a3 refitted", 0.867, 0.995),
+        ("polished", 0.9951, 1.0),
+    ] {
+        let band: Vec<[f64; 9]> = rows
+            .iter()
+            .filter(|m| (lo..=hi).contains(&c1(m).abs()))
+            .copied()
+            .collect();
+        let k = band.len();
+        let t = median(|| {
+            batch::davenport(
+                &solver,
+                &band,
+                &mut out[..k],
+                &mut kinds[..k],
+                &mut res[..k],
+            )
+            .unwrap()
+        });
+        println!(
+            "batch::davenport, {name} ({k} rotations): {:.1} ns/rotation",
+            t * 1e9 / k as f64
+        );
+    }
+    let general = DavenportSolver::new([
+        Vector3::new(0.36, 0.48, 0.8),
+        Vector3::x(),
+        Vector3::new(0.0, 0.28, 0.96),
+    ])
+    .unwrap();
+    let t = median(|| batch::davenport(&general, &rows, &mut out, &mut kinds, &mut res).unwrap());
+    println!(
+        "batch::davenport, general axes: {:.1} ns/rotation",
+        t * 1e9 / n as f64
+    );
     let _ = g.random::<f64>();
     let t = median(|| {
         for (i, m) in rows.iter().enumerate() {

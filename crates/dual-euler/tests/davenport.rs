@@ -580,3 +580,99 @@ fn sliver_outside_the_boundary_next_to_a_lock() {
         "{outside} outside, {inside} inside"
     );
 }
+
+/// Axes with `n1.n2 = n2.n3 = 0` exactly (SciPy's `as_davenport` axes, proper Euler axes): the
+/// solver forms the second set from the first (half turns of `a1`, `a3`, `a2` mirrored) without
+/// its own `atan2`. Built from known angles, at random and `1e-12..0.5` from a lock: the answer
+/// is regular, both sets compose back, they are distinct, one is the known set (to the problem's
+/// conditioning next to the lock), and away from the lock both agree with the general path,
+/// reached through the same problem seen in a rotated frame (`Q n_i`, `Q R Q^T`: the dot
+/// products are no longer exactly zero).
+#[test]
+fn half_turn_axes_give_both_sets() {
+    let mut g = rng(31);
+    let axes_list: [[Vector3<f64>; 3]; 3] = [
+        [Vector3::z(), Vector3::x(), Vector3::new(0.0, 0.6, 0.8)],
+        [Vector3::x(), Vector3::y(), Vector3::x()],
+        [Vector3::y(), Vector3::z(), Vector3::new(0.8, 0.6, 0.0)],
+    ];
+    let mut compared = 0;
+    let mut worst = [0.0f64; 2];
+    for (case, axes) in axes_list.iter().enumerate() {
+        for frame in [Frame::Intrinsic, Frame::Extrinsic] {
+            let tol = Tolerances::default();
+            let solver = DavenportSolver::with_tolerances(*axes, frame, &tol).unwrap();
+            // The lock's a2: R_n2(a2) takes the product order's last axis to +-its first.
+            let (p1, p3) = match frame {
+                Frame::Intrinsic => (axes[0], axes[2]),
+                Frame::Extrinsic => (axes[2], axes[0]),
+            };
+            let lock = axes[1].dot(&p3.cross(&p1)).atan2(p3.dot(&p1));
+            for i in 0..2000 {
+                let near = i % 2 == 1;
+                let d = 10f64.powf(g.random_range(-12.0..-0.3));
+                let a2 = if near {
+                    let sign = if g.random::<bool>() { 1.0 } else { -1.0 };
+                    let half = if g.random::<bool>() {
+                        std::f64::consts::PI
+                    } else {
+                        0.0
+                    };
+                    angle_wrap(lock + half + sign * d)
+                } else {
+                    random_angle(&mut g)
+                };
+                let known = [random_angle(&mut g), a2, random_angle(&mut g)];
+                let r = solver.compose(known);
+                let Davenport::Regular { sets } = solver.decompose(&r) else {
+                    panic!(
+                        "case {case} {frame:?} {known:?}: {:?}",
+                        solver.decompose(&r)
+                    )
+                };
+                for (k, set) in sets.iter().enumerate() {
+                    let e = residual(&solver.compose(*set), &r);
+                    worst[k] = worst[k].max(e);
+                    // Unit axes, one well-conditioned problem: 2.4e-15 at most, measured both
+                    // with six `atan2` and with the second set formed from the first.
+                    assert!(
+                        e < 4e-15,
+                        "case {case} {frame:?} {known:?}: {sets:?} residual {e:e}"
+                    );
+                }
+                assert!(set_distance(&sets[0], &sets[1]) > 1.0, "{sets:?}");
+                // Next to a lock a1, a3 are fixed individually only to about eps / sin g1.
+                let sin_g1 = p1.cross(&(r * p3)).norm();
+                let conditioning = (4e-15 / sin_g1).max(1e-13);
+                assert!(
+                    sets.iter().any(|s| set_distance(s, &known) < conditioning),
+                    "case {case} {frame:?}: known {known:?} not in {sets:?}"
+                );
+                if !near && (r * p3).dot(&p1).abs() < 0.9 {
+                    let q = random_rotation(&mut g);
+                    let general =
+                        DavenportSolver::with_tolerances(axes.map(|a| q * a), frame, &tol).unwrap();
+                    let Davenport::Regular { sets: other } =
+                        general.decompose(&(q * r * q.inverse()))
+                    else {
+                        panic!("rotated frame: not regular")
+                    };
+                    for k in 0..2 {
+                        let gap = set_distance(&sets[k], &other[k]);
+                        assert!(gap < 1e-13, "case {case} {frame:?}: {sets:?} vs {other:?}");
+                    }
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 3000, "compared {compared}");
+    eprintln!(
+        "worst residuals of the two sets: {:e}, {:e}",
+        worst[0], worst[1]
+    );
+}
+
+fn angle_wrap(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}

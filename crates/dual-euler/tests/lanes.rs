@@ -346,19 +346,23 @@ fn assert_seen(kinds_seen: &std::collections::BTreeMap<&'static str, usize>, kin
 fn davenport_matches_the_scalar_path_bit_for_bit() {
     let mut g = rng(300);
     let mut kinds_seen = std::collections::BTreeMap::new();
-    for case in 0..12 {
-        // Proper Euler axes, general axes, nearly parallel (ill-conditioned) axes.
-        let axes = match case % 3 {
+    for case in 0..16 {
+        // Proper Euler axes, general axes, nearly parallel (ill-conditioned) axes, and axes with
+        // `n1.n2 = n2.n3 = 0` exactly (SciPy's; proper ZYZ), whose second set is the first's
+        // half turns.
+        let axes = match case % 4 {
             0 => {
                 let n1 = random_unit(&mut g);
                 let n2 = n1.cross(&random_unit(&mut g)).normalize();
                 [n1, n2, n1]
             }
             1 => random_axes(&mut g, 0.2),
-            _ => random_axes(&mut g, 0.01),
+            2 => random_axes(&mut g, 0.01),
+            _ if case % 8 == 3 => [Vector3::z(), Vector3::x(), Vector3::new(0.0, 0.6, 0.8)],
+            _ => [Vector3::z(), Vector3::y(), Vector3::z()],
         };
         // Both frames: the extrinsic sets are stored in the reverse order.
-        let solver = if case % 2 == 0 {
+        let solver = if (case / 4) % 2 == 0 {
             DavenportSolver::new(axes).unwrap()
         } else {
             DavenportSolver::extrinsic(axes).unwrap()

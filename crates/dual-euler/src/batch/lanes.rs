@@ -199,20 +199,21 @@ const fn chunk<T>() -> usize {
 }
 
 /// `atan2` of the first `chunks` chunks of [`chunk`] lanes of `N` arrays of arguments, as one
-/// tight loop each; each chunk fetches its share of the next block's memory (`ahead`, in
-/// `N * BLOCK / chunk` parts).
+/// tight loop each; each chunk fetches its share of the next block's memory (`ahead`, parts
+/// `first_part` to `first_part + N * BLOCK / chunk`).
 #[inline(always)]
 fn atan2_block<T: RealField + Copy, const N: usize>(
     ys: &[[T; BLOCK]; N],
     xs: &[[T; BLOCK]; N],
     chunks: usize,
     ahead: &Ahead,
+    first_part: usize,
 ) -> [[T; BLOCK]; N] {
     let mut ts = [[T::zero(); BLOCK]; N];
     for i in 0..N {
         let chunk = chunk::<T>();
         for c in 0..chunks.min(BLOCK / chunk) {
-            ahead.part(i * (BLOCK / chunk) + c);
+            ahead.part(first_part + i * (BLOCK / chunk) + c);
             for k in c * chunk..(c + 1) * chunk {
                 ts[i][k] = Lanes::atan2(ys[i][k], xs[i][k]);
             }
@@ -400,7 +401,7 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
             case[1][k] = g.positive;
             fast[k] = rotation_lane(&m, accept) & !g.lock;
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead);
+        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead, 0);
         let finish = |t, k: usize| matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
         let sets = block_sets(conv, &ts, &fast, finish);
         for (k, m) in ms.iter().enumerate() {
@@ -468,7 +469,7 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
             }
             fast[k] = unit & !quaternion_lock(sin_mid, lock_tol);
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead);
+        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead, 0);
         let sets = block_sets(conv, &ts, &fast, |t, _| quaternion_finish::<T, I, J, TB>(t));
         for (k, q) in qs.iter().enumerate() {
             (out[k], kinds[k]) = if sets.fast[k] {
@@ -480,19 +481,78 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
     }
 }
 
-/// Both Davenport sets of lane `k` from its six `atan2` (product order, the first three the
-/// first set), in the solver's order ([`DavenportSolver::order`], written as a select).
+/// The arguments of a block's Davenport `atan2`: the first set's three and the second set's
+/// `a1`, `a3` ([`DavenportSolver::second_set`] gives the rest).
+struct DavenportArgs<T> {
+    first: ([[T; BLOCK]; 3], [[T; BLOCK]; 3]),
+    second: ([[T; BLOCK]; 2], [[T; BLOCK]; 2]),
+}
+
+impl<T: RealField + Copy> DavenportArgs<T> {
+    fn new() -> Self {
+        let zeros = || [[T::zero(); BLOCK]; 3];
+        let pair = || [[T::zero(); BLOCK]; 2];
+        Self {
+            first: (zeros(), zeros()),
+            second: (pair(), pair()),
+        }
+    }
+
+    /// Lane `j`'s arguments, as [`DavenportSolver::regular_args`] gives them.
+    #[inline(always)]
+    fn set(&mut self, j: usize, z: &[[(T, T); 3]; 2]) {
+        for i in 0..3 {
+            (self.first.1[i][j], self.first.0[i][j]) = z[0][i];
+        }
+        (self.second.1[0][j], self.second.0[0][j]) = z[1][0];
+        (self.second.1[1][j], self.second.0[1][j]) = z[1][2];
+    }
+
+    /// The `atan2` of the first `chunks` chunks: the first set's three, and the second set's two
+    /// only where the axes have no half turns (`ahead` in [`davenport_parts`] parts).
+    #[inline(always)]
+    fn atan2(
+        &self,
+        solver: &DavenportSolver<T>,
+        chunks: usize,
+        ahead: &Ahead,
+    ) -> ([[T; BLOCK]; 3], [[T; BLOCK]; 2]) {
+        let first = atan2_block(&self.first.0, &self.first.1, chunks, ahead, 0);
+        let second = if solver.has_half_turns() {
+            [[T::zero(); BLOCK]; 2]
+        } else {
+            let parts = 3 * (BLOCK / chunk::<T>());
+            atan2_block(&self.second.0, &self.second.1, chunks, ahead, parts)
+        };
+        (first, second)
+    }
+}
+
+/// How many parts [`DavenportArgs::atan2`] fetches the next block in: one per chunk of `atan2`.
+fn davenport_parts<T: RealField + Copy>(solver: &DavenportSolver<T>) -> usize {
+    let sets = if solver.has_half_turns() { 3 } else { 5 };
+    sets * (BLOCK / chunk::<T>())
+}
+
+/// Both Davenport sets of lane `k` from its `atan2` ([`DavenportArgs::atan2`]), in the solver's
+/// order ([`DavenportSolver::order`], written as a select).
 #[inline(always)]
-fn davenport_sets<T: Copy>(ts: &[[T; BLOCK]; 6], k: usize, extrinsic: bool) -> [[T; 3]; 2] {
-    let set = |i: usize| {
-        let [a1, a2, a3] = [ts[i][k], ts[i + 1][k], ts[i + 2][k]];
+fn davenport_sets<T: RealField + Copy>(
+    solver: &DavenportSolver<T>,
+    (first, second): &([[T; BLOCK]; 3], [[T; BLOCK]; 2]),
+    k: usize,
+    extrinsic: bool,
+) -> [[T; 3]; 2] {
+    let a = [first[0][k], first[1][k], first[2][k]];
+    let b = solver.second_set(a, (second[0][k], second[1][k]));
+    let order = |[a1, a2, a3]: [T; 3]| {
         if extrinsic {
             [a3, a2, a1]
         } else {
             [a1, a2, a3]
         }
     };
-    [set(0), set(3)]
+    [order(a), order(b)]
 }
 
 /// The stored outcome of a Davenport decomposition: both slots, kind, residual.
@@ -529,7 +589,7 @@ pub(super) fn davenport<T: RealField + Copy>(
     for (b, ms) in rotations.chunks(BLOCK).enumerate() {
         // The kinds are one line per block and the residuals are written only for the rare
         // lanes of the scalar path: the hardware prefetcher keeps up with both.
-        let ahead = Ahead::new(rotations, out, b, 6 * BLOCK / chunk::<T>());
+        let ahead = Ahead::new(rotations, out, b, davenport_parts(solver));
         let here = b * BLOCK..b * BLOCK + ms.len();
         let (out, kinds, residuals) = (
             &mut out[here.clone()],
@@ -546,23 +606,20 @@ pub(super) fn davenport<T: RealField + Copy>(
         let mut sets = Sets::new();
         let mut needs_refit = [false; BLOCK];
         // As for Euler angles: the arguments, their atan2 and the sets as separate loops.
-        let mut ys = [[T::zero(); BLOCK]; 6];
-        let mut xs = [[T::zero(); BLOCK]; 6];
+        let mut args = DavenportArgs::new();
         let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
             let (z, lane) = solver.regular_args::<false>(|r, c| m[3 * r + c]);
-            for i in 0..6 {
-                (xs[i][k], ys[i][k]) = z[i / 3][i % 3];
-            }
+            args.set(k, &z);
             let ok = rotation_lane(&m, accept) & lane.regular;
             fast[k] = ok & !lane.near_lock;
             needs_refit[k] = ok & lane.near_lock;
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead);
+        let ts = args.atan2(solver, BLOCK / chunk::<T>(), &ahead);
         let extrinsic = solver.frame() == Frame::Extrinsic;
         for k in 0..BLOCK {
-            sets.store(k, davenport_sets(&ts, k, extrinsic), fast[k]);
+            sets.store(k, davenport_sets(solver, &ts, k, extrinsic), fast[k]);
         }
         // The lanes that need `a3` refitted, compacted (a separate loop: the running count
         // would stop the one above from vectorizing) and run again with the refit, in the
@@ -587,13 +644,11 @@ pub(super) fn davenport<T: RealField + Copy>(
         for j in 0..(chunks * chunk::<T>()).min(BLOCK) {
             let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
             let (z, _) = solver.regular_args::<true>(|r, c| m[3 * r + c]);
-            for i in 0..6 {
-                (xs[i][j], ys[i][j]) = z[i / 3][i % 3];
-            }
+            args.set(j, &z);
         }
-        let ts = atan2_block(&ys, &xs, chunks, &Ahead::NONE);
+        let ts = args.atan2(solver, chunks, &Ahead::NONE);
         for j in 0..count {
-            sets.store(near[j], davenport_sets(&ts, j, extrinsic), true);
+            sets.store(near[j], davenport_sets(solver, &ts, j, extrinsic), true);
         }
         for (k, m) in ms.iter().enumerate() {
             (out[k], kinds[k], residuals[k]) = if sets.fast[k] {

@@ -30,7 +30,11 @@
 //! `W = cos g1 - (n1.n2)(n2.n3)` and `Y = +-sqrt(|n1 x n2|^2 |n2 x n3|^2 - W^2)`,
 //! `e^{i t1}`, `e^{i t2}`, `e^{i t3}` are proportional to `X_k + i Y` with
 //! `X_1 = cos g1 cos g2 - cos g3`, `X_2 = cos g3 cos g2 - cos g1`, `X_3 = cos g3 cos g1 - cos g2`.
-//! Both sets then cost six `atan2` and one square root.
+//! Both sets then cost six `atan2` and one square root, or fewer: the second set's `a2` is
+//! the first's mirrored about the constant `arg e^{-i (delta_2 + beta_3)}` (`X_2 - i Y` is the
+//! conjugate of `X_2 + i Y`), and when `n1.n2 = n2.n3 = 0` exactly (SciPy's axes, proper Euler
+//! axes) `X_1 = X_3 = 0`, so the second set's `e^{i a1}`, `e^{i a3}` are the first's negated:
+//! `a1 + pi`, `a3 + pi` ([`DavenportSolver::second_set`]). Five `atan2`, or three.
 //!
 //! # Cases
 //! - **Reachability.** `R` has an exact decomposition iff
@@ -209,6 +213,11 @@ pub struct DavenportSolver<T: RealField + Copy> {
     ill_conditioned: bool,
     /// `min(|n1 x n2|, |n2 x n3|)`.
     min_sine: T,
+    /// `n1.n2 = n2.n3 = 0` exactly: the second set is the first's half turns
+    /// ([`DavenportSolver::second_set`]).
+    half_turns: bool,
+    /// `2 arg e^{-i (delta_2 + beta_3)}`, wrapped: the second set's `a2` is this minus the first's.
+    mirror_a2: T,
 }
 
 /// What [`DavenportSolver::regular_lane`] says of its sets.
@@ -402,6 +411,8 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             ill_conditioned: p1.cross(&p2).norm().min(p2.cross(&p3).norm())
                 < nalgebra::convert(ILL_CONDITIONED),
             min_sine: p1.cross(&p2).norm().min(p2.cross(&p3).norm()),
+            half_turns: c2 == T::zero() && c3 == T::zero(),
+            mirror_a2: wrap(arg(rot_d2b3) * nalgebra::convert(2.0)),
         })
     }
 
@@ -568,8 +579,50 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     ) -> ([[T; 3]; 2], Lane) {
         let (z, lane) = self.regular_args::<REFIT>(at);
         let arg = |z: (T, T)| A::atan2(z.1, z.0);
-        let set = |[a, b, c]: [(T, T); 3]| self.order([arg(a), arg(b), arg(c)]);
-        ([set(z[0]), set(z[1])], lane)
+        let first = [arg(z[0][0]), arg(z[0][1]), arg(z[0][2])];
+        let own = if self.half_turns {
+            (T::zero(), T::zero())
+        } else {
+            (arg(z[1][0]), arg(z[1][2]))
+        };
+        let second = self.second_set(first, own);
+        ([self.order(first), self.order(second)], lane)
+    }
+
+    /// Whether the second set is the first's half turns (`n1.n2 = n2.n3 = 0` exactly): its
+    /// `a1`, `a3` then need no `atan2` ([`Self::second_set`]).
+    #[inline(always)]
+    pub(crate) fn has_half_turns(&self) -> bool {
+        self.half_turns
+    }
+
+    /// The second set of [`Self::regular_args`] (product order) from the first's angles and,
+    /// unless the axes have half turns, the `atan2` of its own `e^{i a1}`, `e^{i a3}` (`own`).
+    ///
+    /// `e^{i a2} = (X_2 +- i Y) e^{-i (delta_2 + beta_3)}`: the two sets' `a2` are mirrored
+    /// about `arg e^{-i (delta_2 + beta_3)}`, so `a2' = mirror_a2 - a2`, wrapped. With
+    /// `n1.n2 = n2.n3 = 0` exactly, `X_1 = X_3 = 0` and the second set's `e^{i a1}`, `e^{i a3}`
+    /// are the first's negated (bit for bit): `a1' = a1 +- pi`, `a3' = a3 +- pi`, the sign that
+    /// keeps them in `[-pi, pi]`. Each adds a rounding or two (about `2 eps` in all) to the
+    /// first set's error. Every select is branch-free, so the batch kernels run it on their
+    /// lanes.
+    #[inline(always)]
+    pub(crate) fn second_set(&self, [a1, a2, a3]: [T; 3], own: (T, T)) -> [T; 3] {
+        let pi = T::pi();
+        let half_turn = |a: T| if a > T::zero() { a - pi } else { a + pi };
+        let b2 = self.mirror_a2 - a2;
+        let b2 = if b2 > pi {
+            b2 - T::two_pi()
+        } else if b2 < -pi {
+            b2 + T::two_pi()
+        } else {
+            b2
+        };
+        if self.half_turns {
+            [half_turn(a1), b2, half_turn(a3)]
+        } else {
+            [own.0, b2, own.1]
+        }
     }
 
     /// The first half of [`Self::regular_lane`]: each set's angles as the arguments of complex
@@ -615,7 +668,8 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         (
             [
                 self.lane_args(&at, x, -y, q1, q3, refit),
-                self.lane_args(&at, x, y, q1, q3, refit),
+                // With half turns the second set's a3 is the first's (`second_set`).
+                self.lane_args(&at, x, y, q1, q3, refit & !self.half_turns),
             ],
             Lane { regular, near_lock },
         )
