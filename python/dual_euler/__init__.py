@@ -192,8 +192,9 @@ _STATUS_ARRAY = np.array(STATUSES)
 _RATE_ARRAY = np.array(_native.RATE_NAMES)
 _COMBINATIONS = np.array(["", "sum", "difference"])
 _GIMBAL_LOCK = STATUSES.index("gimbal_lock")
-# From this many items on, `workers` threads build the status strings (below: one thread).
-_PARALLEL_NAMES = 1 << 16
+# From this many items on, the status strings are built natively (in `workers` threads);
+# below, by numpy.
+_NATIVE_NAMES = 1 << 16
 _VARIABLES = ("angle", "slide")
 
 
@@ -496,8 +497,9 @@ def _status(
 ) -> Any:
     if lead == ():
         return str(names[int(codes[0])])
-    if workers != 1 and codes.size >= _PARALLEL_NAMES:
-        # The names' rows copied in the native threads (numpy's take is one thread).
+    if codes.size >= _NATIVE_NAMES:
+        # The names' rows copied natively, in `workers` threads (numpy's take is one thread, and
+        # slower in one too: 13.8 against 10.5 ns per rotation for 1e6 statuses).
         out = np.empty(codes.shape, names.dtype)
         rows = names.view(np.uint32).reshape(len(names), -1)
         _native.fill_names(codes, rows, out.view(np.uint32).reshape(codes.size, -1), workers)
@@ -518,8 +520,10 @@ def _combination(x: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> Any
     """The lock combination's names from its record column ``x`` (codes 1, 2), ``""`` for the
     items that are not a gimbal lock (the only kind with a combination). Only the lock items'
     values are read: ``x`` is a column of the whole record, and reading all of it read the
-    whole record (16 of 19 ns per rotation for ``davenport_angles``'s combination)."""
-    names = np.full(codes.shape, "", dtype=_COMBINATIONS.dtype)
+    whole record (16 of 19 ns per rotation for ``davenport_angles``'s combination). ``""`` is
+    all zero bytes, so the array starts as ``np.zeros`` (pages the allocator gives zeroed):
+    filling it with ``""`` wrote 40 MB for 1e6 rotations (8.1 ns per rotation)."""
+    names = np.zeros(codes.shape, dtype=_COMBINATIONS.dtype)
     lock = codes == _GIMBAL_LOCK
     if lock.any():
         names[lock] = _COMBINATIONS[x[lock].astype(np.intp)]
