@@ -30,7 +30,7 @@
 //! never returns a worse solution than its start.
 
 use crate::angle::wrap;
-use crate::rotation::SVD_MAX_ITER;
+use crate::rotation::{SVD_MAX_ITER, svd_input};
 use crate::screw::{Line, Screw};
 use nalgebra::{Isometry3, Matrix3, Matrix6, RealField, SMatrix, SVector, Vector3, Vector6};
 
@@ -117,7 +117,7 @@ pub(crate) fn min_norm3<T: RealField + Copy>(
     r: &Vector3<T>,
     cut: Cut<T>,
 ) -> Option<MinNorm<T, 3>> {
-    let svd = m.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER)?;
+    let svd = svd_input(m)?.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER)?;
     Some(apply(&svd.u?, &svd.singular_values, &svd.v_t?, r, cut))
 }
 
@@ -164,7 +164,7 @@ pub(crate) fn min_norm6<T: RealField + Copy>(
     r: &Vector6<T>,
     cut: Cut<T>,
 ) -> Option<MinNorm<T, 6>> {
-    let svd = m.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER)?;
+    let svd = svd_input(m)?.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER)?;
     Some(apply(&svd.u?, &svd.singular_values, &svd.v_t?, r, cut))
 }
 
@@ -334,5 +334,57 @@ mod tests {
             (j * sol.x - r).amax()
         );
         assert!((sol.x - x).amax() < 1e-10, "{:e}", (sol.x - x).amax());
+    }
+
+    /// Fuzz finding 4: a polish Jacobian of a motion with subnormal entries, on which
+    /// nalgebra 0.35's SVD makes a NaN singular value and panics sorting it. The solve must
+    /// answer (a step that composes back), not panic.
+    #[test]
+    fn min_norm6_answers_a_jacobian_with_subnormal_entries() {
+        let j = Matrix6::from_column_slice(&[
+            -1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            -0.0,
+            0.0,
+            0.7471045260685192,
+            0.6647065722015494,
+            0.0,
+            9.5236e-320,
+            -1.0704e-319,
+            -0.7070959908524171,
+            0.5282907380226627,
+            0.4700256969995456,
+            9.446638636573498e-161,
+            7.057411089990435e-161,
+            6.279051150888768e-161,
+            0.0,
+            0.0,
+            0.0,
+            -1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.7471045260685192,
+            0.6647065722015494,
+            0.0,
+            0.0,
+            0.0,
+            -0.7070959908524171,
+            0.5282907380226627,
+            0.4700256969995456,
+        ]);
+        let r = Vector6::new(0.1, -0.2, 0.3, 0.05, 0.02, -0.04);
+        let sol = min_norm6(&j, &r, step_cut()).expect("finite");
+        assert!(sol.x.iter().all(|x: &f64| x.is_finite()), "{:?}", sol.x);
+        // Whatever the rank decision, the step is a least-squares one: its residual is
+        // orthogonal to the columns.
+        let normal = j.transpose() * (j * sol.x - r);
+        assert!(normal.amax() < 1e-12, "{normal:?}");
     }
 }

@@ -506,7 +506,9 @@ fn fit<T: RealField + Copy>(chain: &impl Chain<T>, tg: &Target<T>, a0: [T; 3]) -
             break;
         }
         let jac = jacobian(&s, tg.inv_length);
-        let Some(svd) = jac.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER) else {
+        let Some(svd) = crate::rotation::svd_input(&jac)
+            .and_then(|j| j.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER))
+        else {
             break;
         };
         let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {

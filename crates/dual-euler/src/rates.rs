@@ -173,7 +173,9 @@ pub fn joint_rates<T: RealField + Copy>(
     // and when it is regular the block structure gives the transference: theta' = W^-1 omega, then
     // d' = W^-1 (v - V theta').
     let w = Matrix3::from_columns(&lines.w);
-    let (wmax, wmin) = match w.try_svd(false, false, crate::rotation::svd_eps(), SVD_MAX_ITER) {
+    let svd = crate::rotation::svd_input(&w)
+        .and_then(|w| w.try_svd(false, false, crate::rotation::svd_eps(), SVD_MAX_ITER));
+    let (wmax, wmin) = match svd {
         Some(svd) => (svd.singular_values.max(), svd.singular_values.min()),
         None => (T::one(), T::zero()),
     };

@@ -4,7 +4,7 @@
 use crate::error::{AxisIndex, Error, Result};
 use crate::to_f64;
 use crate::tolerance::Tolerances;
-use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, SMatrix, Unit, UnitQuaternion, Vector3};
 
 /// `max_ij |(M^T M - I)_ij|`, the orthonormality deviation that [`check_rotation`] measures.
 pub fn orthonormality_deviation<T: RealField + Copy>(m: &Matrix3<T>) -> T {
@@ -115,7 +115,8 @@ pub fn nearest_rotation<T: RealField + Copy>(m: &Matrix3<T>) -> Result<Rotation3
             smallest_singular_value: 0.0,
         });
     }
-    let svd = (m / scale).try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER);
+    let svd = svd_input(&(m / scale))
+        .and_then(|m| m.try_svd(true, true, crate::rotation::svd_eps(), SVD_MAX_ITER));
     let Some((Some(u), Some(v_t), s)) = svd.map(|svd| (svd.u, svd.v_t, svd.singular_values)) else {
         return Err(Error::NoNearestRotation {
             what,
@@ -175,6 +176,25 @@ pub(crate) const SVD_MAX_ITER: usize = 256;
 /// `least_squares`).
 pub(crate) fn svd_eps<T: RealField + Copy>() -> T {
     T::default_epsilon() * nalgebra::convert(5.0)
+}
+
+/// The matrix every SVD of the crate is taken of: `None` for a non-finite one, else `m` with
+/// the entries below `eps^2` times its largest set to zero. nalgebra 0.35's SVD turns a finite
+/// matrix that mixes subnormal and normal entries into NaN singular values and then panics
+/// sorting them ("Singular value was NaN": a 6x6 polish Jacobian with entries of `1e-319`
+/// and `1e-160` next to `0.7`, from a motion with subnormal entries; fuzz finding 4,
+/// `fuzz/regressions/screw/crash-fe169ea5...`). Such entries move no singular value by more
+/// than `eps^2` of the largest, far below the SVD's own rounding.
+pub(crate) fn svd_input<T: RealField + Copy, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+) -> Option<SMatrix<T, R, C>> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let largest = m.iter().fold(T::zero(), |acc, x| acc.max(x.abs()));
+    let eps = T::default_epsilon();
+    let negligible = largest * eps * eps;
+    Some(m.map(|x| if x.abs() < negligible { T::zero() } else { x }))
 }
 
 const AXIS_NAMES: [&str; 3] = ["axis n1", "axis n2", "axis n3"];
