@@ -668,7 +668,8 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         (
             [
                 self.lane_args(&at, x, -y, q1, q3, refit),
-                // With half turns the second set's a3 is the first's (`second_set`).
+                // With half turns the second set's a3 is the first's plus a half turn, refit or
+                // not (`second_set`): its own refit is not needed.
                 self.lane_args(&at, x, y, q1, q3, refit & !self.half_turns),
             ],
             Lane { regular, near_lock },
