@@ -34,7 +34,7 @@
 //! the first's mirrored about the constant `arg e^{-i (delta_2 + beta_3)}` (`X_2 - i Y` is the
 //! conjugate of `X_2 + i Y`), and when `n1.n2 = n2.n3 = 0` exactly (SciPy's axes, proper Euler
 //! axes) `X_1 = X_3 = 0`, so the second set's `e^{i a1}`, `e^{i a3}` are the first's negated:
-//! `a1 + pi`, `a3 + pi` ([`DavenportSolver::second_set`]). Five `atan2`, or three.
+//! `a1 + pi`, `a3 + pi` (`DavenportSolver::second_set`). Five `atan2`, or three.
 //!
 //! # Cases
 //! - **Reachability.** `R` has an exact decomposition iff
