@@ -33,21 +33,14 @@ fn main() {
         .map(|r| glam::DMat3::from_cols_slice(r.matrix().as_slice()))
         .collect();
     let conv: Convention = "ZXZ".parse().unwrap();
-    let time = |f: &mut dyn FnMut()| {
-        let t0 = Instant::now();
-        for _ in 0..20 {
-            f();
-        }
-        t0.elapsed().as_secs_f64() / 20.0 / 1024.0 * 1e9
-    };
     let (mut ours, mut theirs) = (vec![], vec![]);
     for _ in 0..200 {
-        ours.push(time(&mut || {
+        ours.push(time(|| {
             for r in &rs {
                 black_box(conv.decompose(black_box(r)));
             }
         }));
-        theirs.push(time(&mut || {
+        theirs.push(time(|| {
             for m in &gm {
                 black_box(black_box(m).to_euler(glam::EulerRot::ZXZ));
             }
@@ -68,4 +61,15 @@ fn main() {
         t.0 / o.0,
         med(&mut r).1
     );
+}
+
+/// ns per rotation of 20 passes of `pass` over the 1024 rotations. Generic, so that each pass
+/// is compiled into it: through a `&mut dyn FnMut()` (this harness as first written) ours ran at
+/// 57 ns, against 31 to 33 ns in criterion's loop and in this one.
+fn time(mut pass: impl FnMut()) -> f64 {
+    let t0 = Instant::now();
+    for _ in 0..20 {
+        pass();
+    }
+    t0.elapsed().as_secs_f64() / 20.0 / 1024.0 * 1e9
 }
