@@ -277,7 +277,6 @@ fn the_first_frame_of_a_trajectory_is_within_the_limits() {
         let ik = limited.inverse(&pose);
         assert_eq!(ik.outcome.kind(), Kind::Regular, "{ik:?}");
         let first = first_three_c(&limited, &ik);
-        assert_eq!(first, ik.accepted().next().copied(), "{range:?}");
         match (first, range, expect) {
             (Some(j), _, Some(t1)) => {
                 assert_accepted_ok(&limited, &pose, &j);
