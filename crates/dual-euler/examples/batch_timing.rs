@@ -47,7 +47,8 @@ fn main() {
     let t = median(|| batch::davenport(&solver, &rows, &mut out, &mut kinds, &mut res).unwrap());
     println!("batch::davenport: {:.1} ns/rotation", t * 1e9 / n as f64);
     // The same rotations by their case in the kernel (`c1 = n1 . R n3`): the closed form alone,
-    // `a3` refitted (`sin^2 g1 < 1/4`), polished on the scalar path (`sin^2 g1 < 0.01`).
+    // `a3` refitted (`sin^2 g1 < 1/4`), and the refitted lanes next to a lock (`sin^2 g1 <
+    // 0.01`, polished on the scalar path until the rewritten closure terms made that needless).
     let (n1, n3) = (Vector3::<f64>::z(), Vector3::<f64>::new(0.0, 0.6, 0.8));
     let c1 = |m: &[f64; 9]| {
         (0..3)
@@ -57,7 +58,7 @@ fn main() {
     for (name, lo, hi) in [
         ("closed form", 0.0, 0.866),
         ("a3 refitted", 0.867, 0.995),
-        ("polished", 0.9951, 1.0),
+        ("a3 refitted, sin^2 g1 < 0.01", 0.9951, 1.0),
     ] {
         let band: Vec<[f64; 9]> = rows
             .iter()

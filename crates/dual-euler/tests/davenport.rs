@@ -676,3 +676,62 @@ fn half_turn_axes_give_both_sets() {
 fn angle_wrap(a: f64) -> f64 {
     (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
+
+/// Rotations `sin^2 g1` from `1e-8` to `0.25` of a lock, about SciPy's axes (Tait-Bryan),
+/// proper Euler axes and random axes that admit a lock (`n3 = R_n2(phi) n1`), built from known
+/// angles: regular, and both sets compose back to rounding. These are answered by the closed
+/// form with `a3` refitted and `D`, `X_k` rewritten from `sin^2 g1`, not polished; before the
+/// rewrite `a2` carried an error of about `eps / sin g1` (130 eps of residual at
+/// `sin^2 g1 = 0.001`, 45 at `0.02`).
+#[test]
+fn next_to_a_lock_the_closed_form_composes_back_to_rounding() {
+    let mut g = rng(2026);
+    let mut worst: f64 = 0.0;
+    for case in 0..12_000 {
+        let frame = rot(&random_unit(&mut g), random_angle(&mut g));
+        let (axes, lock_a2) = match case % 3 {
+            0 => (
+                [Vector3::x(), Vector3::y(), Vector3::z()],
+                std::f64::consts::FRAC_PI_2,
+            ),
+            1 => ([Vector3::z(), Vector3::x(), Vector3::z()], 0.0),
+            _ => {
+                let (n1, n2) = (random_unit(&mut g), random_unit(&mut g));
+                if n1.cross(&n2).norm() < 0.2 {
+                    continue;
+                }
+                let phi = random_angle(&mut g);
+                ([n1, n2, rot(&n2, phi) * n1], -phi)
+            }
+        };
+        let solver = DavenportSolver::new(axes.map(|n| frame * n)).unwrap();
+        if solver.is_ill_conditioned() {
+            continue;
+        }
+        // sin g1 about |sin(a2 - lock)| |n1 x n2|: a distance log-uniform over the band.
+        let sin_sq = 10f64.powf(g.random_range(-8.0..-0.6));
+        let side = if g.random_bool(0.5) { 1.0 } else { -1.0 };
+        let a2 = lock_a2
+            + side * sin_sq.sqrt().asin()
+            + if g.random_bool(0.5) {
+                0.0
+            } else {
+                std::f64::consts::PI
+            };
+        let known = [random_angle(&mut g), a2, random_angle(&mut g)];
+        let r = solver.compose(known);
+        let d = solver.decompose(&r);
+        let Davenport::Regular { sets } = d else {
+            panic!("case {case}: {d:?}")
+        };
+        for set in sets {
+            let res = residual(&solver.compose(set), &r);
+            worst = worst.max(res);
+            assert!(
+                res < 10.0 * f64::EPSILON,
+                "case {case}: sin^2 {sin_sq:e}: {res:e}"
+            );
+        }
+    }
+    println!("largest residual {:.2} eps", worst / f64::EPSILON);
+}

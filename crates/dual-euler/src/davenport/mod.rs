@@ -73,8 +73,10 @@
 //!    - within `+-boundary`: **double root**, the better of the merged root and the polished
 //!      nearest set, returned only when exact (else polished again, else unreachable);
 //!    - above: **regular**, both sets by the closed form. Next to a lock (`sin^2 g1 < 1/4`) `a3`
-//!      is refitted from the whole matrix, and polished when `sin^2 g1 < 0.01` or the axes are
-//!      ill-conditioned (their rounding amplified by `1 / min |n_a x n_b|`).
+//!      is refitted from the whole matrix and `D`, `X_k` are formed from `sin^2 g1` measured
+//!      directly (`closure_terms`), which composes back within 8 eps down to the lock; the sets
+//!      are polished only when `sin^2 g1 < sqrt(eps)` or the axes are ill-conditioned (their
+//!      rounding amplified by `1 / min |n_a x n_b|`).
 //!
 //! Every degenerate answer is judged by [`DavenportSolver::is_exact`]: a degenerate kind is
 //! never reported for a set that does not compose back.
@@ -237,12 +239,10 @@ const ILL_CONDITIONED: f64 = 0.05;
 /// up to a factor 2 to cancellation, and `a3` is refitted from the whole matrix.
 const NEAR_LOCK_SIN_SQ: f64 = 0.25;
 
-/// Below `sin^2 g1 = 0.01` the refitted set is also polished (the refit alone leaves an error
-/// of about `eps / sin g1` in `a1`, over 10 eps there).
-const POLISH_SIN_SQ: f64 = 0.01;
-
-/// `sqrt(eps)`: below it a difference of numbers near 1 has lost half its digits. The switch to
-/// the rewritten `D` and `X_k` next to a lock, and the band just outside the boundary where the
+/// `sqrt(eps)`: below it a difference of numbers near 1 has lost half its digits. Below
+/// `sin^2 g1 = sqrt(eps)` the refitted set is also polished (it composes back within 8 eps
+/// without, but its angles are then twice as far from the exact ones as polished: the
+/// polish is cheap where it is this rare); and the band just outside the boundary where the
 /// nearest set is polished and may turn out to be a double root.
 fn half_digits<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt()
@@ -479,35 +479,16 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let w = c1 - self.c2c3;
         let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
         let tol = &self.tol;
-        // D = |n1 x n2|^2 |n2 x n3|^2 - W^2 = 1 - c1^2 - c2^2 - c3^2 + 2 c1 c2 c3 (= Y^2), and the
-        // X_k. Very close to a lock (sin^2 g1 < sqrt(eps), where 1 - c1 has lost half its digits) they
-        // are rewritten with sin^2 g1 = 1 - c1^2, measured directly, and c2 -+ c3 = n2.(n1 -+ n3).
+        // Very close to a lock (sin^2 g1 < sqrt(eps), where 1 - c1 has lost half its digits) D,
+        // the X_k and the margin are rewritten with sin^2 g1 measured directly
+        // (`closure_terms`); the regular sets further out are `regular_lane`'s.
         let (d, margin, x1, x3) = if s1_sq < half_digits() {
-            let two: T = nalgebra::convert(2.0);
-            let (d, x1, x3) = if c1 > T::zero() {
-                let t = s1_sq / (T::one() + c1); // 1 - c1
-                (
-                    s1_sq - self.dm * self.dm - two * self.c2c3 * t,
-                    self.dm - self.c2 * t,
-                    -self.dm - self.c3 * t,
-                )
-            } else {
-                let t = s1_sq / (T::one() - c1); // 1 + c1
-                (
-                    s1_sq - self.dp * self.dp + two * self.c2c3 * t,
-                    -self.dp + self.c2 * t,
-                    -self.dp + self.c3 * t,
-                )
-            };
+            let (d, x1, x3) = self.closure_terms(c1, s1_sq, w, T::zero(), true);
             (d, d / (self.s2s3 + w.abs()), x1, x3)
         } else {
             let margin = self.s2s3 - w.abs();
-            (
-                margin * (self.s2s3 + w.abs()),
-                margin,
-                c1 * self.c2 - self.c3,
-                self.c3 * c1 - self.c2,
-            )
+            let (d, x1, x3) = self.closure_terms(c1, s1_sq, w, margin, false);
+            (d, margin, x1, x3)
         };
         // Not snapped to zero inside the boundary tolerance: next to a lock a tiny Y still
         // moves t1 and t3 a lot, and the exact value composes back best.
@@ -534,7 +515,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         if fold < -tol.boundary {
             return self.unreachable(m, w, margin);
         }
-        let polish_below: T = nalgebra::convert(POLISH_SIN_SQ);
+        let polish_below: T = half_digits();
         let finish = |(z1, z2, z3): ((T, T), (T, T), (T, T))| {
             if near_lock {
                 let a3 = unit(self.fit_third(m, unit(z1), unit(z2)));
@@ -561,7 +542,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
 
     /// The closed form's two sets (output order) for the rotation with entries `at(row, col)`,
     /// and whether they are the answer: the regular case not so near a lock that the sets need
-    /// polishing (`sin^2 g1 >= POLISH_SIN_SQ`; below `NEAR_LOCK_SIN_SQ` with `a3` refitted),
+    /// polishing (`sin^2 g1 >= sqrt(eps)`; below `NEAR_LOCK_SIN_SQ` with `a3` refitted),
     /// beyond the fold's band (`margin / min(1, sin^2 g1) > boundary`), axes well conditioned.
     /// Everything else is the decision tree of [`Self::decompose`].
     ///
@@ -652,17 +633,18 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let s1_sq = a02 * a02 + a12 * a12;
         let w = c1 - self.c2c3;
         let margin = self.s2s3 - w.abs();
-        let d = margin * (self.s2s3 + w.abs());
+        let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
+        // The rewritten terms where they are the more accurate (`closure_terms`): next to a
+        // lock, and `sin^2 g1` below `|n1 x n2||n2 x n3| + |W|` (their errors' sizes).
+        let rewrite = near_lock & (s1_sq < self.s2s3 + w.abs());
+        let (d, x1, x3) = self.closure_terms(c1, s1_sq, w, margin, rewrite);
         let y = (if d > T::zero() { d } else { T::zero() }).sqrt();
-        let (x1, x2, x3) = (c1 * self.c2 - self.c3, -w, self.c3 * c1 - self.c2);
+        let x2 = -w;
         let q1 = cmul((a21, -a20), self.rot_b2);
         let q3 = cmul(self.rot_d3, (-a12, -a02));
         let one = T::one();
         let fold = margin / (if s1_sq < one { s1_sq } else { one });
-        let regular = !self.ill_conditioned
-            & (s1_sq >= nalgebra::convert(POLISH_SIN_SQ))
-            & (fold > self.tol.boundary);
-        let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
+        let regular = !self.ill_conditioned & (s1_sq >= half_digits()) & (fold > self.tol.boundary);
         let x = [x1, x2, x3];
         let refit = REFIT & near_lock;
         (
@@ -674,6 +656,43 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             ],
             Lane { regular, near_lock },
         )
+    }
+
+    /// `D = |n1 x n2|^2 |n2 x n3|^2 - W^2` (`= Y^2`) and `X_1`, `X_3` (module docs), for
+    /// `c1 = n1.R n3`, `sin^2 g1`, `W = c1 - c2 c3` and the `margin` `|n1 x n2||n2 x n3| - |W|`;
+    /// `rewrite` forms them from `sin^2 g1` (below).
+    ///
+    /// Formed as written, `D = margin (|n1 x n2||n2 x n3| + |W|)` carries an error of about
+    /// `eps (|n1 x n2||n2 x n3| + |W|)`; next to a lock that is large against `D ~ sin^2 g1`,
+    /// and `a2 = arg(X_2 + i Y)` gets an error of about `eps / sin g1` that no refit of `a3`
+    /// removes (random rotations with `sin^2 g1` in `[0.001, 0.01]` composed back to 130 eps).
+    /// Rewritten with `1 -+ c1 = sin^2 g1 / (1 +- c1)`, `sin^2 g1` measured directly and
+    /// `c2 -+ c3 = n2.(n1 -+ n3)`, the error is about `eps sin^2 g1`:
+    /// `D = sin^2 g1 - (c2 -+ c3)^2 -+ 2 c2 c3 (1 -+ c1)`, `X_1 = +-(c2 -+ c3) -+ c2 (1 -+ c1)`,
+    /// `X_3 = -(c2 -+ c3) -+ c3 (1 -+ c1)` (upper signs for `c1 > 0`). Every case is a select,
+    /// for the lanes.
+    #[inline(always)]
+    fn closure_terms(&self, c1: T, s1_sq: T, w: T, margin: T, rewrite: bool) -> (T, T, T) {
+        if rewrite {
+            let positive = c1 > T::zero();
+            let one = T::one();
+            // 1 - |c1|, and the sign of c1 as a factor.
+            let t = s1_sq / (one + c1.abs());
+            let sign = if positive { one } else { -one };
+            let diff = if positive { self.dm } else { self.dp };
+            let two: T = nalgebra::convert(2.0);
+            (
+                s1_sq - diff * diff - two * self.c2c3 * t * sign,
+                diff * sign - self.c2 * t * sign,
+                -diff - self.c3 * t * sign,
+            )
+        } else {
+            (
+                margin * (self.s2s3 + w.abs()),
+                c1 * self.c2 - self.c3,
+                self.c3 * c1 - self.c2,
+            )
+        }
     }
 
     /// One set of [`Self::regular_args`]; next to a lock (`near_lock`) `a3` is refitted from the
