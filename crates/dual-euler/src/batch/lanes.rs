@@ -97,12 +97,22 @@ fn rotation_lane<T: RealField + Copy>(m: &[T; 9], accept: Accept<T>) -> bool {
 #[inline(always)]
 fn transpose<T: RealField + Copy, const N: usize>(items: &[[T; N]]) -> [[T; BLOCK]; N] {
     let mut soa = [[T::zero(); BLOCK]; N];
+    transpose_into(&mut soa, items);
+    soa
+}
+
+/// [`transpose`] into an array reused across blocks: the lanes past `items` keep what they
+/// held (an earlier block's inputs, or zeros), computed and ignored.
+#[inline(always)]
+fn transpose_into<T: RealField + Copy, const N: usize>(
+    soa: &mut [[T; BLOCK]; N],
+    items: &[[T; N]],
+) {
     for (k, item) in items.iter().enumerate() {
         for (e, x) in item.iter().enumerate() {
             soa[e][k] = *x;
         }
     }
-    soa
 }
 
 /// The memory of the next block (its inputs and outputs), fetched into the cache in parts while
@@ -198,18 +208,18 @@ const fn chunk<T>() -> usize {
     }
 }
 
-/// `atan2` of the first `chunks` chunks of [`chunk`] lanes of `N` arrays of arguments, as one
-/// tight loop each; each chunk fetches its share of the next block's memory (`ahead`, parts
-/// `first_part` to `first_part + N * BLOCK / chunk`).
+/// `atan2` of the first `chunks` chunks of [`chunk`] lanes of `N` arrays of arguments into
+/// `ts`, as one tight loop each; each chunk fetches its share of the next block's memory
+/// (`ahead`, parts `first_part` to `first_part + N * BLOCK / chunk`).
 #[inline(always)]
-fn atan2_block<T: RealField + Copy, const N: usize>(
+fn atan2_into<T: RealField + Copy, const N: usize>(
+    ts: &mut [[T; BLOCK]; N],
     ys: &[[T; BLOCK]; N],
     xs: &[[T; BLOCK]; N],
     chunks: usize,
     ahead: &Ahead,
     first_part: usize,
-) -> [[T; BLOCK]; N] {
-    let mut ts = [[T::zero(); BLOCK]; N];
+) {
     for i in 0..N {
         let chunk = chunk::<T>();
         for c in 0..chunks.min(BLOCK / chunk) {
@@ -219,6 +229,19 @@ fn atan2_block<T: RealField + Copy, const N: usize>(
             }
         }
     }
+}
+
+/// [`atan2_into`] a fresh array (the Euler kernels: one per block).
+#[inline(always)]
+fn atan2_block<T: RealField + Copy, const N: usize>(
+    ys: &[[T; BLOCK]; N],
+    xs: &[[T; BLOCK]; N],
+    chunks: usize,
+    ahead: &Ahead,
+    first_part: usize,
+) -> [[T; BLOCK]; N] {
+    let mut ts = [[T::zero(); BLOCK]; N];
+    atan2_into(&mut ts, ys, xs, chunks, ahead, first_part);
     ts
 }
 
@@ -483,9 +506,15 @@ fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, con
 
 /// The arguments of a block's Davenport `atan2`: the first set's three and the second set's
 /// `a1`, `a3` ([`DavenportSolver::second_set`] gives the rest).
+///
+/// One per call, reused by every block (zeroing them per block was a fifth of the kernel's
+/// instructions): lanes past a short block's end keep an earlier block's values, computed and
+/// ignored.
 struct DavenportArgs<T> {
     first: ([[T; BLOCK]; 3], [[T; BLOCK]; 3]),
     second: ([[T; BLOCK]; 2], [[T; BLOCK]; 2]),
+    /// Their `atan2`.
+    ts: ([[T; BLOCK]; 3], [[T; BLOCK]; 2]),
 }
 
 impl<T: RealField + Copy> DavenportArgs<T> {
@@ -495,6 +524,7 @@ impl<T: RealField + Copy> DavenportArgs<T> {
         Self {
             first: (zeros(), zeros()),
             second: (pair(), pair()),
+            ts: (zeros(), pair()),
         }
     }
 
@@ -511,20 +541,13 @@ impl<T: RealField + Copy> DavenportArgs<T> {
     /// The `atan2` of the first `chunks` chunks: the first set's three, and the second set's two
     /// only where the axes have no half turns (`ahead` in [`davenport_parts`] parts).
     #[inline(always)]
-    fn atan2(
-        &self,
-        solver: &DavenportSolver<T>,
-        chunks: usize,
-        ahead: &Ahead,
-    ) -> ([[T; BLOCK]; 3], [[T; BLOCK]; 2]) {
-        let first = atan2_block(&self.first.0, &self.first.1, chunks, ahead, 0);
-        let second = if solver.has_half_turns() {
-            [[T::zero(); BLOCK]; 2]
-        } else {
+    fn atan2(&mut self, solver: &DavenportSolver<T>, chunks: usize, ahead: &Ahead) {
+        let (first, second) = &mut self.ts;
+        atan2_into(first, &self.first.0, &self.first.1, chunks, ahead, 0);
+        if !solver.has_half_turns() {
             let parts = 3 * (BLOCK / chunk::<T>());
-            atan2_block(&self.second.0, &self.second.1, chunks, ahead, parts)
-        };
-        (first, second)
+            atan2_into(second, &self.second.0, &self.second.1, chunks, ahead, parts);
+        }
     }
 }
 
@@ -586,6 +609,10 @@ pub(super) fn davenport<T: RealField + Copy>(
     residuals: &mut [T],
 ) {
     let accept = Accept::rotation(solver.tolerances());
+    let mut sets = Sets::new();
+    let mut args = DavenportArgs::new();
+    let mut picked = [[T::zero(); BLOCK]; 9];
+    let mut soa = [[T::zero(); BLOCK]; 9];
     for (b, ms) in rotations.chunks(BLOCK).enumerate() {
         // The kinds are one line per block and the residuals are written only for the rare
         // lanes of the scalar path: the hardware prefetcher keeps up with both.
@@ -602,11 +629,9 @@ pub(super) fn davenport<T: RealField + Copy>(
             }
             continue;
         }
-        let soa = transpose(ms);
-        let mut sets = Sets::new();
+        transpose_into(&mut soa, ms);
         let mut needs_refit = [false; BLOCK];
         // As for Euler angles: the arguments, their atan2 and the sets as separate loops.
-        let mut args = DavenportArgs::new();
         let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
@@ -616,15 +641,15 @@ pub(super) fn davenport<T: RealField + Copy>(
             fast[k] = ok & !lane.near_lock;
             needs_refit[k] = ok & lane.near_lock;
         }
-        let ts = args.atan2(solver, BLOCK / chunk::<T>(), &ahead);
+        args.atan2(solver, BLOCK / chunk::<T>(), &ahead);
         let extrinsic = solver.frame() == Frame::Extrinsic;
         for k in 0..BLOCK {
-            sets.store(k, davenport_sets(solver, &ts, k, extrinsic), fast[k]);
+            sets.store(k, davenport_sets(solver, &args.ts, k, extrinsic), fast[k]);
         }
         // The lanes that need `a3` refitted, compacted (a separate loop: the running count
         // would stop the one above from vectorizing) and run again with the refit, in the
-        // block's own loops over whole chunks (the lanes past `count` are zero matrices,
-        // computed and ignored).
+        // block's own loops over whole chunks (the lanes past `count` hold other lanes of the
+        // block, computed and ignored).
         let mut near = [0usize; BLOCK];
         let mut count = 0;
         for k in 0..ms.len() {
@@ -632,23 +657,24 @@ pub(super) fn davenport<T: RealField + Copy>(
             count += usize::from(needs_refit[k]);
         }
         let chunks = count.div_ceil(chunk::<T>());
-        let picked: [[T; BLOCK]; 9] = core::array::from_fn(|e| {
-            core::array::from_fn(|j| {
-                if j < count {
-                    soa[e][near[j]]
-                } else {
-                    T::zero()
-                }
-            })
-        });
-        for j in 0..(chunks * chunk::<T>()).min(BLOCK) {
+        let lanes = (chunks * chunk::<T>()).min(BLOCK);
+        for e in 0..9 {
+            for j in 0..lanes {
+                picked[e][j] = soa[e][near[j]];
+            }
+        }
+        for j in 0..lanes {
             let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
             let (z, _) = solver.regular_args::<true>(|r, c| m[3 * r + c]);
             args.set(j, &z);
         }
-        let ts = args.atan2(solver, chunks, &Ahead::NONE);
+        args.atan2(solver, chunks, &Ahead::NONE);
         for j in 0..count {
-            sets.store(near[j], davenport_sets(solver, &ts, j, extrinsic), true);
+            sets.store(
+                near[j],
+                davenport_sets(solver, &args.ts, j, extrinsic),
+                true,
+            );
         }
         for (k, m) in ms.iter().enumerate() {
             (out[k], kinds[k], residuals[k]) = if sets.fast[k] {

@@ -635,8 +635,10 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let margin = self.s2s3 - w.abs();
         let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
         // The rewritten terms where they are the more accurate (`closure_terms`): next to a
-        // lock, and `sin^2 g1` below `|n1 x n2||n2 x n3| + |W|` (their errors' sizes).
-        let rewrite = near_lock & (s1_sq < self.s2s3 + w.abs());
+        // lock, and `sin^2 g1` below `|n1 x n2||n2 x n3| + |W|` (their errors' sizes). Only the
+        // refitted sets are the answer next to a lock, so only `REFIT` forms them (the kernels'
+        // first pass over every lane does not).
+        let rewrite = REFIT & near_lock & (s1_sq < self.s2s3 + w.abs());
         let (d, x1, x3) = self.closure_terms(c1, s1_sq, w, margin, rewrite);
         let y = (if d > T::zero() { d } else { T::zero() }).sqrt();
         let x2 = -w;
