@@ -128,13 +128,23 @@ def test_status_strings_built_in_threads_are_the_same():
     m[n - 1, 0, 0] = np.nan  # invalid
     m[n // 2] *= 1.5  # not a rotation
     axes = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]]
+    # Davenport locks (R n3 = n1: a2 = atan2(0.6, 0.8)) in the first and the last range, which
+    # the native side reports apart from the sets.
+    m[6] = de.from_davenport_angles([0.4, np.arctan2(0.6, 0.8), 0.3], axes)
+    m[n - 10] = de.from_davenport_angles([-0.2, np.arctan2(0.6, 0.8), 0.9], axes)
     for f, kinds in ((lambda **kw: de.euler_decomposition(m, "ZXZ", **kw), {"gimbal_lock"}),
-                     (lambda **kw: de.davenport_angles(m, axes, **kw), set())):
+                     (lambda **kw: de.davenport_angles(m, axes, **kw), {"gimbal_lock"})):
         one, two = f(workers=1), f(workers=2)
         assert two.status.dtype == one.status.dtype == np.dtype("<U14")
         assert np.array_equal(two.status, one.status)
         assert np.array_equal(two.lock_combination, one.lock_combination)
+        assert np.array_equal(two.lock_value, one.lock_value, equal_nan=True)
         assert {"regular", "invalid"} | kinds <= set(np.unique(one.status))
+    dav = de.davenport_angles(m, axes, workers=2)
+    assert list(np.flatnonzero(dav.status == "gimbal_lock")) == [6, n - 10]
+    assert list(dav.lock_combination[[6, n - 10]]) == ["sum", "sum"]
+    assert np.allclose(dav.lock_value[[6, n - 10]], [0.7, 0.7], atol=1e-12)
+    assert np.isnan(np.delete(dav.lock_value, [6, n - 10])).all()
     a = np.random.default_rng(1).normal(size=(n, 3))
     w = np.random.default_rng(2).normal(size=(n, 3))
     a[7] = [0.1, 0.0, 0.2]  # singular (ZXZ lock)

@@ -530,6 +530,15 @@ def _combination(x: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> Any
     return str(names[0]) if lead == () else names.reshape(lead)
 
 
+def _lock_combination(
+    index: np.ndarray, code: np.ndarray, shape: tuple[int, ...], lead: tuple[int, ...]
+) -> Any:
+    """:func:`_combination` from the gimbal locks alone: their indices and combination codes."""
+    names = np.zeros(shape, dtype=_COMBINATIONS.dtype)
+    names[index] = _COMBINATIONS[code.astype(np.intp)]
+    return str(names[0]) if lead == () else names.reshape(lead)
+
+
 def _three_vectors(x: Any, name: str) -> np.ndarray:
     a = _float_array(x, name)
     if a.shape != (3, 3):
@@ -757,16 +766,20 @@ def davenport_angles(
     """
     flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
     ax = _three_vectors(axes, "axes")
-    rec, codes = _call(
+    # Written in place by the library's kernels: the sets, residuals and codes of every item,
+    # and the combination and value of the few gimbal locks.
+    sets, codes, residual, lock_index, lock = _call(
         _native.davenport, "rotations", lead, errors,
         flat, sf, ax, bool(extrinsic), bool(degrees), _workers(workers), _tol(tolerances)
     )
+    value = np.full(codes.shape, np.nan, dtype=sets.dtype)
+    value[lock_index] = lock[:, 1]
     return DavenportResult(
-        rec[:, :6].reshape(lead + (2, 3)),
+        sets.reshape(lead + (2, 3)),
         _status(codes, lead, workers=_workers(workers)),
-        _scalar(rec[:, 8], lead),
-        _combination(rec[:, 6], codes, lead),
-        _scalar(rec[:, 7], lead),
+        _scalar(residual, lead),
+        _lock_combination(lock_index, lock[:, 0], codes.shape, lead),
+        _scalar(value, lead),
     )
 
 

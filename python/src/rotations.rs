@@ -2,7 +2,7 @@
 //! following. Each function is generic over the scalar type (`f64` or `f32`, chosen by the
 //! dtype of its per-item arrays).
 
-use crate::run::{Out, compute, compute_ranges, threads};
+use crate::run::{Out, SetsOut, compute, compute_ranges, compute_sets, threads};
 use crate::{
     Real, Rotations, Units, by_dtype, combination_code, cv, finite, nan, rows, same_len,
     three_vectors, tolerances, typed, unit_axes, value_error,
@@ -60,18 +60,6 @@ fn euler_parts<T: Real>(e: &EulerAngles<T>) -> Parts<T> {
     match e {
         EulerAngles::Regular { primary, alternate } => ([*primary, *alternate], None),
         EulerAngles::GimbalLock(l) => ([l.representative; 2], Some((l.combination, l.value))),
-    }
-}
-
-fn davenport_parts<T: Real>(d: &Davenport<T>) -> (Parts<T>, T) {
-    match d {
-        Davenport::Regular { sets } => ((*sets, None), T::zero()),
-        Davenport::DoubleRoot { set } => (([*set; 2], None), T::zero()),
-        Davenport::GimbalLock(l) => (
-            ([l.representative; 2], Some((l.combination, l.value))),
-            T::zero(),
-        ),
-        Davenport::Unreachable { nearest, residual } => (([*nearest; 2], None), *residual),
     }
 }
 
@@ -170,7 +158,6 @@ fn euler_t<'py, T: Real>(
             let answered = Answered {
                 sets: &sets,
                 kinds: &kinds,
-                residuals: None,
             };
             write_records(start, width, recs, codes, answered, width == 9, u, single)
         },
@@ -274,7 +261,7 @@ fn davenport<'py>(
     degrees: bool,
     workers: i64,
     tol: Tol,
-) -> PyResult<Out<'py>> {
+) -> PyResult<SetsOut<'py>> {
     by_dtype!(
         rotations,
         davenport_t(
@@ -300,40 +287,66 @@ fn davenport_t<'py, T: Real>(
     degrees: bool,
     workers: i64,
     tol: &Tol,
-) -> PyResult<Out<'py>> {
+) -> PyResult<SetsOut<'py>> {
     let s = solver::<T>(axes, extrinsic, &tolerances(tol)?)?;
     let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
     let u = Units { degrees };
-    // A range at a time through the library's vector kernels (as `euler_t`).
-    compute_ranges(
+    // A range at a time through the library's vector kernels, written in place; the
+    // single-item path only for a lock's combination and a failure's message.
+    compute_sets(
         py,
         threads(workers)?,
         rots.len(),
-        9,
-        |start, recs, codes| {
+        |start, sets, residuals, codes| {
             let n = codes.len();
-            let mut sets = vec![[[T::zero(); 3]; 2]; n];
             let mut kinds = vec![Kind::Invalid; n];
-            let mut residuals = vec![T::zero(); n];
-            let (o, k, r) = (&mut sets, &mut kinds, &mut residuals);
             let done = match &rots {
-                Rotations::Matrices(m) => batch::davenport_each(&s, &m[start..start + n], o, k, r),
-                Rotations::Quaternions(q, sf) => {
-                    batch::davenport_quaternions_each(&s, &q[start..start + n], *sf, o, k, r)
+                Rotations::Matrices(m) => {
+                    batch::davenport_each(&s, &m[start..start + n], sets, &mut kinds, residuals)
                 }
+                Rotations::Quaternions(q, sf) => batch::davenport_quaternions_each(
+                    &s,
+                    &q[start..start + n],
+                    *sf,
+                    sets,
+                    &mut kinds,
+                    residuals,
+                ),
             };
             if let Err(e) = done {
-                return Some((start, e.to_string()));
+                return (Some((start, e.to_string())), Vec::new());
             }
-            let single =
-                |j: usize| decompose_davenport(&s, &rots, start + j).map(|d| davenport_parts(&d));
-            let answered = Answered {
-                sets: &sets,
-                kinds: &kinds,
-                residuals: Some(&residuals),
-            };
-            write_records(start, 9, recs, codes, answered, true, u, single)
+            if u.degrees {
+                for a in sets.as_flattened_mut().as_flattened_mut() {
+                    *a = u.out(*a);
+                }
+            }
+            let mut first = None;
+            let mut locks = Vec::new();
+            for (j, (kind, code)) in kinds.iter().zip(codes.iter_mut()).enumerate() {
+                *code = *kind as u8;
+                match kind {
+                    Kind::Invalid if first.is_none() => {
+                        let d = decompose_davenport(&s, &rots, start + j);
+                        first = Some((
+                            start + j,
+                            d.err().map_or_else(String::new, |e| e.to_string()),
+                        ));
+                    }
+                    Kind::GimbalLock => match decompose_davenport(&s, &rots, start + j) {
+                        Ok(Davenport::GimbalLock(l)) => locks.push((
+                            start + j,
+                            combination_code::<f64>(Some(l.combination)) as u8,
+                            u.out(l.value),
+                        )),
+                        Ok(_) => return (Some((start + j, "internal: kind".into())), locks),
+                        Err(e) => return (Some((start + j, e.to_string())), locks),
+                    },
+                    _ => {}
+                }
+            }
+            (first, locks)
         },
     )
 }
@@ -342,7 +355,6 @@ fn davenport_t<'py, T: Real>(
 struct Answered<'a, T> {
     sets: &'a [[[T; 3]; 2]],
     kinds: &'a [Kind],
-    residuals: Option<&'a [T]>,
 }
 
 /// The records and codes of a range the kernels answered, with the single-item path `single(j)`
@@ -379,10 +391,7 @@ fn write_records<T: Real>(
                 Ok(((sets, lock), residual)) => angle_record(rec, sets, lock, residual, u),
                 Err(e) => return Some((start + j, e.to_string())),
             },
-            _ => {
-                let residual = answered.residuals.map_or(T::zero(), |r| r[j]);
-                angle_record(rec, answered.sets[j], None, residual, u)
-            }
+            _ => angle_record(rec, answered.sets[j], None, T::zero(), u),
         }
     }
     first

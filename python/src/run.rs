@@ -164,6 +164,103 @@ where
     Ok((out.into_any(), codes, failure))
 }
 
+/// The gimbal locks of a range: item index, combination code (1 sum, 2 difference), value.
+pub type Locks<T> = Vec<(usize, u8, T)>;
+
+/// One range of [`compute_sets`]: its index, sets, residuals and codes.
+type SetsRange<'a, T> = (usize, ((&'a mut [[[T; 3]; 2]], &'a mut [T]), &'a mut [u8]));
+
+/// What [`compute_sets`] returns: both angle sets `(N, 6)`, the status codes, the first
+/// failure, the residuals `(N,)` and the gimbal locks (indices `(M,)`, `[code, value]` rows
+/// `(M, 2)`).
+pub type SetsOut<'py> = (
+    Bound<'py, PyAny>,
+    Bound<'py, PyArray1<u8>>,
+    Failure,
+    Bound<'py, PyAny>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyAny>,
+);
+
+/// Answers `n` items a range at a time, as [`compute_ranges`], into arrays the library's
+/// kernels write in place: `f(start, sets, residuals, codes)` fills both angle sets, the
+/// residuals and codes of the items `start..start + codes.len()` and returns the range's first
+/// failure and its gimbal locks (the few items whose combination the kernels do not return).
+/// With records (`compute_ranges`, 9 values per item) `davenport_angles` wrote every item
+/// twice, 72 bytes the second time: 19 of its 99 ns per rotation.
+pub fn compute_sets<'py, T: Real, F>(
+    py: Python<'py>,
+    threads: usize,
+    n: usize,
+    f: F,
+) -> PyResult<SetsOut<'py>>
+where
+    F: Fn(usize, &mut [[[T; 3]; 2]], &mut [T], &mut [u8]) -> (Failure, Locks<T>) + Sync,
+{
+    let sets = PyArray2::<T>::zeros(py, [n, 6], false);
+    let residuals = PyArray1::<T>::zeros(py, n, false);
+    let codes = PyArray1::<u8>::zeros(py, n, false);
+    let pool = if threads > 1 && n > CHUNK {
+        Some(pool(threads)?)
+    } else {
+        None
+    };
+    let (failure, locks) = {
+        let mut o = sets.readwrite();
+        let mut r = residuals.readwrite();
+        let mut c = codes.readwrite();
+        let internal = |_| PyValueError::new_err("internal: output array is not contiguous");
+        let (os, _) = o.as_slice_mut().map_err(internal)?.as_chunks_mut::<3>();
+        let (os, _) = os.as_chunks_mut::<2>();
+        let rs = r.as_slice_mut().map_err(internal)?;
+        let cs = c.as_slice_mut().map_err(internal)?;
+        py.detach(|| {
+            let range = |(ci, ((o, r), c)): SetsRange<'_, T>| f(ci * CHUNK, o, r, c);
+            // Every range is answered; the first failure is kept, the locks in order.
+            let join = |(fa, mut la): (Failure, Locks<T>), (fb, lb): (Failure, Locks<T>)| {
+                la.extend(lb);
+                (fa.or(fb), la)
+            };
+            match pool {
+                None => os
+                    .chunks_mut(CHUNK)
+                    .zip(rs.chunks_mut(CHUNK))
+                    .zip(cs.chunks_mut(CHUNK))
+                    .enumerate()
+                    .map(range)
+                    .fold((None, Vec::new()), join),
+                Some(p) => p.install(|| {
+                    os.par_chunks_mut(CHUNK)
+                        .zip(rs.par_chunks_mut(CHUNK))
+                        .zip(cs.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .map(range)
+                        .reduce(|| (None, Vec::new()), join)
+                }),
+            }
+        })
+    };
+    let index: Vec<i64> = locks.iter().map(|l| l.0 as i64).collect();
+    let values: Vec<Vec<T>> = locks
+        .iter()
+        .map(|l| vec![T::from_subset(&f64::from(l.1)), l.2])
+        .collect();
+    let values = if values.is_empty() {
+        PyArray2::<T>::zeros(py, [0, 2], false)
+    } else {
+        PyArray2::from_vec2(py, &values)
+            .map_err(|e| PyValueError::new_err(format!("internal: {e}")))?
+    };
+    Ok((
+        sets.into_any(),
+        codes,
+        failure,
+        residuals.into_any(),
+        PyArray1::from_vec(py, index),
+        values.into_any(),
+    ))
+}
+
 /// `out[i] = table[codes[i]]`, rows of `u32`, in `workers` threads: the status strings of a
 /// result (`'<U14'` viewed as 14 `u32` per item, filled in place). numpy's `take` of the names
 /// runs on one thread after the parallel call, about 14 ns per rotation of 1e6, which bounded the
