@@ -676,12 +676,17 @@ pub(super) fn davenport<T: RealField + Copy>(
                 true,
             );
         }
+        // Every lane's sets stored as one loop without calls, then the lanes the closed form
+        // does not answer overwritten by the scalar path: with the scalar path inside the one
+        // loop, 1e6 random rotations took 44 ns each, 32 as two loops (the Euler kernels' loop
+        // of that form measured the same either way).
+        for k in 0..ms.len() {
+            (out[k], kinds[k], residuals[k]) = (sets.get(k), Kind::Regular, T::zero());
+        }
         for (k, m) in ms.iter().enumerate() {
-            (out[k], kinds[k], residuals[k]) = if sets.fast[k] {
-                (sets.get(k), Kind::Regular, T::zero())
-            } else {
-                davenport_scalar(solver, m)
-            };
+            if !sets.fast[k] {
+                (out[k], kinds[k], residuals[k]) = davenport_scalar(solver, m);
+            }
         }
     }
 }
