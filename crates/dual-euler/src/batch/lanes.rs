@@ -551,6 +551,21 @@ impl<T: RealField + Copy> DavenportArgs<T> {
     }
 }
 
+/// The refitted arguments of the first `lanes` lanes of `picked` (the kernel's second pass).
+#[inline(always)]
+fn refit_args<T: RealField + Copy, const HALF_TURNS: bool>(
+    solver: &DavenportSolver<T>,
+    picked: &[[T; BLOCK]; 9],
+    lanes: usize,
+    args: &mut DavenportArgs<T>,
+) {
+    for j in 0..lanes {
+        let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
+        let (z, _) = solver.regular_args::<true, HALF_TURNS>(|r, c| m[3 * r + c]);
+        args.set(j, &z);
+    }
+}
+
 /// How many parts [`DavenportArgs::atan2`] fetches the next block in: one per chunk of `atan2`.
 fn davenport_parts<T: RealField + Copy>(solver: &DavenportSolver<T>) -> usize {
     let sets = if solver.has_half_turns() { 3 } else { 5 };
@@ -635,7 +650,7 @@ pub(super) fn davenport<T: RealField + Copy>(
         let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
             let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
-            let (z, lane) = solver.regular_args::<false>(|r, c| m[3 * r + c]);
+            let (z, lane) = solver.regular_args::<false, false>(|r, c| m[3 * r + c]);
             args.set(k, &z);
             let ok = rotation_lane(&m, accept) & lane.regular;
             fast[k] = ok & !lane.near_lock;
@@ -663,10 +678,10 @@ pub(super) fn davenport<T: RealField + Copy>(
                 picked[e][j] = soa[e][near[j]];
             }
         }
-        for j in 0..lanes {
-            let m: [T; 9] = core::array::from_fn(|e| picked[e][j]);
-            let (z, _) = solver.regular_args::<true>(|r, c| m[3 * r + c]);
-            args.set(j, &z);
+        if solver.has_half_turns() {
+            refit_args::<T, true>(solver, &picked, lanes, &mut args);
+        } else {
+            refit_args::<T, false>(solver, &picked, lanes, &mut args);
         }
         args.atan2(solver, chunks, &Ahead::NONE);
         for j in 0..count {

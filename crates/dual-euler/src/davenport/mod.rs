@@ -558,7 +558,11 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         &self,
         at: impl Fn(usize, usize) -> T,
     ) -> ([[T; 3]; 2], Lane) {
-        let (z, lane) = self.regular_args::<REFIT>(at);
+        let (z, lane) = if self.half_turns {
+            self.regular_args::<REFIT, true>(at)
+        } else {
+            self.regular_args::<REFIT, false>(at)
+        };
         let arg = |z: (T, T)| A::atan2(z.1, z.0);
         let first = [arg(z[0][0]), arg(z[0][1]), arg(z[0][2])];
         let own = if self.half_turns {
@@ -608,8 +612,11 @@ impl<T: RealField + Copy> DavenportSolver<T> {
 
     /// The first half of [`Self::regular_lane`]: each set's angles as the arguments of complex
     /// numbers `(re, im)`, product order. The kernels take their `atan2` in a loop of their own.
+    ///
+    /// `HALF_TURNS` is [`Self::has_half_turns`] (the caller's branch, outside the kernels' lane
+    /// loops): a select on the field would form the second set's refit on every lane too.
     #[inline(always)]
-    pub(crate) fn regular_args<const REFIT: bool>(
+    pub(crate) fn regular_args<const REFIT: bool, const HALF_TURNS: bool>(
         &self,
         at: impl Fn(usize, usize) -> T,
     ) -> ([[(T, T); 3]; 2], Lane) {
@@ -654,7 +661,7 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 self.lane_args(&at, x, -y, q1, q3, refit),
                 // With half turns the second set's a3 is the first's plus a half turn, refit or
                 // not (`second_set`): its own refit is not needed.
-                self.lane_args(&at, x, y, q1, q3, refit & !self.half_turns),
+                self.lane_args(&at, x, y, q1, q3, refit & !HALF_TURNS),
             ],
             Lane { regular, near_lock },
         )
