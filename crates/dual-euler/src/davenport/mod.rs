@@ -558,11 +558,9 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         &self,
         at: impl Fn(usize, usize) -> T,
     ) -> ([[T; 3]; 2], Lane) {
-        let (z, lane) = if self.half_turns {
-            self.regular_args::<REFIT, true>(at)
-        } else {
-            self.regular_args::<REFIT, false>(at)
-        };
+        // `HALF_TURNS = false` for every axis triple: with half turns it forms the second set's
+        // refit too, which `second_set` then ignores (the same bits, and one copy of the code).
+        let (z, lane) = self.regular_args::<REFIT, false>(at);
         let arg = |z: (T, T)| A::atan2(z.1, z.0);
         let first = [arg(z[0][0]), arg(z[0][1]), arg(z[0][2])];
         let own = if self.half_turns {
