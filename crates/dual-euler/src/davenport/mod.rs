@@ -611,8 +611,10 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// The first half of [`Self::regular_lane`]: each set's angles as the arguments of complex
     /// numbers `(re, im)`, product order. The kernels take their `atan2` in a loop of their own.
     ///
-    /// `HALF_TURNS` is [`Self::has_half_turns`] (the caller's branch, outside the kernels' lane
-    /// loops): a select on the field would form the second set's refit on every lane too.
+    /// `HALF_TURNS = true` (only for axes with [`Self::has_half_turns`]) skips the second set's
+    /// refit, which [`Self::second_set`] does not use for them; `false` is right for every axis
+    /// triple. The kernels branch on it outside their lane loops: a select on the field inside
+    /// formed the refit on every lane.
     #[inline(always)]
     pub(crate) fn regular_args<const REFIT: bool, const HALF_TURNS: bool>(
         &self,
