@@ -76,7 +76,9 @@
 //!      is refitted from the whole matrix and `D`, `X_k` are formed from `sin^2 g1` measured
 //!      directly (`closure_terms`), which composes back within 8 eps down to the lock; the sets
 //!      are polished only when `sin^2 g1 < sqrt(eps)` or the axes are ill-conditioned (their
-//!      rounding amplified by `1 / min |n_a x n_b|`).
+//!      rounding amplified by `1 / min |n_a x n_b|`). `decompose_precise`, which the
+//!      generalized dual Euler angles use for a motion's orientation, polishes them below
+//!      `sin^2 g1 = 0.01` too (the same residual, angles about twice as close).
 //!
 //! Every degenerate answer is judged by [`DavenportSolver::is_exact`]: a degenerate kind is
 //! never reported for a set that does not compose back.
@@ -238,6 +240,10 @@ const ILL_CONDITIONED: f64 = 0.05;
 /// Below `sin^2 g1 = 1/4` (`g1` within 30 degrees of a lock) the phases `beta_1`, `delta_1` lose
 /// up to a factor 2 to cancellation, and `a3` is refitted from the whole matrix.
 const NEAR_LOCK_SIN_SQ: f64 = 0.25;
+
+/// Below `sin^2 g1 = 0.01` [`DavenportSolver::decompose_precise`] polishes the regular sets as
+/// well (`eps / sin g1`, the angles' conditioning there, is over 10 eps).
+const PRECISE_SIN_SQ: f64 = 0.01;
 
 /// `sqrt(eps)`: below it a difference of numbers near 1 has lost half its digits. Below
 /// `sin^2 g1 = sqrt(eps)` the refitted set is also polished (it composes back within 8 eps

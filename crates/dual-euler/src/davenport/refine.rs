@@ -13,6 +13,31 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         self.polish_steps(m, a, POLISH_STEPS)
     }
 
+    /// [`Self::decompose`], with the regular sets next to a lock (`sqrt(eps) <= sin^2 g1 <
+    /// PRECISE_SIN_SQ`) polished too. Refitted, those compose back within 8 eps, but their
+    /// angles are about twice as far from the exact ones as polished (`eps / sin g1` either way:
+    /// the problem's conditioning); the generalized dual Euler angles' slide system amplifies
+    /// that (its accuracy study's random family: largest residual 2.3e-12 from the refitted
+    /// sets, 1.1e-12 polished), so the orientation of a motion is decomposed this way.
+    pub(crate) fn decompose_precise(&self, r: &Rotation3<T>) -> Davenport<T> {
+        let d = self.decompose(r);
+        let Davenport::Regular { sets } = d else {
+            return d;
+        };
+        let m = r.matrix();
+        let rt_n1 = m.tr_mul(&self.n1);
+        let (a02, a12) = (self.x3.dot(&rt_n1), self.y3.dot(&rt_n1));
+        let s1_sq = a02 * a02 + a12 * a12;
+        // Below sqrt(eps), and for ill-conditioned axes, `decompose` has polished them already.
+        let band = s1_sq >= half_digits() && s1_sq < nalgebra::convert(PRECISE_SIN_SQ);
+        if !band || self.ill_conditioned {
+            return d;
+        }
+        Davenport::Regular {
+            sets: sets.map(|set| self.order(self.polish(m, self.unorder(set)))),
+        }
+    }
+
     /// Up to `steps` steps of the polish ([`crate::least_squares::polish`]). At a double root
     /// the Jacobian is singular and the steps converge only linearly, hence the larger budgets
     /// there.

@@ -65,7 +65,8 @@
 //! against the target within [`GeneralizedDualSolver::is_exact`]; for the 3C robot, the forward
 //! kinematics against the pose).
 //!
-//! 1. The orientation, by [`DavenportSolver::decompose`]:
+//! 1. The orientation, by [`DavenportSolver::decompose`] (with its regular sets next to a lock
+//!    polished, `decompose_precise`):
 //!    - **regular** (two angle sets): for each set, the slides by (6) when `|b| >= 1/8`
 //!      (`B_SWITCH`), else by the slide system:
 //!      - clearly regular: LU (polished when `|sin g1| < 1/8`, next to a lock, where the angles
@@ -518,7 +519,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         judge: &impl Judge<T>,
     ) -> GeneralizedDual<T> {
         let r = t.rotation.to_rotation_matrix();
-        match self.rot.decompose(&r) {
+        match self.rot.decompose_precise(&r) {
             Davenport::Regular { sets } => self.regular(t, &r, sets, judge),
             Davenport::DoubleRoot { set } => self.singular(t, set, judge),
             Davenport::GimbalLock(lock) => self.gimbal_lock(t, &r, lock, judge),
