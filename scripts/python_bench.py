@@ -12,7 +12,12 @@ from scipy.spatial.transform import Rotation
 import dual_euler
 
 
-def median_time(f, repeat=5):
+def median_time(f, repeat=5, warmup=3):
+    # Warm-up calls first, as criterion does: the first calls after a change of thread count ran
+    # up to 2x slower on this machine (a process's two-thread phase took 10 to 20 calls to reach
+    # its steady 20 ns per rotation for davenport_angles' native call).
+    for _ in range(warmup):
+        f()
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
