@@ -337,7 +337,7 @@ fn davenport_t<'py, T: Real>(
                     Kind::GimbalLock => match decompose_davenport(&s, &rots, start + j) {
                         Ok(Davenport::GimbalLock(l)) => locks.push((
                             start + j,
-                            combination_code::<f64>(Some(l.combination)) as u8,
+                            combination_code(Some(l.combination)),
                             u.out(l.value),
                         )),
                         Ok(_) => return (Some((start + j, "internal: kind".into())), locks),

@@ -164,8 +164,9 @@ where
     Ok((out.into_any(), codes, failure))
 }
 
-/// The gimbal locks of a range: item index, combination code (1 sum, 2 difference), value.
-pub type Locks<T> = Vec<(usize, u8, T)>;
+/// The gimbal locks of a range: item index, combination code (1 sum, 2 difference, as the
+/// records hold it), value.
+pub type Locks<T> = Vec<(usize, T, T)>;
 
 /// One range of [`compute_sets`]: its index, sets, residuals and codes.
 type SetsRange<'a, T> = (usize, ((&'a mut [[[T; 3]; 2]], &'a mut [T]), &'a mut [u8]));
@@ -241,10 +242,7 @@ where
         })
     };
     let index: Vec<i64> = locks.iter().map(|l| l.0 as i64).collect();
-    let values: Vec<Vec<T>> = locks
-        .iter()
-        .map(|l| vec![T::from_subset(&f64::from(l.1)), l.2])
-        .collect();
+    let values: Vec<Vec<T>> = locks.iter().map(|l| vec![l.1, l.2]).collect();
     let values = if values.is_empty() {
         PyArray2::<T>::zeros(py, [0, 2], false)
     } else {

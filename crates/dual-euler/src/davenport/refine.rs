@@ -71,3 +71,49 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         least_squares::step3(&w, &err, cut)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::angle::wrap;
+
+    /// Rotations built from known angles about SciPy's axes, `sin^2 g1` from `1e-7` to `0.01` of
+    /// the lock: `decompose_precise` answers as `decompose` does (regular, composing back to
+    /// rounding), with angles closer to the known ones (the polish `decompose` no longer does).
+    #[test]
+    fn precise_sets_are_closer_to_the_known_angles_next_to_a_lock() {
+        let solver = DavenportSolver::new([Vector3::x(), Vector3::y(), Vector3::z()]).unwrap();
+        let (mut plain, mut precise) = (0.0f64, 0.0f64);
+        for case in 0..2000 {
+            // A fixed low-discrepancy walk: the angles and the distance differ from case to case.
+            let u = |k: f64| ((case as f64 + 1.0) * k).fract();
+            let sin_sq = 10f64.powf(-7.0 + 5.0 * u(0.618_034));
+            let a2 = core::f64::consts::FRAC_PI_2 - sin_sq.sqrt().asin();
+            let known = [6.0 * u(0.414_214) - 3.0, a2, 6.0 * u(0.732_051) - 3.0];
+            let r = solver.compose(known);
+            let (Davenport::Regular { sets: a }, Davenport::Regular { sets: b }) =
+                (solver.decompose(&r), solver.decompose_precise(&r))
+            else {
+                panic!("case {case}: not regular");
+            };
+            for set in a.iter().chain(&b) {
+                let res = residual(solver.compose(*set).matrix(), r.matrix());
+                assert!(res < 8.0 * f64::EPSILON, "case {case}: {res:e}");
+            }
+            let error = |sets: &[[f64; 3]; 2]| {
+                let off = |s: &[f64; 3]| {
+                    (0..3)
+                        .map(|i| wrap(s[i] - known[i]).abs())
+                        .fold(0.0, f64::max)
+                };
+                off(&sets[0]).min(off(&sets[1]))
+            };
+            plain += error(&a);
+            precise += error(&b);
+        }
+        assert!(
+            precise < 0.8 * plain,
+            "precise {precise:e}, plain {plain:e}"
+        );
+    }
+}
