@@ -54,6 +54,9 @@ fn angle_record<T: Real>(
     }
 }
 
+/// The values of a full angle record ([`angle_record`]).
+const FULL_RECORD: usize = 9;
+
 type Parts<T> = ([[T; 3]; 2], Option<(Combination, T)>);
 
 fn euler_parts<T: Real>(e: &EulerAngles<T>) -> Parts<T> {
@@ -120,13 +123,14 @@ fn euler_t<'py, T: Real>(
     let conv = convention(convention_name)?;
     let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
-    if !matches!(width, 3 | 6 | 9) {
+    if !matches!(width, 3 | 6 | FULL_RECORD) {
         return Err(PyValueError::new_err("internal: width"));
     }
     let tol = tolerances::<T>(tol)?;
     let u = Units { degrees };
-    // A range at a time through the library's vector kernels; the single-item path only for
-    // what they do not return: a lock's combination (full records) and a failure's message.
+    // A range at a time through the library's vector kernels, written in place for the sets
+    // alone (widths 3 and 6); the single-item path only for what they do not return: a lock's
+    // combination (full records) and a failure's message.
     compute_ranges(
         py,
         threads(workers)?,
@@ -134,34 +138,76 @@ fn euler_t<'py, T: Real>(
         width,
         |start, recs, codes| {
             let n = codes.len();
-            let mut sets = vec![[[T::zero(); 3]; 2]; n];
             let mut kinds = vec![Kind::Invalid; n];
-            let done = match &rots {
-                Rotations::Matrices(m) => {
-                    batch::euler_each(conv, &m[start..start + n], &tol, &mut sets, &mut kinds)
+            let message = |j: usize| {
+                decompose_euler(conv, &rots, start + j, &tol)
+                    .err()
+                    .map_or_else(String::new, |e| e.to_string())
+            };
+            let (primary, _) = recs.as_chunks_mut::<3>();
+            let done = match width {
+                3 => euler_kernels(conv, &rots, start, &tol, primary, &mut kinds),
+                6 => {
+                    let (both, _) = primary.as_chunks_mut::<2>();
+                    euler_kernels(conv, &rots, start, &tol, both, &mut kinds)
                 }
-                Rotations::Quaternions(q, sf) => batch::euler_quaternions_each(
-                    conv,
-                    &q[start..start + n],
-                    *sf,
-                    &tol,
-                    &mut sets,
-                    &mut kinds,
-                ),
+                _ => {
+                    let mut sets = vec![[[T::zero(); 3]; 2]; n];
+                    if let Err(e) = euler_kernels(conv, &rots, start, &tol, &mut sets, &mut kinds) {
+                        return Some((start, e.to_string()));
+                    }
+                    let single = |j: usize| {
+                        decompose_euler(conv, &rots, start + j, &tol)
+                            .map(|e| (euler_parts(&e), T::zero()))
+                    };
+                    return full_records(start, recs, codes, (&sets, &kinds), u, single);
+                }
             };
             if let Err(e) = done {
                 return Some((start, e.to_string()));
             }
-            let single = |j: usize| {
-                decompose_euler(conv, &rots, start + j, &tol).map(|e| (euler_parts(&e), T::zero()))
-            };
-            let answered = Answered {
-                sets: &sets,
-                kinds: &kinds,
-            };
-            write_records(start, width, recs, codes, answered, width == 9, u, single)
+            if u.degrees {
+                for a in recs.iter_mut() {
+                    *a = u.out(*a);
+                }
+            }
+            codes_of(start, &kinds, codes, message)
         },
     )
+}
+
+/// The library's Euler kernels on the items `start..start + out.len()`, in the output's form
+/// (both sets or the primary alone, `batch::EulerOutput`).
+fn euler_kernels<T: Real, O: batch::EulerOutput<T>>(
+    conv: Convention,
+    rots: &Rotations<'_, T>,
+    start: usize,
+    tol: &Tolerances<T>,
+    out: &mut [O],
+    kinds: &mut [Kind],
+) -> Result<(), Error> {
+    let range = start..start + out.len();
+    match rots {
+        Rotations::Matrices(m) => batch::euler_each(conv, &m[range], tol, out, kinds),
+        Rotations::Quaternions(q, sf) => {
+            batch::euler_quaternions_each(conv, &q[range], *sf, tol, out, kinds)
+        }
+    }
+}
+
+/// The status codes of a range the kernels answered, and its first failure with the message
+/// of the single-item path (`message(j)`, for item `start + j`).
+fn codes_of(
+    start: usize,
+    kinds: &[Kind],
+    codes: &mut [u8],
+    message: impl Fn(usize) -> String,
+) -> crate::run::Failure {
+    for (code, kind) in codes.iter_mut().zip(kinds) {
+        *code = *kind as u8;
+    }
+    let first = kinds.iter().position(|k| *k == Kind::Invalid);
+    first.map(|j| (start + j, message(j)))
 }
 
 /// Rotations of Euler angles: row-major matrices (9) or quaternions (4, in the order asked).
@@ -322,28 +368,22 @@ fn davenport_t<'py, T: Real>(
                     *a = u.out(*a);
                 }
             }
-            let mut first = None;
+            let message = |j: usize| {
+                decompose_davenport(&s, &rots, start + j)
+                    .err()
+                    .map_or_else(String::new, |e| e.to_string())
+            };
+            let first = codes_of(start, &kinds, codes, message);
             let mut locks = Vec::new();
-            for (j, (kind, code)) in kinds.iter().zip(codes.iter_mut()).enumerate() {
-                *code = *kind as u8;
-                match kind {
-                    Kind::Invalid if first.is_none() => {
-                        let d = decompose_davenport(&s, &rots, start + j);
-                        first = Some((
-                            start + j,
-                            d.err().map_or_else(String::new, |e| e.to_string()),
-                        ));
-                    }
-                    Kind::GimbalLock => match decompose_davenport(&s, &rots, start + j) {
-                        Ok(Davenport::GimbalLock(l)) => locks.push((
-                            start + j,
-                            combination_code(Some(l.combination)),
-                            u.out(l.value),
-                        )),
-                        Ok(_) => return (Some((start + j, "internal: kind".into())), locks),
-                        Err(e) => return (Some((start + j, e.to_string())), locks),
-                    },
-                    _ => {}
+            for j in (0..n).filter(|&j| kinds[j] == Kind::GimbalLock) {
+                match decompose_davenport(&s, &rots, start + j) {
+                    Ok(Davenport::GimbalLock(l)) => locks.push((
+                        start + j,
+                        combination_code(Some(l.combination)),
+                        u.out(l.value),
+                    )),
+                    Ok(_) => return (Some((start + j, "internal: kind".into())), locks),
+                    Err(e) => return (Some((start + j, e.to_string())), locks),
                 }
             }
             (first, locks)
@@ -351,47 +391,27 @@ fn davenport_t<'py, T: Real>(
     )
 }
 
-/// What the library's per-item kernels returned for a range.
-struct Answered<'a, T> {
-    sets: &'a [[[T; 3]; 2]],
-    kinds: &'a [Kind],
-}
-
-/// The records and codes of a range the kernels answered, with the single-item path `single(j)`
-/// for what they do not return: a lock's combination and value (`full_lock`: the record has
-/// room for them) and the message of the range's first failure.
-#[allow(clippy::too_many_arguments)]
-fn write_records<T: Real>(
+/// The full records of a range the kernels answered (`sets`, `kinds`): both sets, a lock's
+/// combination and value from the single-item path `single(j)` (the kernels give only its
+/// representative), the residual; the codes and first failure as [`codes_of`].
+fn full_records<T: Real>(
     start: usize,
-    width: usize,
     recs: &mut [T],
     codes: &mut [u8],
-    answered: Answered<'_, T>,
-    full_lock: bool,
+    (sets, kinds): (&[[[T; 3]; 2]], &[Kind]),
     u: Units,
     single: impl Fn(usize) -> Result<(Parts<T>, T), Error>,
 ) -> crate::run::Failure {
-    let mut first = None;
-    for (j, (rec, code)) in recs
-        .chunks_exact_mut(width)
-        .zip(codes.iter_mut())
-        .enumerate()
-    {
-        let kind = answered.kinds[j];
-        *code = kind as u8;
-        match kind {
-            Kind::Invalid => {
-                rec.fill(nan());
-                if first.is_none() {
-                    let message = single(j).err().map_or_else(String::new, |e| e.to_string());
-                    first = Some((start + j, message));
-                }
-            }
-            Kind::GimbalLock if full_lock => match single(j) {
+    let message = |j: usize| single(j).err().map_or_else(String::new, |e| e.to_string());
+    let first = codes_of(start, kinds, codes, message);
+    for (j, rec) in recs.chunks_exact_mut(FULL_RECORD).enumerate() {
+        match kinds[j] {
+            Kind::Invalid => rec.fill(nan()),
+            Kind::GimbalLock => match single(j) {
                 Ok(((sets, lock), residual)) => angle_record(rec, sets, lock, residual, u),
                 Err(e) => return Some((start + j, e.to_string())),
             },
-            _ => angle_record(rec, answered.sets[j], None, T::zero(), u),
+            _ => angle_record(rec, sets[j], None, T::zero(), u),
         }
     }
     first

@@ -5,8 +5,9 @@
 //! ```text
 //! valgrind --tool=callgrind target/release/examples/callgrind zxz_matrix
 //! ```
+use dual_euler::batch::{Isa, Kernels, Kind};
 use dual_euler::three_c::{Joints, Link, ThreeC};
-use dual_euler::{Convention, DavenportSolver};
+use dual_euler::{Convention, DavenportSolver, Tolerances};
 use nalgebra::{Isometry3, Quaternion, UnitQuaternion, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -60,6 +61,16 @@ fn main() {
             })
         })
         .collect();
+    // The batch kernels' inputs and outputs (valgrind runs AVX2, not AVX-512).
+    let rows: Vec<[f64; 9]> = rs
+        .iter()
+        .map(|r| std::array::from_fn(|k| r[(k / 3, k % 3)]))
+        .collect();
+    let mut sets = vec![[[0.0; 3]; 2]; rows.len()];
+    let mut kinds = vec![Kind::Regular; rows.len()];
+    let mut residuals = vec![0.0; rows.len()];
+    let tol = Tolerances::default();
+    let kernels = |isa| Kernels::new(isa).expect("the CPU has this instruction set");
     for _ in 0..10 {
         match op.as_str() {
             "none" => {}
@@ -111,6 +122,18 @@ fn main() {
             "three_c_inverse" => poses.iter().for_each(|p| {
                 black_box(robot.inverse(black_box(p)));
             }),
+            "batch_euler_zxz_avx2" => kernels(Isa::Avx2)
+                .euler_each(zxz, black_box(&rows), &tol, &mut sets, &mut kinds)
+                .unwrap(),
+            "batch_davenport_avx2" => kernels(Isa::Avx2)
+                .davenport_each(
+                    &solver,
+                    black_box(&rows),
+                    &mut sets,
+                    &mut kinds,
+                    &mut residuals,
+                )
+                .unwrap(),
             other => panic!("unknown op {other}"),
         }
     }

@@ -117,6 +117,16 @@ fn check_euler<T: RealField + Copy + Into<f64>>(
         let mut kinds = vec![Kind::Regular; n];
         k.euler_each(conv, input, tol, &mut out, &mut kinds)
             .unwrap();
+        // The primary-only output (`[T; 3]` per item) holds the same kinds and first sets.
+        let mut primary = vec![[T::zero(); 3]; n];
+        let mut primary_kinds = vec![Kind::Regular; n];
+        k.euler_each(conv, input, tol, &mut primary, &mut primary_kinds)
+            .unwrap();
+        assert_eq!(primary_kinds, kinds, "{conv} {:?}", k.isa());
+        for i in 0..n {
+            let (p, o) = ([primary[i]; 2], [out[i][0]; 2]);
+            assert!(same_bits(&p, &o), "{conv} {:?} item {i}", k.isa());
+        }
         counts = [0; 3];
         for i in 0..n {
             match euler_reference(conv, &input[i], tol) {
@@ -234,6 +244,22 @@ fn euler_quaternions_match_the_scalar_path_bit_for_bit() {
                 let mut kinds = vec![Kind::Regular; len];
                 k.euler_quaternions_each(conv, &input, scalar_first, &tol, &mut out, &mut kinds)
                     .unwrap();
+                let mut primary = vec![[0.0; 3]; len];
+                let mut primary_kinds = vec![Kind::Regular; len];
+                k.euler_quaternions_each(
+                    conv,
+                    &input,
+                    scalar_first,
+                    &tol,
+                    &mut primary,
+                    &mut primary_kinds,
+                )
+                .unwrap();
+                assert_eq!(primary_kinds, kinds, "{conv} {:?}", k.isa());
+                for i in 0..len {
+                    let (p, o) = ([primary[i]; 2], [out[i][0]; 2]);
+                    assert!(same_bits(&p, &o), "{conv} {:?} {i}", k.isa());
+                }
                 for i in 0..len {
                     let [x, y, z, w] = qs[i];
                     let q = Quaternion::new(w, x, y, z);

@@ -18,7 +18,7 @@
 //! (`-C target-feature`, `-C target-cpu`) are used.
 #![allow(unsafe_code)]
 
-use super::lanes;
+use super::{EulerOutput, lanes};
 use crate::davenport::DavenportSolver;
 use crate::euler::Convention;
 use crate::outcome::Kind;
@@ -98,12 +98,12 @@ impl Kernels {
     }
 
     /// [`super::euler_each`] on these kernels (lengths and tolerances checked by the caller).
-    pub(super) fn euler<T: RealField + Copy>(
+    pub(super) fn euler<T: RealField + Copy, O: EulerOutput<T>>(
         &self,
         conv: Convention,
         rotations: &[[T; 9]],
         tol: &Tolerances<T>,
-        out: &mut [[[T; 3]; 2]],
+        out: &mut [O],
         kinds: &mut [Kind],
     ) {
         match self.isa {
@@ -118,13 +118,13 @@ impl Kernels {
     }
 
     /// [`super::euler_quaternions_each`] on these kernels.
-    pub(super) fn euler_quaternions<T: RealField + Copy>(
+    pub(super) fn euler_quaternions<T: RealField + Copy, O: EulerOutput<T>>(
         &self,
         conv: Convention,
         quaternions: &[[T; 4]],
         scalar_first: bool,
         tol: &Tolerances<T>,
-        out: &mut [[[T; 3]; 2]],
+        out: &mut [O],
         kinds: &mut [Kind],
     ) {
         let q = quaternions;
@@ -187,23 +187,23 @@ macro_rules! compiled_for {
             use super::*;
 
             #[target_feature(enable = $features)]
-            pub(super) fn euler<T: RealField + Copy>(
+            pub(super) fn euler<T: RealField + Copy, O: EulerOutput<T>>(
                 conv: Convention,
                 rotations: &[[T; 9]],
                 tol: &Tolerances<T>,
-                out: &mut [[[T; 3]; 2]],
+                out: &mut [O],
                 kinds: &mut [Kind],
             ) {
                 lanes::euler(conv, rotations, tol, out, kinds)
             }
 
             #[target_feature(enable = $features)]
-            pub(super) fn euler_quaternions<T: RealField + Copy>(
+            pub(super) fn euler_quaternions<T: RealField + Copy, O: EulerOutput<T>>(
                 conv: Convention,
                 quaternions: &[[T; 4]],
                 scalar_first: bool,
                 tol: &Tolerances<T>,
-                out: &mut [[[T; 3]; 2]],
+                out: &mut [O],
                 kinds: &mut [Kind],
             ) {
                 lanes::euler_quaternions(conv, quaternions, scalar_first, tol, out, kinds)

@@ -19,6 +19,7 @@
 // clearest form, and the one the vectorizer reads best.
 #![allow(clippy::needless_range_loop)]
 
+use super::EulerOutput;
 use super::dispatch::prefetch_at;
 use crate::angle::{Arctan, Lanes};
 use crate::davenport::{Davenport, DavenportSolver};
@@ -92,17 +93,8 @@ fn rotation_lane<T: RealField + Copy>(m: &[T; 9], accept: Accept<T>) -> bool {
         & ((det - one).abs() <= accept.determinant)
 }
 
-/// Transposes up to [`BLOCK`] inputs into one array per entry (the rest stays zero: those
-/// lanes are computed and ignored).
-#[inline(always)]
-fn transpose<T: RealField + Copy, const N: usize>(items: &[[T; N]]) -> [[T; BLOCK]; N] {
-    let mut soa = [[T::zero(); BLOCK]; N];
-    transpose_into(&mut soa, items);
-    soa
-}
-
-/// [`transpose`] into an array reused across blocks: the lanes past `items` keep what they
-/// held (an earlier block's inputs, or zeros), computed and ignored.
+/// Transposes up to [`BLOCK`] inputs into one array per entry, reused across blocks: the lanes
+/// past `items` keep what they held (an earlier block's inputs, or zeros), computed and ignored.
 #[inline(always)]
 fn transpose_into<T: RealField + Copy, const N: usize>(
     soa: &mut [[T; BLOCK]; N],
@@ -196,7 +188,7 @@ impl Span {
     }
 }
 
-/// Lanes per chunk of [`atan2_block`]'s loops: one 64-byte vector of AVX-512 (8 `f64`, 16
+/// Lanes per chunk of [`atan2_into`]'s loops: one 64-byte vector of AVX-512 (8 `f64`, 16
 /// `f32`; two or four vectors of narrower instruction sets). With 8 `f32` lanes the `f32`
 /// kernel ran on half vectors (1e6 ZXZ matrices: 23.8 ms, slower than `f64`'s 21.9).
 #[inline(always)]
@@ -231,50 +223,60 @@ fn atan2_into<T: RealField + Copy, const N: usize>(
     }
 }
 
-/// [`atan2_into`] a fresh array (the Euler kernels: one per block).
-#[inline(always)]
-fn atan2_block<T: RealField + Copy, const N: usize>(
-    ys: &[[T; BLOCK]; N],
-    xs: &[[T; BLOCK]; N],
-    chunks: usize,
-    ahead: &Ahead,
-    first_part: usize,
-) -> [[T; BLOCK]; N] {
-    let mut ts = [[T::zero(); BLOCK]; N];
-    atan2_into(&mut ts, ys, xs, chunks, ahead, first_part);
-    ts
-}
-
 /// Both sets of every lane of a block from its three `atan2` and `finish` (the closed form's
 /// second half): the convention's order and alternate set as constants of the loop, so that
 /// it vectorizes (with them read from `conv` in the loop it ran scalar, with branches).
 #[inline(always)]
 fn block_sets<T: RealField + Copy>(
     conv: Convention,
+    sets: &mut Sets<T>,
     ts: &[[T; BLOCK]; 3],
     fast: &[bool; BLOCK],
     finish: impl Fn([T; 3], usize) -> [T; 3],
-) -> Sets<T> {
+) {
     match conv.set_parameters() {
-        (false, false) => sets_of::<T, false, false>(ts, fast, finish),
-        (false, true) => sets_of::<T, false, true>(ts, fast, finish),
-        (true, false) => sets_of::<T, true, false>(ts, fast, finish),
-        (true, true) => sets_of::<T, true, true>(ts, fast, finish),
+        (false, false) => sets_of::<T, false, false>(sets, ts, fast, finish),
+        (false, true) => sets_of::<T, false, true>(sets, ts, fast, finish),
+        (true, false) => sets_of::<T, true, false>(sets, ts, fast, finish),
+        (true, true) => sets_of::<T, true, true>(sets, ts, fast, finish),
     }
 }
 
 #[inline(always)]
 fn sets_of<T: RealField + Copy, const EXTRINSIC: bool, const PROPER: bool>(
+    sets: &mut Sets<T>,
     ts: &[[T; BLOCK]; 3],
     fast: &[bool; BLOCK],
     finish: impl Fn([T; 3], usize) -> [T; 3],
-) -> Sets<T> {
-    let mut sets = Sets::new();
+) {
     for k in 0..BLOCK {
         let angles = finish([ts[0][k], ts[1][k], ts[2][k]], k);
         sets.store(k, regular_sets::<T, EXTRINSIC, PROPER>(angles), fast[k]);
     }
-    sets
+}
+
+/// The working arrays of an Euler kernel's blocks (`N` entries per input), one per call as
+/// [`DavenportArgs`]: zeroed per block they were a third of the kernel's instructions
+/// (`memset`; callgrind, AVX2, 1024 ZXZ matrices: 386 instructions per matrix).
+struct EulerBlock<T, const N: usize> {
+    soa: [[T; BLOCK]; N],
+    ys: [[T; BLOCK]; 3],
+    xs: [[T; BLOCK]; 3],
+    ts: [[T; BLOCK]; 3],
+    sets: Sets<T>,
+}
+
+impl<T: RealField + Copy, const N: usize> EulerBlock<T, N> {
+    fn new() -> Self {
+        let zeros = || [[T::zero(); BLOCK]; 3];
+        EulerBlock {
+            soa: [[T::zero(); BLOCK]; N],
+            ys: zeros(),
+            xs: zeros(),
+            ts: zeros(),
+            sets: Sets::new(),
+        }
+    }
 }
 
 /// Both sets of every lane of a block, and which lanes they answer.
@@ -318,6 +320,12 @@ fn euler_outcome<T: RealField + Copy>(e: EulerAngles<T>) -> ([[T; 3]; 2], Kind) 
     }
 }
 
+/// An Euler outcome in the output's form.
+#[inline(always)]
+fn stored<T: Copy, O: EulerOutput<T>>((sets, kind): ([[T; 3]; 2], Kind)) -> (O, Kind) {
+    (O::from_sets(sets), kind)
+}
+
 /// The scalar path for one matrix: checked, decomposed, or invalid.
 fn euler_scalar<T: RealField + Copy>(
     conv: Convention,
@@ -356,83 +364,96 @@ fn euler_quaternion_scalar<T: RealField + Copy>(
 /// `f::<T, I, J, TB>(args)` for the product axes `I, J` of `conv` and whether it is Tait-Bryan:
 /// the twelve specializations of the closed forms.
 macro_rules! specialized {
-    ($conv:expr, $f:ident::<$t:ty>($($arg:expr),*)) => {
+    ($conv:expr, $f:ident::<$($t:ty),+>($($arg:expr),*)) => {
         match $conv.lane_parameters() {
-            (0, 1, false) => $f::<$t, 0, 1, false>($($arg),*),
-            (0, 2, false) => $f::<$t, 0, 2, false>($($arg),*),
-            (1, 0, false) => $f::<$t, 1, 0, false>($($arg),*),
-            (1, 2, false) => $f::<$t, 1, 2, false>($($arg),*),
-            (2, 0, false) => $f::<$t, 2, 0, false>($($arg),*),
-            (2, 1, false) => $f::<$t, 2, 1, false>($($arg),*),
-            (0, 1, true) => $f::<$t, 0, 1, true>($($arg),*),
-            (0, 2, true) => $f::<$t, 0, 2, true>($($arg),*),
-            (1, 0, true) => $f::<$t, 1, 0, true>($($arg),*),
-            (1, 2, true) => $f::<$t, 1, 2, true>($($arg),*),
-            (2, 0, true) => $f::<$t, 2, 0, true>($($arg),*),
+            (0, 1, false) => $f::<$($t),+, 0, 1, false>($($arg),*),
+            (0, 2, false) => $f::<$($t),+, 0, 2, false>($($arg),*),
+            (1, 0, false) => $f::<$($t),+, 1, 0, false>($($arg),*),
+            (1, 2, false) => $f::<$($t),+, 1, 2, false>($($arg),*),
+            (2, 0, false) => $f::<$($t),+, 2, 0, false>($($arg),*),
+            (2, 1, false) => $f::<$($t),+, 2, 1, false>($($arg),*),
+            (0, 1, true) => $f::<$($t),+, 0, 1, true>($($arg),*),
+            (0, 2, true) => $f::<$($t),+, 0, 2, true>($($arg),*),
+            (1, 0, true) => $f::<$($t),+, 1, 0, true>($($arg),*),
+            (1, 2, true) => $f::<$($t),+, 1, 2, true>($($arg),*),
+            (2, 0, true) => $f::<$($t),+, 2, 0, true>($($arg),*),
             // The product axes of a convention are distinct: (2, 1) is all that is left.
-            _ => $f::<$t, 2, 1, true>($($arg),*),
+            _ => $f::<$($t),+, 2, 1, true>($($arg),*),
         }
     };
 }
 
 /// Euler angles of row-major matrices, per item (see [`super::euler_each`]); `tol` validated.
 #[inline(always)]
-pub(super) fn euler<T: RealField + Copy>(
+pub(super) fn euler<T: RealField + Copy, O: EulerOutput<T>>(
     conv: Convention,
     rotations: &[[T; 9]],
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) {
-    specialized!(conv, euler_ij::<T>(conv, rotations, tol, out, kinds))
+    specialized!(conv, euler_ij::<T, O>(conv, rotations, tol, out, kinds))
 }
 
 #[inline(always)]
-fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+fn euler_ij<
+    T: RealField + Copy,
+    O: EulerOutput<T>,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
     conv: Convention,
     rotations: &[[T; 9]],
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) {
     let accept = Accept::rotation(tol);
     let lock_tol = tol.gimbal_lock;
+    let mut blk = EulerBlock::<T, 9>::new();
+    let mut case = [[false; BLOCK]; 2];
+    let mut fast = [false; BLOCK];
     for (b, ms) in rotations.chunks(BLOCK).enumerate() {
         let here = b * BLOCK..b * BLOCK + ms.len();
         let ahead = Ahead::new(rotations, out, b, 3 * BLOCK / chunk::<T>());
         let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
         if ms.len() < VECTOR_FROM {
             for (k, m) in ms.iter().enumerate() {
-                (out[k], kinds[k]) = euler_scalar(conv, m, tol);
+                (out[k], kinds[k]) = stored(euler_scalar(conv, m, tol));
             }
             continue;
         }
-        let soa = transpose(ms);
+        transpose_into(&mut blk.soa, ms);
         // Three loops (the arguments, the atan2, the angles) rather than one: the single loop
         // spilled registers (1e6 ZXZ matrices with AVX-512: 66 ns per matrix, 55 as three).
-        let mut ys = [[T::zero(); BLOCK]; 3];
-        let mut xs = [[T::zero(); BLOCK]; 3];
-        let mut case = [[false; BLOCK]; 2];
-        let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
-            let m: [T; 9] = core::array::from_fn(|e| soa[e][k]);
+            let m: [T; 9] = core::array::from_fn(|e| blk.soa[e][k]);
             let g = matrix_args::<T, I, J, TB>(|r, c| m[3 * r + c], lock_tol);
             for i in 0..3 {
-                (ys[i][k], xs[i][k]) = g.yx[i];
+                (blk.ys[i][k], blk.xs[i][k]) = g.yx[i];
             }
             case[0][k] = g.direct;
             case[1][k] = g.positive;
             fast[k] = rotation_lane(&m, accept) & !g.lock;
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead, 0);
+        atan2_into(
+            &mut blk.ts,
+            &blk.ys,
+            &blk.xs,
+            BLOCK / chunk::<T>(),
+            &ahead,
+            0,
+        );
         let finish = |t, k: usize| matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
-        let sets = block_sets(conv, &ts, &fast, finish);
+        block_sets(conv, &mut blk.sets, &blk.ts, &fast, finish);
+        let sets = &blk.sets;
         for (k, m) in ms.iter().enumerate() {
-            (out[k], kinds[k]) = if sets.fast[k] {
+            (out[k], kinds[k]) = stored(if sets.fast[k] {
                 (sets.get(k), Kind::Regular)
             } else {
                 euler_scalar(conv, m, tol)
-            };
+            });
         }
     }
 }
@@ -440,66 +461,80 @@ fn euler_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>
 /// Euler angles of quaternions (`[x, y, z, w]`, or `[w, x, y, z]` when `scalar_first`), per
 /// item (see [`super::euler_quaternions_each`]); `tol` validated.
 #[inline(always)]
-pub(super) fn euler_quaternions<T: RealField + Copy>(
+pub(super) fn euler_quaternions<T: RealField + Copy, O: EulerOutput<T>>(
     conv: Convention,
     quaternions: &[[T; 4]],
     scalar_first: bool,
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) {
     specialized!(
         conv,
-        euler_quaternions_ij::<T>(conv, quaternions, scalar_first, tol, out, kinds)
+        euler_quaternions_ij::<T, O>(conv, quaternions, scalar_first, tol, out, kinds)
     )
 }
 
 #[inline(always)]
-fn euler_quaternions_ij<T: RealField + Copy, const I: usize, const J: usize, const TB: bool>(
+fn euler_quaternions_ij<
+    T: RealField + Copy,
+    O: EulerOutput<T>,
+    const I: usize,
+    const J: usize,
+    const TB: bool,
+>(
     conv: Convention,
     quaternions: &[[T; 4]],
     scalar_first: bool,
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) {
     let accept = Accept::quaternion(tol);
     let lock_tol = tol.gimbal_lock;
+    let mut blk = EulerBlock::<T, 4>::new();
+    let mut fast = [false; BLOCK];
     for (b, qs) in quaternions.chunks(BLOCK).enumerate() {
         let ahead = Ahead::new(quaternions, out, b, 3 * BLOCK / chunk::<T>());
         let here = b * BLOCK..b * BLOCK + qs.len();
         let (out, kinds) = (&mut out[here.clone()], &mut kinds[here]);
         if qs.len() < VECTOR_FROM {
             for (k, q) in qs.iter().enumerate() {
-                (out[k], kinds[k]) = euler_quaternion_scalar(conv, q, scalar_first, tol);
+                (out[k], kinds[k]) = stored(euler_quaternion_scalar(conv, q, scalar_first, tol));
             }
             continue;
         }
-        let soa = transpose(qs);
+        transpose_into(&mut blk.soa, qs);
         // Three loops, as for matrices. The two block loops are written out twice on purpose:
         // one generic loop over a trait for both closed forms cost the matrix kernel 37%
         // (AVX-512, 1e6 ZXZ matrices: 72.6 against 53.0 ms in the same minutes).
-        let mut ys = [[T::zero(); BLOCK]; 3];
-        let mut xs = [[T::zero(); BLOCK]; 3];
-        let mut fast = [false; BLOCK];
         for k in 0..BLOCK {
-            let q = wxyz(&core::array::from_fn(|e| soa[e][k]), scalar_first);
+            let q = wxyz(&core::array::from_fn(|e| blk.soa[e][k]), scalar_first);
             let norm = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
             let unit = (norm - T::one()).abs() <= accept.deviation;
             let (yx, sin_mid) = quaternion_args::<T, I, J, TB>(q);
             for i in 0..3 {
-                (ys[i][k], xs[i][k]) = yx[i];
+                (blk.ys[i][k], blk.xs[i][k]) = yx[i];
             }
             fast[k] = unit & !quaternion_lock(sin_mid, lock_tol);
         }
-        let ts = atan2_block(&ys, &xs, BLOCK / chunk::<T>(), &ahead, 0);
-        let sets = block_sets(conv, &ts, &fast, |t, _| quaternion_finish::<T, I, J, TB>(t));
+        atan2_into(
+            &mut blk.ts,
+            &blk.ys,
+            &blk.xs,
+            BLOCK / chunk::<T>(),
+            &ahead,
+            0,
+        );
+        let finish = |t, _| quaternion_finish::<T, I, J, TB>(t);
+        block_sets(conv, &mut blk.sets, &blk.ts, &fast, finish);
+        let sets = &blk.sets;
         for (k, q) in qs.iter().enumerate() {
-            (out[k], kinds[k]) = if sets.fast[k] {
+            (out[k], kinds[k]) = stored(if sets.fast[k] {
                 (sets.get(k), Kind::Regular)
             } else {
                 euler_quaternion_scalar(conv, q, scalar_first, tol)
-            };
+            });
         }
     }
 }

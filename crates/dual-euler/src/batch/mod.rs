@@ -32,6 +32,36 @@ pub use dispatch::{Isa, Kernels};
 mod dispatch;
 mod lanes;
 
+/// What the Euler entry points store per item, chosen by the output slice's type: both sets
+/// (`[[T; 3]; 2]`, `[primary, alternate]`) or the primary set alone (`[T; 3]`, what SciPy's
+/// `Rotation.as_euler` returns; half the stores, and no copy for a caller that wants only it).
+/// A gimbal lock's representative and an invalid item's NaN fill either form.
+pub trait EulerOutput<T>: Copy + sealed::Sealed {
+    /// The stored form of an item's two sets.
+    fn from_sets(sets: [[T; 3]; 2]) -> Self;
+}
+
+impl<T: Copy> EulerOutput<T> for [[T; 3]; 2] {
+    #[inline(always)]
+    fn from_sets(sets: [[T; 3]; 2]) -> Self {
+        sets
+    }
+}
+
+impl<T: Copy> EulerOutput<T> for [T; 3] {
+    #[inline(always)]
+    fn from_sets(sets: [[T; 3]; 2]) -> Self {
+        sets[0]
+    }
+}
+
+mod sealed {
+    /// Only the two forms of [`super::EulerOutput`].
+    pub trait Sealed {}
+    impl<T> Sealed for [[T; 3]; 2] {}
+    impl<T> Sealed for [T; 3] {}
+}
+
 /// A batch failure: the index of the first failing item and what was wrong with it.
 pub type BatchResult = core::result::Result<(), (usize, Error)>;
 
@@ -77,11 +107,11 @@ fn matrix4<T: RealField + Copy>(m: &[T; 16]) -> Matrix4<T> {
 /// Euler angles of row-major rotation matrices in one convention: `out[i] = [primary,
 /// alternate]` (see [`Convention::decompose`]). Stops at the first item that is not a rotation;
 /// [`euler_each`] answers the others too.
-pub fn euler<T: RealField + Copy>(
+pub fn euler<T: RealField + Copy, O: EulerOutput<T>>(
     conv: Convention,
     rotations: &[[T; 9]],
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) -> BatchResult {
     euler_each(conv, rotations, tol, out, kinds).map_err(|e| (0, e))?;
@@ -107,11 +137,27 @@ fn first_invalid(kinds: &[Kind], error: impl Fn(usize) -> Option<Error>) -> Batc
 
 /// Euler angles of row-major rotation matrices, every item answered on its own: one that is not
 /// a rotation gets [`Kind::Invalid`] and NaN angles. Fails only on slice lengths or tolerances.
-pub fn euler_each<T: RealField + Copy>(
+/// Both sets or the primary alone, as the output's type says ([`EulerOutput`]):
+///
+/// ```
+/// use dual_euler::batch::{self, Kind};
+/// use dual_euler::{Convention, Tolerances};
+/// let zxz = Convention::parse("ZXZ").unwrap();
+/// let r = zxz.compose([0.1, 0.2, 0.3]);
+/// let m: [f64; 9] = core::array::from_fn(|k| r[(k / 3, k % 3)]);
+/// let tol = Tolerances::default();
+/// let (mut primary, mut both, mut kinds) = ([[0.0; 3]], [[[0.0; 3]; 2]], [Kind::Invalid]);
+/// batch::euler_each(zxz, &[m], &tol, &mut primary, &mut kinds).unwrap();
+/// assert_eq!(kinds, [Kind::Regular]);
+/// assert!(primary[0].iter().zip([0.1, 0.2, 0.3]).all(|(a, b)| (a - b).abs() < 1e-15));
+/// batch::euler_each(zxz, &[m], &tol, &mut both, &mut kinds).unwrap();
+/// assert_eq!(both[0][0], primary[0]);
+/// ```
+pub fn euler_each<T: RealField + Copy, O: EulerOutput<T>>(
     conv: Convention,
     rotations: &[[T; 9]],
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) -> Result<()> {
     Kernels::best().euler_each(conv, rotations, tol, out, kinds)
@@ -120,12 +166,12 @@ pub fn euler_each<T: RealField + Copy>(
 /// Euler angles of quaternions, stored `[x, y, z, w]` (SciPy's order) or, with `scalar_first`,
 /// `[w, x, y, z]`; every item answered on its own (see [`euler_each`]): one that is not finite or
 /// not of unit norm within `tol.unit_norm` gets [`Kind::Invalid`] and NaN angles.
-pub fn euler_quaternions_each<T: RealField + Copy>(
+pub fn euler_quaternions_each<T: RealField + Copy, O: EulerOutput<T>>(
     conv: Convention,
     quaternions: &[[T; 4]],
     scalar_first: bool,
     tol: &Tolerances<T>,
-    out: &mut [[[T; 3]; 2]],
+    out: &mut [O],
     kinds: &mut [Kind],
 ) -> Result<()> {
     Kernels::best().euler_quaternions_each(conv, quaternions, scalar_first, tol, out, kinds)
@@ -226,12 +272,12 @@ impl Kernels {
     }
 
     /// [`euler_each`] on these kernels.
-    pub fn euler_each<T: RealField + Copy>(
+    pub fn euler_each<T: RealField + Copy, O: EulerOutput<T>>(
         &self,
         conv: Convention,
         rotations: &[[T; 9]],
         tol: &Tolerances<T>,
-        out: &mut [[[T; 3]; 2]],
+        out: &mut [O],
         kinds: &mut [Kind],
     ) -> Result<()> {
         check_len("out", rotations.len(), out.len())?;
@@ -241,13 +287,13 @@ impl Kernels {
     }
 
     /// [`euler_quaternions_each`] on these kernels.
-    pub fn euler_quaternions_each<T: RealField + Copy>(
+    pub fn euler_quaternions_each<T: RealField + Copy, O: EulerOutput<T>>(
         &self,
         conv: Convention,
         quaternions: &[[T; 4]],
         scalar_first: bool,
         tol: &Tolerances<T>,
-        out: &mut [[[T; 3]; 2]],
+        out: &mut [O],
         kinds: &mut [Kind],
     ) -> Result<()> {
         check_len("out", quaternions.len(), out.len())?;
