@@ -1,5 +1,7 @@
-"""Time per rotation of dual_euler against SciPy on the same 1e6 random rotations, in one run
-(medians of 5 repetitions): single-threaded, then dual_euler with workers=-1 (all cores).
+"""Time per rotation of dual_euler against SciPy and numpy on the same 1e6 random rotations, in one
+run (medians of 5 repetitions, ours and the reference alternated): single-threaded, then
+dual_euler with workers=-1 (all cores) against SciPy and against itself on one thread (each side
+back to back), and the same bytes written into fresh memory on one and on all cores.
 
     .venv/bin/python scripts/python_bench.py 1000000
 """
@@ -12,18 +14,40 @@ from scipy.spatial.transform import Rotation
 import dual_euler
 
 
-def median_time(f, repeat=5, warmup=3):
-    # Warm-up calls first, as criterion does: the first calls after a change of thread count ran
-    # up to 2x slower on this machine (a process's two-thread phase took 10 to 20 calls to reach
-    # its steady 20 ns per rotation for davenport_angles' native call).
-    for _ in range(warmup):
-        f()
+def warm_up(*fs, calls=3, seconds=1.0):
+    """Runs each of `fs` (in turn) at least `calls` times and for at least `seconds` in all, as
+    criterion warms up for a time: after a long one-thread stretch (a SciPy call takes seconds)
+    this VM's second vCPU took 10 to 20 two-thread calls of 10 ms to come back to full speed
+    (euler_angles with workers=-1: 15 ns per rotation, then 10.4), more than three calls."""
+    t0 = time.perf_counter()
+    done = 0
+    while done < calls or time.perf_counter() - t0 < seconds:
+        for f in fs:
+            f()
+        done += 1
+
+
+def median_time(f, repeat=5):
+    warm_up(f)
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         f()
         times.append(time.perf_counter() - t0)
     return float(np.median(times))
+
+
+def paired_times(ours, ref, repeat=5):
+    """Medians of `ours` and `ref` timed alternately (warm-ups too): on this shared machine a
+    slow spell then falls on both sides of a ratio, not on one."""
+    warm_up(ours, ref)
+    t_ours, t_ref = [], []
+    for _ in range(repeat):
+        for f, times in ((ours, t_ours), (ref, t_ref)):
+            t0 = time.perf_counter()
+            f()
+            times.append(time.perf_counter() - t0)
+    return float(np.median(t_ours)), float(np.median(t_ref))
 
 
 def main():
@@ -50,19 +74,36 @@ def main():
         ("davenport_angles (both sets)", lambda: dual_euler.davenport_angles(m, axes),
          "from_matrix(...).as_davenport (one set)",
          lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
+    ]
+    # All cores against SciPy, and against one core in the same call (the ratio is the speed-up
+    # of workers=-1). Each side timed back to back (its steady state), not alternated: on this VM a vCPU idle for more
+    # than its halt-poll window (200 us) takes milliseconds to wake, so a two-thread call right
+    # after a one-thread call measures the wake (euler_angles' native call: 10 ns per rotation
+    # back to back, 15-18 ns in most calls that follow a one-thread call).
+    speedups = [
         # All cores (workers=-1) against SciPy's single thread (SciPy has no workers here).
         ("euler_angles ZXZ, workers=-1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=-1),
          "from_matrix(...).as_euler ZXZ", lambda: Rotation.from_matrix(m).as_euler("ZXZ")),
         ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
          "from_matrix(...).as_davenport (one set)",
          lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
-        # All cores against one, the same call: the ratio is the speed-up of workers=-1.
         ("euler_angles ZXZ, workers=-1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=-1),
          "euler_angles ZXZ, workers=1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=1)),
         ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
          "davenport_angles, workers=1", lambda: dual_euler.davenport_angles(m, axes, workers=1)),
+        # The memory bound of workers=-1: as many bytes as davenport_angles returns (120 per
+        # rotation) written into fresh arrays by the native copy of its status strings.
+        ("fresh 120 B/rotation, workers=-1", lambda: fresh_bytes(-1),
+         "fresh 120 B/rotation, workers=1", lambda: fresh_bytes(1)),
     ]
     one = m[0]
+    rows_u32 = 30 * n // 14  # rows of 14 u32 (a status string): 120 bytes per rotation
+    codes = np.zeros(rows_u32, np.uint8)
+    table = dual_euler._STATUS_ARRAY.view(np.uint32).reshape(len(dual_euler._STATUS_ARRAY), -1)
+    def fresh_bytes(workers):
+        out = np.empty((rows_u32, 14), np.uint32)
+        dual_euler._native.fill_names(codes, table, out, workers)
+        return out
     singles = [
         ("euler_angles, one (3, 3)", lambda: dual_euler.euler_angles(one, "ZXZ"),
          "from_matrix(one).as_euler", lambda: Rotation.from_matrix(one).as_euler("ZXZ")),
@@ -70,8 +111,11 @@ def main():
          "from_matrix(one).as_davenport", lambda: Rotation.from_matrix(one).as_davenport(axes, "intrinsic")),
     ]
     print(f"{n} rotations; numpy {np.__version__}, scipy {__import__('scipy').__version__}")
-    for ours_name, ours, ref_name, ref in rows:
-        t_ours, t_ref = median_time(ours), median_time(ref)
+    timed = [(r, paired_times) for r in rows] + [
+        (r, lambda a, b: (median_time(a), median_time(b))) for r in speedups
+    ]
+    for (ours_name, ours, ref_name, ref), times in timed:
+        t_ours, t_ref = times(ours, ref)
         print(f"{ours_name:32s} {1e9 * t_ours / n:8.1f} ns/rotation | {ref_name:40s} "
               f"{1e9 * t_ref / n:8.1f} ns/rotation | ratio {t_ref / t_ours:5.1f}x")
     k = 20000
