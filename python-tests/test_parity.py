@@ -120,6 +120,21 @@ def test_a_gap_is_one_invalid_item(case):
         f(*bad, errors="raise")
 
 
+def test_the_first_failure_is_reported_whichever_thread_meets_it():
+    # Ranges of 4096 items answered in two threads: the error names the lowest failing index.
+    m = Rotation.random(20000, random_state=4).as_matrix()
+    axes = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]]
+    for first, later in ((100, 9000), (5000, 17000)):
+        bad = m.copy()
+        bad[later, 1, 1] = np.nan
+        bad[first, 2, 0] = np.nan
+        for f in (lambda: de.euler_angles(bad, "ZXZ", workers=2, errors="raise"),
+                  lambda: de.davenport_angles(bad, axes, workers=2, errors="raise"),
+                  lambda: de.euler_decomposition(bad, "xyz", workers=2, errors="raise")):
+            with pytest.raises(ValueError, match=rf"\[{first}\]: .*non-finite"):
+                f()
+
+
 def test_status_strings_built_in_threads_are_the_same():
     # From 2**16 items on, workers > 1 builds the status strings in the native threads.
     n = 70000

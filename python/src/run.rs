@@ -125,51 +125,73 @@ where
 {
     let out = PyArray2::<T>::zeros(py, [n, k], false);
     let codes = PyArray1::<u8>::zeros(py, n, false);
-    let pool = if threads > 1 && n > CHUNK {
+    if k == 0 {
+        return Err(PyValueError::new_err("internal: empty record"));
+    }
+    let failure = {
+        let mut o = out.readwrite();
+        let mut c = codes.readwrite();
+        let os = o.as_slice_mut().map_err(not_contiguous)?;
+        let cs = c.as_slice_mut().map_err(not_contiguous)?;
+        let ranges = os.chunks_mut(CHUNK * k).zip(cs.chunks_mut(CHUNK));
+        // Every range is answered; the first failure is kept.
+        in_ranges(
+            py,
+            threads,
+            ranges,
+            |start, (o, c)| f(start, o, c),
+            Option::or,
+        )?
+    };
+    Ok((out.into_any(), codes, failure))
+}
+
+fn not_contiguous<E>(_: E) -> PyErr {
+    PyValueError::new_err("internal: output array is not contiguous")
+}
+
+/// Runs `f(start, outputs)` on each range's outputs (the items `start..start + CHUNK`), with the
+/// GIL released, on `threads` threads (a cached pool) when there is more than one range, and
+/// joins the ranges' results in order.
+fn in_ranges<O, R, F, J>(
+    py: Python<'_>,
+    threads: usize,
+    ranges: impl Iterator<Item = O>,
+    f: F,
+    join: J,
+) -> PyResult<R>
+where
+    O: Send,
+    R: Send + Default,
+    F: Fn(usize, O) -> R + Sync,
+    J: Fn(R, R) -> R + Sync + Send,
+{
+    let ranges: Vec<O> = ranges.collect();
+    let pool = if threads > 1 && ranges.len() > 1 {
         Some(pool(threads)?)
     } else {
         None
     };
-    let failure = {
-        let mut o = out.readwrite();
-        let mut c = codes.readwrite();
-        let internal = |_| PyValueError::new_err("internal: output array is not contiguous");
-        let os = o.as_slice_mut().map_err(internal)?;
-        let cs = c.as_slice_mut().map_err(internal)?;
-        if k == 0 {
-            return Err(PyValueError::new_err("internal: empty record"));
-        }
-        py.detach(|| {
-            let chunks = |(ci, (o, c)): (usize, (&mut [T], &mut [u8]))| f(ci * CHUNK, o, c);
-            // `min_by_key` on the parallel side visits every range too.
-            match pool {
-                // Every range is answered; the first failure is kept (not `find`, which would
-                // stop at it).
-                None => os
-                    .chunks_mut(CHUNK * k)
-                    .zip(cs.chunks_mut(CHUNK))
-                    .enumerate()
-                    .map(chunks)
-                    .fold(None, |first, f| first.or(f)),
-                Some(p) => p.install(|| {
-                    os.par_chunks_mut(CHUNK * k)
-                        .zip(cs.par_chunks_mut(CHUNK))
-                        .enumerate()
-                        .filter_map(chunks)
-                        .min_by_key(|(i, _)| *i)
-                }),
-            }
-        })
-    };
-    Ok((out.into_any(), codes, failure))
+    let run = |(ci, o): (usize, O)| f(ci * CHUNK, o);
+    Ok(py.detach(|| match pool {
+        None => ranges
+            .into_iter()
+            .enumerate()
+            .map(run)
+            .fold(R::default(), &join),
+        Some(p) => p.install(|| {
+            ranges
+                .into_par_iter()
+                .enumerate()
+                .map(run)
+                .reduce(R::default, &join)
+        }),
+    }))
 }
 
 /// The gimbal locks of a range: item index, combination code (1 sum, 2 difference, as the
 /// records hold it), value.
 pub type Locks<T> = Vec<(usize, T, T)>;
-
-/// One range of [`compute_sets`]: its index, sets, residuals and codes.
-type SetsRange<'a, T> = (usize, ((&'a mut [[[T; 3]; 2]], &'a mut [T]), &'a mut [u8]));
 
 /// What [`compute_sets`] returns: both angle sets `(N, 6)`, the status codes, the first
 /// failure, the residuals `(N,)` and the gimbal locks (indices `(M,)`, `[code, value]` rows
@@ -201,45 +223,33 @@ where
     let sets = PyArray2::<T>::zeros(py, [n, 6], false);
     let residuals = PyArray1::<T>::zeros(py, n, false);
     let codes = PyArray1::<u8>::zeros(py, n, false);
-    let pool = if threads > 1 && n > CHUNK {
-        Some(pool(threads)?)
-    } else {
-        None
-    };
     let (failure, locks) = {
         let mut o = sets.readwrite();
         let mut r = residuals.readwrite();
         let mut c = codes.readwrite();
-        let internal = |_| PyValueError::new_err("internal: output array is not contiguous");
-        let (os, _) = o.as_slice_mut().map_err(internal)?.as_chunks_mut::<3>();
+        let (os, _) = o
+            .as_slice_mut()
+            .map_err(not_contiguous)?
+            .as_chunks_mut::<3>();
         let (os, _) = os.as_chunks_mut::<2>();
-        let rs = r.as_slice_mut().map_err(internal)?;
-        let cs = c.as_slice_mut().map_err(internal)?;
-        py.detach(|| {
-            let range = |(ci, ((o, r), c)): SetsRange<'_, T>| f(ci * CHUNK, o, r, c);
-            // Every range is answered; the first failure is kept, the locks in order.
-            let join = |(fa, mut la): (Failure, Locks<T>), (fb, lb): (Failure, Locks<T>)| {
-                la.extend(lb);
-                (fa.or(fb), la)
-            };
-            match pool {
-                None => os
-                    .chunks_mut(CHUNK)
-                    .zip(rs.chunks_mut(CHUNK))
-                    .zip(cs.chunks_mut(CHUNK))
-                    .enumerate()
-                    .map(range)
-                    .fold((None, Vec::new()), join),
-                Some(p) => p.install(|| {
-                    os.par_chunks_mut(CHUNK)
-                        .zip(rs.par_chunks_mut(CHUNK))
-                        .zip(cs.par_chunks_mut(CHUNK))
-                        .enumerate()
-                        .map(range)
-                        .reduce(|| (None, Vec::new()), join)
-                }),
-            }
-        })
+        let rs = r.as_slice_mut().map_err(not_contiguous)?;
+        let cs = c.as_slice_mut().map_err(not_contiguous)?;
+        let ranges = os
+            .chunks_mut(CHUNK)
+            .zip(rs.chunks_mut(CHUNK))
+            .zip(cs.chunks_mut(CHUNK));
+        // Every range is answered; the first failure is kept, the locks in order.
+        let join = |(fa, mut la): (Failure, Locks<T>), (fb, lb): (Failure, Locks<T>)| {
+            la.extend(lb);
+            (fa.or(fb), la)
+        };
+        in_ranges(
+            py,
+            threads,
+            ranges,
+            |start, ((o, r), c)| f(start, o, r, c),
+            join,
+        )?
     };
     let index: Vec<i64> = locks.iter().map(|l| l.0 as i64).collect();
     let values: Vec<Vec<T>> = locks.iter().map(|l| vec![l.1, l.2]).collect();
@@ -285,43 +295,30 @@ pub fn fill_names(
     {
         return Err(internal("code"));
     }
-    let threads = threads(workers)?;
-    py.detach(|| match width {
+    let ranges = codes.chunks(CHUNK).zip(out.chunks_mut(CHUNK * width));
+    let fill = |_, (c, o)| fill_range(width, c, table, o);
+    in_ranges(py, threads(workers)?, ranges, fill, |(), ()| ())
+}
+
+/// `out`'s rows of `width` values copied from `table`'s rows by `codes` (checked by the caller).
+fn fill_range(width: usize, codes: &[u8], table: &[u32], out: &mut [u32]) {
+    match width {
         // The status names' width: rows copied as arrays of constant length (a copy of unknown
         // length is a `memcpy` call per item).
-        14 => fill_rows::<14>(threads, codes, table, out),
-        8 => fill_rows::<8>(threads, codes, table, out),
+        14 => fill_rows::<14>(codes, table, out),
+        8 => fill_rows::<8>(codes, table, out),
         w => {
             for (c, o) in codes.iter().zip(out.chunks_exact_mut(w)) {
                 o.copy_from_slice(&table[*c as usize * w..(*c as usize + 1) * w]);
             }
-            Ok(())
         }
-    })
+    }
 }
 
-fn fill_rows<const W: usize>(
-    threads: usize,
-    codes: &[u8],
-    table: &[u32],
-    out: &mut [u32],
-) -> PyResult<()> {
+fn fill_rows<const W: usize>(codes: &[u8], table: &[u32], out: &mut [u32]) {
     let (table, _) = table.as_chunks::<W>();
     let (out, _) = out.as_chunks_mut::<W>();
-    let fill = |(codes, out): (&[u8], &mut [[u32; W]])| {
-        for (c, o) in codes.iter().zip(out.iter_mut()) {
-            *o = table[*c as usize];
-        }
-    };
-    if threads > 1 && codes.len() > CHUNK {
-        pool(threads)?.install(|| {
-            codes
-                .par_chunks(CHUNK)
-                .zip(out.par_chunks_mut(CHUNK))
-                .for_each(fill)
-        });
-    } else {
-        fill((codes, out));
+    for (c, o) in codes.iter().zip(out.iter_mut()) {
+        *o = table[*c as usize];
     }
-    Ok(())
 }
