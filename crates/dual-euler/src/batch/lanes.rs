@@ -277,6 +277,19 @@ impl<T: RealField + Copy, const N: usize> EulerBlock<T, N> {
             sets: Sets::new(),
         }
     }
+
+    /// The block's three `atan2`, fetching the next block (`ahead`) as they go.
+    #[inline(always)]
+    fn atan2(&mut self, ahead: &Ahead) {
+        atan2_into(
+            &mut self.ts,
+            &self.ys,
+            &self.xs,
+            BLOCK / chunk::<T>(),
+            ahead,
+            0,
+        );
+    }
 }
 
 /// Both sets of every lane of a block, and which lanes they answer.
@@ -437,14 +450,7 @@ fn euler_ij<
             case[1][k] = g.positive;
             fast[k] = rotation_lane(&m, accept) & !g.lock;
         }
-        atan2_into(
-            &mut blk.ts,
-            &blk.ys,
-            &blk.xs,
-            BLOCK / chunk::<T>(),
-            &ahead,
-            0,
-        );
+        blk.atan2(&ahead);
         let finish = |t, k: usize| matrix_finish::<T, I, J, TB>(t, case[0][k], case[1][k]);
         block_sets(conv, &mut blk.sets, &blk.ts, &fast, finish);
         let sets = &blk.sets;
@@ -518,14 +524,7 @@ fn euler_quaternions_ij<
             }
             fast[k] = unit & !quaternion_lock(sin_mid, lock_tol);
         }
-        atan2_into(
-            &mut blk.ts,
-            &blk.ys,
-            &blk.xs,
-            BLOCK / chunk::<T>(),
-            &ahead,
-            0,
-        );
+        blk.atan2(&ahead);
         let finish = |t, _| quaternion_finish::<T, I, J, TB>(t);
         block_sets(conv, &mut blk.sets, &blk.ts, &fast, finish);
         let sets = &blk.sets;
