@@ -112,8 +112,8 @@ fn transpose_into<T: RealField + Copy, const N: usize>(
 /// computes, so without this the next block's transposition and stores wait for memory: 1e6 ZXZ
 /// matrices (AVX-512) took 31 ms against 18 ns per matrix in the cache. Fetching the whole next
 /// block at the start of each block saved only 5% (the requests queue behind the core's few
-/// line-fill buffers); spread over the `atan2` loops, as here, the kernel takes 22 ms
-/// (BENCHMARKS.md, "The bulk path").
+/// line-fill buffers); spread over the `atan2` loops, as here, the kernel took 22 ms (18 ms since
+/// its block arrays are allocated once per call; BENCHMARKS.md, "The bulk path").
 struct Ahead {
     /// Per span (input, outputs): the start of its first cache line, how many lines it
     /// touches, and the lines per part (rounded up: the last parts may have fewer or none).
