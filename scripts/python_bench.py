@@ -91,18 +91,21 @@ def main():
          "euler_angles ZXZ, workers=1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=1)),
         ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
          "davenport_angles, workers=1", lambda: dual_euler.davenport_angles(m, axes, workers=1)),
-        # The memory bound of workers=-1: as many bytes as davenport_angles returns (120 per
-        # rotation) written into fresh arrays by the native copy of its status strings.
-        ("fresh 120 B/rotation, workers=-1", lambda: fresh_bytes(-1),
-         "fresh 120 B/rotation, workers=1", lambda: fresh_bytes(1)),
+        # The memory bound of workers=-1: as many bytes as euler_angles (24 + 1 per rotation)
+        # and davenport_angles (120) return, written into fresh arrays by the native copy of
+        # the status strings (rows of 56 bytes).
+        ("fresh 25 B/rotation, workers=-1", lambda: fresh_bytes(25, -1),
+         "fresh 25 B/rotation, workers=1", lambda: fresh_bytes(25, 1)),
+        ("fresh 120 B/rotation, workers=-1", lambda: fresh_bytes(120, -1),
+         "fresh 120 B/rotation, workers=1", lambda: fresh_bytes(120, 1)),
     ]
     one = m[0]
-    rows_u32 = 30 * n // 14  # rows of 14 u32 (a status string): 120 bytes per rotation
-    codes = np.zeros(rows_u32, np.uint8)
+    codes = np.zeros(120 * n // 56, np.uint8)
     table = dual_euler._STATUS_ARRAY.view(np.uint32).reshape(len(dual_euler._STATUS_ARRAY), -1)
-    def fresh_bytes(workers):
-        out = np.empty((rows_u32, 14), np.uint32)
-        dual_euler._native.fill_names(codes, table, out, workers)
+    def fresh_bytes(per_rotation, workers):
+        rows = per_rotation * n // 56  # rows of 14 u32, a status string
+        out = np.empty((rows, 14), np.uint32)
+        dual_euler._native.fill_names(codes[:rows], table, out, workers)
         return out
     singles = [
         ("euler_angles, one (3, 3)", lambda: dual_euler.euler_angles(one, "ZXZ"),

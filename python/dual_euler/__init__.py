@@ -766,19 +766,17 @@ def davenport_angles(
     """
     flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
     ax = _three_vectors(axes, "axes")
-    # Written in place by the library's kernels: the sets, residuals and codes of every item,
-    # and the combination and value of the few gimbal locks.
-    sets, codes, residual, lock_index, lock = _call(
+    # Written in place by the library's kernels: the sets, residuals, codes and lock values of
+    # every item, and the combination of the few gimbal locks.
+    sets, codes, residual, value, lock_index, lock_code = _call(
         _native.davenport, "rotations", lead, errors,
         flat, sf, ax, bool(extrinsic), bool(degrees), _workers(workers), _tol(tolerances)
     )
-    value = np.full(codes.shape, np.nan, dtype=sets.dtype)
-    value[lock_index] = lock[:, 1]
     return DavenportResult(
         sets.reshape(lead + (2, 3)),
         _status(codes, lead, workers=_workers(workers)),
         _scalar(residual, lead),
-        _lock_combination(lock_index, lock[:, 0], codes.shape, lead),
+        _lock_combination(lock_index, lock_code, codes.shape, lead),
         _scalar(value, lead),
     )
 

@@ -194,12 +194,13 @@ where
 pub type Locks<T> = Vec<(usize, T, T)>;
 
 /// What [`compute_sets`] returns: both angle sets `(N, 6)`, the status codes, the first
-/// failure, the residuals `(N,)` and the gimbal locks (indices `(M,)`, `[code, value]` rows
-/// `(M, 2)`).
+/// failure, the residuals `(N,)`, every item's lock value `(N,)` (NaN but for the locks), and
+/// the gimbal locks' indices `(M,)` and combination codes `(M,)`.
 pub type SetsOut<'py> = (
     Bound<'py, PyAny>,
     Bound<'py, PyArray1<u8>>,
     Failure,
+    Bound<'py, PyAny>,
     Bound<'py, PyAny>,
     Bound<'py, PyArray1<i64>>,
     Bound<'py, PyAny>,
@@ -208,9 +209,11 @@ pub type SetsOut<'py> = (
 /// Answers `n` items a range at a time, as [`compute_ranges`], into arrays the library's
 /// kernels write in place: `f(start, sets, residuals, codes)` fills both angle sets, the
 /// residuals and codes of the items `start..start + codes.len()` and returns the range's first
-/// failure and its gimbal locks (the few items whose combination the kernels do not return).
-/// With records (`compute_ranges`, 9 values per item) `davenport_angles` wrote every item
-/// twice, 72 bytes the second time: 19 of its 99 ns per rotation.
+/// failure and its gimbal locks (the few items whose combination the kernels do not return);
+/// the same task writes the range's lock values. With records (`compute_ranges`, 9 values per
+/// item) `davenport_angles` wrote every item twice, 72 bytes the second time: 19 of its 99 ns
+/// per rotation; with the lock values filled by numpy after the call, 1.1 ns per rotation ran
+/// on one thread whatever `workers` said.
 pub fn compute_sets<'py, T: Real, F>(
     py: Python<'py>,
     threads: usize,
@@ -223,10 +226,12 @@ where
     let sets = PyArray2::<T>::zeros(py, [n, 6], false);
     let residuals = PyArray1::<T>::zeros(py, n, false);
     let codes = PyArray1::<u8>::zeros(py, n, false);
+    let values = PyArray1::<T>::zeros(py, n, false);
     let (failure, locks) = {
         let mut o = sets.readwrite();
         let mut r = residuals.readwrite();
         let mut c = codes.readwrite();
+        let mut v = values.readwrite();
         let (os, _) = o
             .as_slice_mut()
             .map_err(not_contiguous)?
@@ -234,38 +239,37 @@ where
         let (os, _) = os.as_chunks_mut::<2>();
         let rs = r.as_slice_mut().map_err(not_contiguous)?;
         let cs = c.as_slice_mut().map_err(not_contiguous)?;
+        let vs = v.as_slice_mut().map_err(not_contiguous)?;
         let ranges = os
             .chunks_mut(CHUNK)
             .zip(rs.chunks_mut(CHUNK))
-            .zip(cs.chunks_mut(CHUNK));
+            .zip(cs.chunks_mut(CHUNK))
+            .zip(vs.chunks_mut(CHUNK));
+        let range = |start, (((o, r), c), v): (_, &mut [T])| {
+            let (failure, locks) = f(start, o, r, c);
+            v.fill(nan());
+            for &(i, _, value) in &locks {
+                v[i - start] = value;
+            }
+            (failure, locks)
+        };
         // Every range is answered; the first failure is kept, the locks in order.
         let join = |(fa, mut la): (Failure, Locks<T>), (fb, lb): (Failure, Locks<T>)| {
             la.extend(lb);
             (fa.or(fb), la)
         };
-        in_ranges(
-            py,
-            threads,
-            ranges,
-            |start, ((o, r), c)| f(start, o, r, c),
-            join,
-        )?
+        in_ranges(py, threads, ranges, range, join)?
     };
     let index: Vec<i64> = locks.iter().map(|l| l.0 as i64).collect();
-    let values: Vec<Vec<T>> = locks.iter().map(|l| vec![l.1, l.2]).collect();
-    let values = if values.is_empty() {
-        PyArray2::<T>::zeros(py, [0, 2], false)
-    } else {
-        PyArray2::from_vec2(py, &values)
-            .map_err(|e| PyValueError::new_err(format!("internal: {e}")))?
-    };
+    let combinations: Vec<T> = locks.iter().map(|l| l.1).collect();
     Ok((
         sets.into_any(),
         codes,
         failure,
         residuals.into_any(),
-        PyArray1::from_vec(py, index),
         values.into_any(),
+        PyArray1::from_vec(py, index),
+        PyArray1::from_vec(py, combinations).into_any(),
     ))
 }
 
