@@ -1,12 +1,14 @@
 """Time per rotation of dual_euler against SciPy and numpy on the same 1e6 random rotations, in one
 run (medians of 5 repetitions, ours and the reference alternated): single-threaded, then
-dual_euler with workers=-1 (all cores) against SciPy and against itself on one thread (each side
-back to back), and the same bytes written into fresh memory on one and on all cores.
+dual_euler with workers=-1 (all cores) against SciPy and against itself on one thread (medians
+of 9, each timed call after an untimed one), and numpy streaming the same bytes on one and on two
+threads.
 
     .venv/bin/python scripts/python_bench.py 1000000
 """
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -35,6 +37,24 @@ def median_time(f, repeat=5):
         f()
         times.append(time.perf_counter() - t0)
     return float(np.median(times))
+
+
+def switched_times(ours, ref, repeat=9):
+    """Medians of `ours` and `ref` alternated, each timed call after an untimed one of its own:
+    for calls that differ in thread count. On this VM a vCPU idle for more than its halt-poll
+    window (200 us) takes milliseconds to wake, so the first two-thread call after a one-thread
+    call measures the wake (euler_angles' native call: 10 ns per rotation back to back, 15 to
+    18 ns in most calls that follow a one-thread call); alternating still spreads a slow spell
+    over both sides."""
+    warm_up(ours, ref)
+    t_ours, t_ref = [], []
+    for _ in range(repeat):
+        for f, times in ((ours, t_ours), (ref, t_ref)):
+            f()
+            t0 = time.perf_counter()
+            f()
+            times.append(time.perf_counter() - t0)
+    return float(np.median(t_ours)), float(np.median(t_ref))
 
 
 def paired_times(ours, ref, repeat=5):
@@ -76,10 +96,7 @@ def main():
          lambda: Rotation.from_matrix(m).as_davenport(axes, "intrinsic")),
     ]
     # All cores against SciPy, and against one core in the same call (the ratio is the speed-up
-    # of workers=-1). Each side timed back to back (its steady state), not alternated: on this VM a vCPU idle for more
-    # than its halt-poll window (200 us) takes milliseconds to wake, so a two-thread call right
-    # after a one-thread call measures the wake (euler_angles' native call: 10 ns per rotation
-    # back to back, 15-18 ns in most calls that follow a one-thread call).
+    # of workers=-1), by `switched_times`.
     speedups = [
         # All cores (workers=-1) against SciPy's single thread (SciPy has no workers here).
         ("euler_angles ZXZ, workers=-1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=-1),
@@ -91,21 +108,27 @@ def main():
          "euler_angles ZXZ, workers=1", lambda: dual_euler.euler_angles(m, "ZXZ", workers=1)),
         ("davenport_angles, workers=-1", lambda: dual_euler.davenport_angles(m, axes, workers=-1),
          "davenport_angles, workers=1", lambda: dual_euler.davenport_angles(m, axes, workers=1)),
-        # The memory bound of workers=-1: as many bytes as euler_angles (24 + 1 per rotation)
-        # and davenport_angles (120) return, written into fresh arrays by the native copy of
-        # the status strings (rows of 56 bytes).
-        ("fresh 25 B/rotation, workers=-1", lambda: fresh_bytes(25, -1),
-         "fresh 25 B/rotation, workers=1", lambda: fresh_bytes(25, 1)),
-        ("fresh 120 B/rotation, workers=-1", lambda: fresh_bytes(120, -1),
-         "fresh 120 B/rotation, workers=1", lambda: fresh_bytes(120, 1)),
+        # The memory bound of workers=-1: numpy reading the same matrices (72 bytes per
+        # rotation) and writing as many bytes as euler_angles (24) and davenport_angles (120)
+        # return into fresh arrays (the product (n, 9) @ (9, k), single-threaded BLAS), on one
+        # thread and on two (halves; numpy lets go of the GIL).
+        ("stream 72 -> 24 B, two threads", lambda: stream(3, 2),
+         "stream 72 -> 24 B, one thread", lambda: stream(3, 1)),
+        ("stream 72 -> 120 B, two threads", lambda: stream(15, 2),
+         "stream 72 -> 120 B, one thread", lambda: stream(15, 1)),
     ]
     one = m[0]
-    codes = np.zeros(120 * n // 56, np.uint8)
-    table = dual_euler._STATUS_ARRAY.view(np.uint32).reshape(len(dual_euler._STATUS_ARRAY), -1)
-    def fresh_bytes(per_rotation, workers):
-        rows = per_rotation * n // 56  # rows of 14 u32, a status string
-        out = np.empty((rows, 14), np.uint32)
-        dual_euler._native.fill_names(codes[:rows], table, out, workers)
+    pool = ThreadPoolExecutor(2)
+    flat = m.reshape(n, 9)
+    def stream(columns, threads):
+        out = np.empty((n, columns))
+        weights = np.ones((9, columns))
+        def part(lo, hi):
+            np.matmul(flat[lo:hi], weights, out=out[lo:hi])
+        if threads == 1:
+            part(0, n)
+        else:
+            list(pool.map(part, (0, n // 2), (n // 2, n)))
         return out
     singles = [
         ("euler_angles, one (3, 3)", lambda: dual_euler.euler_angles(one, "ZXZ"),
@@ -115,7 +138,7 @@ def main():
     ]
     print(f"{n} rotations; numpy {np.__version__}, scipy {__import__('scipy').__version__}")
     timed = [(r, paired_times) for r in rows] + [
-        (r, lambda a, b: (median_time(a), median_time(b))) for r in speedups
+        (r, switched_times) for r in speedups
     ]
     for (ours_name, ours, ref_name, ref), times in timed:
         t_ours, t_ref = times(ours, ref)
