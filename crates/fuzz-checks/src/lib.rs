@@ -160,6 +160,7 @@ pub fn euler(data: &[u8]) {
         k.euler_each(conv, rows, &tol, out, kinds).unwrap();
         residuals
     });
+    primary_only_is_the_first_set(conv, &m, &tol);
     if let Ok(e) = conv.decompose_matrix(&m, &tol) {
         let sets: Vec<[f64; 3]> = [Some(e.primary()), e.alternate()]
             .into_iter()
@@ -177,6 +178,26 @@ pub fn euler(data: &[u8]) {
             res <= bound,
             "euler quaternion: residual {res:e} > {bound:e}"
         );
+    }
+}
+
+/// The Euler kernels' primary-only output (`[T; 3]` per item) holds the kinds and the first sets
+/// of their two-set output, bit for bit, for a block of `m` (long enough for the vector path).
+fn primary_only_is_the_first_set(conv: Convention, m: &Matrix3<f64>, tol: &Tolerances<f64>) {
+    let rows = vec![core::array::from_fn::<f64, 9, _>(|k| m[(k / 3, k % 3)]); 20];
+    for isa in Isa::ALL {
+        let Some(k) = Kernels::new(isa) else { continue };
+        let (mut both, mut kinds) = (vec![[[0.0; 3]; 2]; 20], vec![Kind::Regular; 20]);
+        let (mut primary, mut primary_kinds) = (vec![[0.0; 3]; 20], vec![Kind::Regular; 20]);
+        k.euler_each(conv, &rows, tol, &mut both, &mut kinds)
+            .unwrap();
+        k.euler_each(conv, &rows, tol, &mut primary, &mut primary_kinds)
+            .unwrap();
+        assert_eq!(kinds, primary_kinds, "euler primary-only kinds ({isa:?})");
+        for (b, p) in both.iter().zip(&primary) {
+            let bits = |s: &[f64; 3]| s.map(f64::to_bits);
+            assert_eq!(bits(&b[0]), bits(p), "euler primary-only set ({isa:?})");
+        }
     }
 }
 
