@@ -6,9 +6,15 @@ threads.
 
     .venv/bin/python scripts/python_bench.py 1000000
 """
+import os
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
+
+# One BLAS thread (numpy's stream below is a matrix product; OpenBLAS would thread it), as
+# `OMP_NUM_THREADS=1` on the command line does; set before numpy loads.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -110,7 +116,7 @@ def main():
          "davenport_angles, workers=1", lambda: dual_euler.davenport_angles(m, axes, workers=1)),
         # The memory bound of workers=-1: numpy reading the same matrices (72 bytes per
         # rotation) and writing as many bytes as euler_angles (24) and davenport_angles (120)
-        # return into fresh arrays (the product (n, 9) @ (9, k), single-threaded BLAS), on one
+        # return into fresh arrays (the product (n, 9) @ (9, k), one BLAS thread), on one
         # thread and on two (halves; numpy lets go of the GIL).
         ("stream 72 -> 24 B, two threads", lambda: stream(3, 2),
          "stream 72 -> 24 B, one thread", lambda: stream(3, 1)),

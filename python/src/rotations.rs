@@ -382,8 +382,9 @@ fn davenport_t<'py, T: Real>(
                         combination_code(Some(l.combination)),
                         u.out(l.value),
                     )),
-                    Ok(_) => return (Some((start + j, "internal: kind".into())), locks),
-                    Err(e) => return (Some((start + j, e.to_string())), locks),
+                    // The range's earlier failure, if any, stays the one reported.
+                    Ok(_) => return (first.or(Some((start + j, "internal: kind".into()))), locks),
+                    Err(e) => return (first.or(Some((start + j, e.to_string()))), locks),
                 }
             }
             (first, locks)

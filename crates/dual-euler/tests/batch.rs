@@ -194,6 +194,11 @@ fn parallel_versions_agree_and_report_the_first_error() {
     batch::par::euler(conv, &input, &tol, &mut b, &mut kb).unwrap();
     assert_eq!(a, b);
     assert_eq!(ka, kb);
+    // The primary-only output, on all cores: the first sets of the two-set one.
+    let (mut p, mut kp) = (vec![[0.0; 3]; n], vec![Kind::Invalid; n]);
+    batch::par::euler(conv, &input, &tol, &mut p, &mut kp).unwrap();
+    assert!(p.iter().zip(&a).all(|(p, a)| *p == a[0]));
+    assert_eq!(kp, ka);
     let solver =
         DavenportSolver::new([Vector3::z(), Vector3::x(), Vector3::new(0.0, 1.0, 1.0)]).unwrap();
     let (mut ra, mut rb) = (vec![0.0; n], vec![0.0; n]);

@@ -105,8 +105,9 @@ fn matrix4<T: RealField + Copy>(m: &[T; 16]) -> Matrix4<T> {
 }
 
 /// Euler angles of row-major rotation matrices in one convention: `out[i] = [primary,
-/// alternate]` (see [`Convention::decompose`]). Stops at the first item that is not a rotation;
-/// [`euler_each`] answers the others too.
+/// alternate]`, or the primary alone with `[T; 3]` outputs ([`EulerOutput`]; see
+/// [`Convention::decompose`]). Stops at the first item that is not a rotation; [`euler_each`]
+/// answers the others too.
 pub fn euler<T: RealField + Copy, O: EulerOutput<T>>(
     conv: Convention,
     rotations: &[[T; 9]],
@@ -468,12 +469,12 @@ pub mod par {
         r.map_err(|(i, e)| (chunk * CHUNK + i, e))
     }
 
-    /// [`super::euler`] on all cores.
-    pub fn euler<T: RealField + Copy>(
+    /// [`super::euler`] on all cores (both sets or the primary alone, [`EulerOutput`]).
+    pub fn euler<T: RealField + Copy, O: EulerOutput<T> + Send>(
         conv: Convention,
         rotations: &[[T; 9]],
         tol: &Tolerances<T>,
-        out: &mut [[[T; 3]; 2]],
+        out: &mut [O],
         kinds: &mut [Kind],
     ) -> BatchResult {
         lengths(
