@@ -26,7 +26,8 @@ def warm_up(*fs, calls=3, seconds=1.0):
     """Runs each of `fs` (in turn) at least `calls` times and for at least `seconds` in all, as
     criterion warms up for a time: after a long one-thread stretch (a SciPy call takes seconds)
     this VM's second vCPU took 10 to 20 two-thread calls of 10 ms to come back to full speed
-    (euler_angles with workers=-1: 15 ns per rotation, then 10.4), more than three calls."""
+    (euler_angles with workers=-1: 13.6 to 15.4 ns per rotation, then 10.2 to 12.8), more than
+    three calls."""
     t0 = time.perf_counter()
     done = 0
     while done < calls or time.perf_counter() - t0 < seconds:

@@ -139,11 +139,7 @@ fn euler_t<'py, T: Real>(
         |start, recs, codes| {
             let n = codes.len();
             let mut kinds = vec![Kind::Invalid; n];
-            let message = |j: usize| {
-                decompose_euler(conv, &rots, start + j, &tol)
-                    .err()
-                    .map_or_else(String::new, |e| e.to_string())
-            };
+            let single = |j: usize| decompose_euler(conv, &rots, start + j, &tol);
             let (primary, _) = recs.as_chunks_mut::<3>();
             let done = match width {
                 3 => euler_kernels(conv, &rots, start, &tol, primary, &mut kinds),
@@ -156,11 +152,8 @@ fn euler_t<'py, T: Real>(
                     if let Err(e) = euler_kernels(conv, &rots, start, &tol, &mut sets, &mut kinds) {
                         return Some((start, e.to_string()));
                     }
-                    let single = |j: usize| {
-                        decompose_euler(conv, &rots, start + j, &tol)
-                            .map(|e| (euler_parts(&e), T::zero()))
-                    };
-                    return full_records(start, recs, codes, (&sets, &kinds), u, single);
+                    let parts = |j: usize| single(j).map(|e| (euler_parts(&e), T::zero()));
+                    return full_records(start, recs, codes, (&sets, &kinds), u, parts);
                 }
             };
             if let Err(e) = done {
@@ -171,7 +164,7 @@ fn euler_t<'py, T: Real>(
                     *a = u.out(*a);
                 }
             }
-            codes_of(start, &kinds, codes, message)
+            codes_of(start, &kinds, codes, single)
         },
     )
 }
@@ -196,18 +189,21 @@ fn euler_kernels<T: Real, O: batch::EulerOutput<T>>(
 }
 
 /// The status codes of a range the kernels answered, and its first failure with the message
-/// of the single-item path (`message(j)`, for item `start + j`).
-fn codes_of(
+/// of the single-item path (`single(j)`, for item `start + j`).
+fn codes_of<X>(
     start: usize,
     kinds: &[Kind],
     codes: &mut [u8],
-    message: impl Fn(usize) -> String,
+    single: impl Fn(usize) -> Result<X, Error>,
 ) -> crate::run::Failure {
     for (code, kind) in codes.iter_mut().zip(kinds) {
         *code = *kind as u8;
     }
-    let first = kinds.iter().position(|k| *k == Kind::Invalid);
-    first.map(|j| (start + j, message(j)))
+    let first = kinds.iter().position(|k| *k == Kind::Invalid)?;
+    let message = single(first)
+        .err()
+        .map_or_else(String::new, |e| e.to_string());
+    Some((start + first, message))
 }
 
 /// Rotations of Euler angles: row-major matrices (9) or quaternions (4, in the order asked).
@@ -368,12 +364,9 @@ fn davenport_t<'py, T: Real>(
                     *a = u.out(*a);
                 }
             }
-            let message = |j: usize| {
+            let first = codes_of(start, &kinds, codes, |j| {
                 decompose_davenport(&s, &rots, start + j)
-                    .err()
-                    .map_or_else(String::new, |e| e.to_string())
-            };
-            let first = codes_of(start, &kinds, codes, message);
+            });
             let mut locks = Vec::new();
             for j in (0..n).filter(|&j| kinds[j] == Kind::GimbalLock) {
                 match decompose_davenport(&s, &rots, start + j) {
@@ -403,8 +396,7 @@ fn full_records<T: Real>(
     u: Units,
     single: impl Fn(usize) -> Result<(Parts<T>, T), Error>,
 ) -> crate::run::Failure {
-    let message = |j: usize| single(j).err().map_or_else(String::new, |e| e.to_string());
-    let first = codes_of(start, kinds, codes, message);
+    let first = codes_of(start, kinds, codes, &single);
     for (j, rec) in recs.chunks_exact_mut(FULL_RECORD).enumerate() {
         match kinds[j] {
             Kind::Invalid => rec.fill(nan()),

@@ -257,7 +257,8 @@ fn sets_of<T: RealField + Copy, const EXTRINSIC: bool, const PROPER: bool>(
 
 /// The working arrays of an Euler kernel's blocks (`N` entries per input), one per call as
 /// [`DavenportArgs`]: zeroed per block they were a third of the kernel's instructions
-/// (`memset`; callgrind, AVX2, 1024 ZXZ matrices: 386 instructions per matrix).
+/// (`memset`; `scripts/callgrind.sh batch_euler_zxz_avx2`: 386 instructions per matrix, 262
+/// since).
 struct EulerBlock<T, const N: usize> {
     soa: [[T; BLOCK]; N],
     ys: [[T; BLOCK]; 3],
