@@ -248,8 +248,13 @@ impl Follower {
                 }
             }
             Target::Screw(solver) => {
-                let d = solver.decompose_matrix(pose).map_err(|e| e.to_string())?;
-                self.dual_row(t, prev_screws, &d)
+                let rigid = check_rigid(pose, solver.tolerances()).map_err(|e| e.to_string())?;
+                let d = solver.decompose(&rigid);
+                let s = match prev_screws {
+                    Some(p) => follow_dual(solver, &rigid, p, &d),
+                    None => first_dual(&d),
+                };
+                self.dual_row(t, s, &d)
             }
             Target::Robot(robot) => {
                 let rigid = check_rigid(pose, &Default::default()).map_err(|e| e.to_string())?;
@@ -290,11 +295,7 @@ impl Follower {
         Ok(row)
     }
 
-    fn dual_row(&mut self, t: f64, prev: Option<[Screw<f64>; 3]>, d: &GeneralizedDual<f64>) -> Row {
-        let s = match prev {
-            Some(p) => follow_dual(p, d),
-            None => first_dual(d),
-        };
+    fn dual_row(&mut self, t: f64, s: [Screw<f64>; 3], d: &GeneralizedDual<f64>) -> Row {
         self.prev = Some(Previous::Screws(s));
         let (kind, residual) = kind_of_dual(d);
         Row {

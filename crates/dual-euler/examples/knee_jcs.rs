@@ -128,7 +128,7 @@ pub fn run(frames: usize, print: bool) -> Report {
     for (k, (femur, tibia)) in measured.iter().enumerate() {
         let p = femur.inverse() * tibia;
         let motion = p * p_ref.inverse();
-        let got = follow_dual(prev, &solver.decompose(&motion));
+        let got = follow_dual(&solver, &motion, prev, &solver.decompose(&motion));
         prev = got;
         let want = truth(times[k]);
         for i in 0..3 {

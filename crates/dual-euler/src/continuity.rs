@@ -33,10 +33,10 @@
 pub use crate::angle::{unwrap, unwrap_angle};
 use crate::davenport::Davenport;
 use crate::euler::{EulerAngles, GimbalLock};
-use crate::generalized_dual::GeneralizedDual;
+use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
 use crate::screw::Screw;
 use crate::three_c::{Checked, Inverse, Joints, ThreeC};
-use nalgebra::{RealField, Vector3};
+use nalgebra::{Isometry3, RealField, Vector3};
 
 fn distance<T: RealField + Copy>(a: &[T; 3], b: &[T; 3]) -> T {
     (0..3).fold(T::zero(), |acc, i| acc.max((a[i] - b[i]).abs()))
@@ -150,7 +150,11 @@ fn slide_along<T: RealField + Copy>(prev: [T; 3], d: [T; 3], v: [T; 3]) -> [T; 3
 /// unwrapped. Double root: its set, with the slides moved along `free_slides` to the point
 /// nearest the previous slides. Gimbal lock: the lock member nearest in angles (any member of
 /// the rotation family when `angle_free`), with `d1 + s d3` split as the previous frame did.
-/// Unreachable: the nearest set, unwrapped.
+/// Unreachable: the nearest set, unwrapped. Next to a lock (joint axes 1 and 3 within
+/// `1e-4` of parallel) a regular or single set's split of `d1 + s d3` is fixed by the pose only
+/// to about `eps / distance^2` (0.26 at `1e-8`): there the member whose split is the previous
+/// frame's is taken when it composes back to `t` ([`GeneralizedDualSolver::is_exact`]), as a
+/// lock's member is.
 ///
 /// ```
 /// use dual_euler::continuity::follow_dual;
@@ -167,7 +171,8 @@ fn slide_along<T: RealField + Copy>(prev: [T; 3], d: [T; 3], v: [T; 3]) -> [T; 3
 /// let mut prev = joints(0.0);
 /// for k in 1..=100 {
 ///     let now = joints(0.01 * f64::from(k));
-///     let next = follow_dual(prev, &solver.decompose(&solver.compose(now)));
+///     let t = solver.compose(now);
+///     let next = follow_dual(&solver, &t, prev, &solver.decompose(&t));
 ///     // Angles unwrapped past pi, no jump between the two sets.
 ///     assert!((0..3).all(|i| (next[i].angle - now[i].angle).abs() < 1e-9), "{k}: {next:?}");
 ///     prev = next;
@@ -175,6 +180,38 @@ fn slide_along<T: RealField + Copy>(prev: [T; 3], d: [T; 3], v: [T; 3]) -> [T; 3
 /// # Ok::<(), dual_euler::Error>(())
 /// ```
 pub fn follow_dual<T: RealField + Copy>(
+    solver: &GeneralizedDualSolver<T>,
+    t: &Isometry3<T>,
+    prev: [Screw<T>; 3],
+    next: &GeneralizedDual<T>,
+) -> [Screw<T>; 3] {
+    let chosen = select_dual(prev, next);
+    if !matches!(
+        next,
+        GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
+    ) {
+        return chosen;
+    }
+    let ps = prev.map(|x| x.slide);
+    match solver.member_toward(t, &chosen, &ps) {
+        Some(m)
+            if solver.is_exact(crate::screw::motion_residual(&solver.compose(m), t), t)
+                && slide_gap(&m, &ps) < slide_gap(&chosen, &ps) =>
+        {
+            with_angles(&m, unwrap(angles_of(&prev), angles_of(&m)))
+        }
+        _ => chosen,
+    }
+}
+
+/// The largest slide difference of `s` from `prev`'s slides.
+fn slide_gap<T: RealField + Copy>(s: &[Screw<T>; 3], prev: &[T; 3]) -> T {
+    distance(&s.map(|x| x.slide), prev)
+}
+
+/// The selection of [`follow_dual`] without the pose: the set, family member and slides nearest
+/// `prev` among those `next` reports.
+fn select_dual<T: RealField + Copy>(
     prev: [Screw<T>; 3],
     next: &GeneralizedDual<T>,
 ) -> [Screw<T>; 3] {
@@ -227,11 +264,28 @@ pub fn follow_three_c<T: RealField + Copy>(
     ik: &Inverse<T>,
 ) -> Option<Joints<T>> {
     let p = core::array::from_fn(|i| Screw::new(prev.angles[i], prev.slides[i]));
-    let f = follow_dual(p, &ik.outcome);
-    let joints = Joints {
+    let f = select_dual(p, &ik.outcome);
+    let mut joints = Joints {
         angles: f.map(|s| s.angle),
         slides: f.map(|s| s.slide),
     };
+    // Next to a lock, the member whose split of d1 + s d3 is the previous frame's (as
+    // `follow_dual`), when it composes back to the pose.
+    if matches!(
+        ik.outcome,
+        GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
+    ) && let Some(m) = robot.member_toward(&ik.pose, &joints, prev)
+        && robot.is_exact(
+            crate::screw::motion_residual(&robot.forward(&m), &ik.pose),
+            &ik.pose,
+        )
+        && distance(&m.slides, &prev.slides) < distance(&joints.slides, &prev.slides)
+    {
+        joints = Joints {
+            angles: unwrap(prev.angles, m.angles),
+            slides: m.slides,
+        };
+    }
     // The member is exact by construction to first order only (a family's member moved to
     // `prev`'s split): it is taken as it is when it composes back to the pose (for an
     // unreachable pose, the nearest solution, as it is).

@@ -303,7 +303,7 @@ impl Convention {
     ) -> EulerAngles<T> {
         let [p, q, _] = self.product_axes();
         let raw = from_matrix(r.matrix(), p, q, !self.is_proper(), tol.gimbal_lock);
-        self.finish(raw)
+        self.finish(raw, || *r.matrix())
     }
 
     /// Euler angles of a matrix, checked to be a rotation first (see
@@ -334,7 +334,7 @@ impl Convention {
     ) -> EulerAngles<T> {
         let [p, m, _] = self.product_axes();
         let raw = from_quaternion(q.quaternion(), p, m, !self.is_proper(), tol.gimbal_lock);
-        self.finish(raw)
+        self.finish(raw, || *q.to_rotation_matrix().matrix())
     }
 
     /// Euler angles of a quaternion `[w, x, y, z]`, checked to be of unit norm first.
@@ -374,8 +374,13 @@ impl Convention {
         (self.frame == Frame::Extrinsic, self.is_proper())
     }
 
-    /// Turns angles of the product order into angles of the name's order, adds the alternate set.
-    fn finish<T: RealField + Copy>(&self, raw: Raw<T>) -> EulerAngles<T> {
+    /// Turns angles of the product order into angles of the name's order, adds the alternate set;
+    /// a lock's residual is measured against the input's matrix (`input`, formed only then).
+    fn finish<T: RealField + Copy>(
+        &self,
+        raw: Raw<T>,
+        input: impl FnOnce() -> Matrix3<T>,
+    ) -> EulerAngles<T> {
         let extrinsic = self.frame == Frame::Extrinsic;
         match raw.lock {
             None => {
@@ -389,10 +394,16 @@ impl Convention {
                     _ => value,
                 };
                 let value = wrap(value);
+                let representative = [value, raw.angles[1], T::zero()];
+                // Rounding at the default threshold; with a looser one (SciPy's), about the
+                // distance to the lock: the answer says which.
+                let residual =
+                    crate::rotation::residual(self.compose(representative).matrix(), &input());
                 EulerAngles::GimbalLock(GimbalLock {
-                    representative: [value, raw.angles[1], T::zero()],
+                    representative,
                     combination,
                     value,
+                    residual,
                 })
             }
         }

@@ -149,7 +149,14 @@ impl Combination {
 
 /// A one-parameter family of angle sets at gimbal lock: every `[a, b, c]` with
 /// `a + s c = value` (`s` the sign of [`Combination`]) and the middle angle `b` of
-/// `representative` gives the same rotation.
+/// `representative` gives the same rotation, the one `representative` composes to.
+///
+/// A lock is reported when the middle angle's sine is within [`crate::Tolerances::gimbal_lock`]
+/// of its singular value. With the default (`16 eps`) that is a lock to rounding and
+/// `residual` is rounding; a looser threshold (such as [`crate::Tolerances::scipy`]'s `1e-7`)
+/// is the caller's choice to accept the family within it, and `residual` then says how far the
+/// family is from the input: about the distance to the lock, within
+/// [`crate::Tolerances::is_lock_exact`]'s bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GimbalLock<T> {
@@ -159,6 +166,9 @@ pub struct GimbalLock<T> {
     pub combination: Combination,
     /// Its value, in `[-pi, pi]`.
     pub value: T,
+    /// `max_ij |R - compose(representative)|_ij`: how far the family is from the input
+    /// (every member composes to the same rotation).
+    pub residual: T,
 }
 
 impl<T: RealField + Copy> GimbalLock<T> {

@@ -88,6 +88,10 @@ pub fn motion_scale<T: RealField + Copy>(length: T, min_sine: T) -> T {
     (T::one() + length) / min_sine
 }
 
+/// The factor of [`Tolerances::gimbal_lock`] a lock answer's residual may reach
+/// ([`Tolerances::is_lock_exact`]): twice the measured largest, `2.0`.
+pub const LOCK_SLACK: f64 = 4.0;
+
 impl<T: RealField + Copy> Default for Tolerances<T> {
     fn default() -> Self {
         let eps = T::default_epsilon();
@@ -122,6 +126,22 @@ impl<T: RealField + Copy> Tolerances<T> {
     /// The one exactness predicate of the crate. A NaN residual is never exact.
     pub fn is_exact(&self, residual: T, scale: T) -> bool {
         residual <= self.exact * scale
+    }
+
+    /// Whether a gimbal-lock answer's residual is within the bound of a lock:
+    /// `residual <= (exact + LOCK_SLACK gimbal_lock) * scale`, [`LOCK_SLACK`] = 4.
+    ///
+    /// A lock is decided on the middle angle's sine, `sin g1 <= gimbal_lock`; the input is then
+    /// up to about `sin g1` (in the angles, times the scale's `1 / min |n_a x n_b|`) from the
+    /// family, and its representative composes back within about twice that (the outer angle
+    /// moved into the other, measured in `tests/singular_families.rs`: at most `2.0`
+    /// `gimbal_lock * scale`). A loosened `gimbal_lock` is a choice to accept the family within
+    /// it: such an answer is the lock with its true residual ([`crate::GimbalLock::residual`]),
+    /// never unreachable. With the default (`16 eps`) the bound adds `64 eps` to
+    /// [`Tolerances::exact`]'s `4096 eps`.
+    pub fn is_lock_exact(&self, residual: T, scale: T) -> bool {
+        let slack: T = nalgebra::convert(LOCK_SLACK);
+        residual <= (self.exact + slack * self.gimbal_lock) * scale
     }
 
     /// Checks that every tolerance is finite and non-negative.

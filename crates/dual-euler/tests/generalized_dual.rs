@@ -649,7 +649,7 @@ fn follow_trajectory(
         let pose = solver.compose(truth(t));
         let d = solver.decompose(&pose);
         kinds.push(d.kind().name());
-        let next = dual_euler::continuity::follow_dual(prev, &d);
+        let next = dual_euler::continuity::follow_dual(&solver, &pose, prev, &d);
         let res = motion_residual(&solver.compose(next), &pose);
         assert!(
             res < 1e-9,

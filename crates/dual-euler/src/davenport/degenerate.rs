@@ -63,41 +63,53 @@ impl<T: RealField + Copy> DavenportSolver<T> {
             (Frame::Extrinsic, Combination::Difference) => -a1,
             _ => a1,
         };
+        let representative = [value, middle, T::zero()];
+        let res = residual(self.compose_p(self.unorder(representative)).matrix(), m);
         let lock = GimbalLock {
-            representative: [value, middle, T::zero()],
+            representative,
             combination,
             value,
+            residual: res,
         };
         // With nearly parallel axes the lock's closed form can miss. Check the representative;
         // when it does not compose back, refine it, and rebuild the family from the refined set
         // (a lock stays a lock: moving along the family changes R by at most sin g1 times the
-        // move, within rounding here). Only when no member is exact is the answer unreachable.
-        let rep = self.unorder(lock.representative);
-        let res = residual(self.compose_p(rep).matrix(), m);
+        // move, within rounding here).
         if self.is_exact(res) {
             return lock.into();
         }
+        let rep = self.unorder(lock.representative);
         let polished = self.polish_steps(m, rep, POLISH_STEPS_NEAREST);
         let s: T = combination.sign();
         let value_p = wrap(polished[0] + s * polished[2]);
+        let value_p = match (self.frame, combination) {
+            (Frame::Extrinsic, Combination::Difference) => -value_p,
+            _ => value_p,
+        };
         let rebuilt = [value_p, polished[1], T::zero()];
-        let res = residual(self.compose_p(rebuilt).matrix(), m);
-        if self.is_exact(res) {
-            let value = match (self.frame, combination) {
-                (Frame::Extrinsic, Combination::Difference) => -value_p,
-                _ => value_p,
-            };
-            GimbalLock {
-                representative: [value, polished[1], T::zero()],
-                combination,
-                value,
-            }
-            .into()
-        } else {
-            Davenport::Unreachable {
-                nearest: self.order(polished),
-                residual: residual(self.compose_p(polished).matrix(), m),
-            }
+        // The residual of the representative as reported: off the lock (a loosened threshold)
+        // the members of the family compose to rotations that differ by about the distance.
+        let res_p = residual(self.compose_p(self.unorder(rebuilt)).matrix(), m);
+        let refined = GimbalLock {
+            representative: rebuilt,
+            combination,
+            value: value_p,
+            residual: res_p,
+        };
+        if self.is_exact(res_p) {
+            return refined.into();
+        }
+        // A looser `gimbal_lock` than rounding is the caller's choice to accept the family
+        // within it: the input is then up to about that far from the lock, and the better of
+        // the two families is the answer with its true residual, within the lock's bound
+        // (`Tolerances::is_lock_exact`). Only when no member is within it, unreachable.
+        let better = if res_p < res { refined } else { lock };
+        if self.tol.is_lock_exact(better.residual, self.scale()) {
+            return better.into();
+        }
+        Davenport::Unreachable {
+            nearest: self.order(polished),
+            residual: residual(self.compose_p(polished).matrix(), m),
         }
     }
 

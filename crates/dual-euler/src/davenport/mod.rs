@@ -427,6 +427,17 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         self.axes
     }
 
+    /// How far (in the angles) from a double root the orientation alone cannot tell the two
+    /// roots apart: the fold's margin grows like `|n1 x n2||n2 x n3| h^2 / 2` at a distance `h`,
+    /// and a margin below rounding (`eps`) is no answer, so `h` up to about
+    /// `sqrt(2 eps / (|n1 x n2||n2 x n3|))`: `2e-8` for well-separated axes, `0.02` for axes
+    /// `1e-6` from parallel (the 3C robot with two tiny twists). A motion's translation tells
+    /// them apart there ([`crate::generalized_dual`]'s fold starts reach this far).
+    pub(crate) fn fold_uncertainty(&self) -> T {
+        let two: T = nalgebra::convert(2.0);
+        (two * T::default_epsilon() / self.s2s3).sqrt()
+    }
+
     /// Whether consecutive axes are closer than `|n_a x n_b| = 0.05`, where rounding in the closed
     /// form is amplified and the solver polishes its sets.
     pub fn is_ill_conditioned(&self) -> bool {

@@ -69,8 +69,18 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         u: &Vector3<T>,
         judge: &impl Judge<T>,
     ) -> Option<GeneralizedDual<T>> {
-        for h in FOLD_STARTS {
-            let h: T = nalgebra::convert(h);
+        // FOLD_STARTS, then on in half decades to FOLD_REACH times the orientation's own
+        // uncertainty at the fold: with nearly parallel joint axes (a 3C robot with two tiny
+        // twists) the roots the translation fixes lie up to about `0.02` from the double root
+        // the orientation reads (`DavenportSolver::fold_uncertainty`).
+        let reach = (self.rot.fold_uncertainty() * nalgebra::convert(FOLD_REACH))
+            .min(nalgebra::convert(FOLD_REACH_MAX));
+        let half_decade: T = nalgebra::convert(10f64.sqrt());
+        let last: T = nalgebra::convert(FOLD_STARTS[FOLD_STARTS.len() - 1]);
+        let further = core::iter::successors(Some(last * half_decade), |h| Some(*h * half_decade))
+            .take_while(|h| *h <= reach);
+        let starts = FOLD_STARTS.iter().map(|h| nalgebra::convert::<f64, T>(*h));
+        for h in starts.chain(further) {
             let sets = [h, -h].map(|h| {
                 let (start, _) =
                     self.min_norm_slides(t, &core::array::from_fn(|i| a[i] + h * u[i]));
@@ -164,27 +174,30 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
             sets[k] = self.lock_slides(t, a);
         }
         let half: T = nalgebra::convert(core::f64::consts::FRAC_1_SQRT_2);
-        let lock = DualGimbalLock {
+        // Each member judged on its own: an inexact one is replaced by the exact one. With
+        // none exact, a loosened `gimbal_lock` accepts the members within the lock's bound
+        // (`Judge::is_lock_exact`: the pose is up to about that far from the lock); with none
+        // within it, the better is the nearest solution.
+        let r = sets.map(|s| judge.residual(&s));
+        let mut ok = judge.exact_pair(&sets, r);
+        if ok == [false, false] {
+            ok = r.map(|r| judge.is_lock_exact(r));
+        }
+        let keep = match ok {
+            [true, true] => [0, 1],
+            [true, false] => [0, 0],
+            [false, true] => [1, 1],
+            [false, false] => {
+                return GeneralizedDual::nearest([(sets[0], r[0]), (sets[1], r[1])]);
+            }
+        };
+        GeneralizedDual::GimbalLock(DualGimbalLock {
             rotation: lock,
-            sets,
+            sets: keep.map(|k| sets[k]),
             free_slides: [half, T::zero(), -s * half],
             angle_free,
-        };
-        // Each member judged on its own: an inexact one is replaced by the exact one; with
-        // none exact, the better is the nearest solution.
-        let r = lock.sets.map(|s| judge.residual(&s));
-        match judge.exact_pair(&lock.sets, r) {
-            [true, true] => GeneralizedDual::GimbalLock(lock),
-            [true, false] => GeneralizedDual::GimbalLock(DualGimbalLock {
-                sets: [lock.sets[0]; 2],
-                ..lock
-            }),
-            [false, true] => GeneralizedDual::GimbalLock(DualGimbalLock {
-                sets: [lock.sets[1]; 2],
-                ..lock
-            }),
-            [false, false] => GeneralizedDual::nearest([(sets[0], r[0]), (sets[1], r[1])]),
-        }
+            residual: r[keep[0]].max(r[keep[1]]),
+        })
     }
 
     /// Slides at a lock: least squares in `(d1 + s d3, d2)` over the columns `n1`, `R1 n2`,

@@ -202,6 +202,10 @@ pub struct DualGimbalLock<T> {
     /// `true` when joint lines 1 and 3 coincide: then every member of the rotation family (with
     /// `d2` and `d1 + s d3` as in `sets`) is a solution, and `sets` holds the one with `a3 = 0`.
     pub angle_free: bool,
+    /// The larger [`motion_residual`] of `sets` against the input: rounding at a lock within
+    /// the default tolerance; with a loosened `gimbal_lock`, about the distance to the lock
+    /// (within [`Tolerances::is_lock_exact`]'s bound).
+    pub residual: T,
 }
 
 impl<T: RealField + Copy> GeneralizedDual<T> {
@@ -295,6 +299,14 @@ pub(crate) trait Judge<T: RealField + Copy> {
     fn is_exact(&self, residual: T) -> bool;
     /// The problem's scale ([`crate::tolerance::motion_scale`]).
     fn scale(&self) -> T;
+    /// The tolerances of the problem.
+    fn tolerances(&self) -> &Tolerances<T>;
+    /// Whether a gimbal-lock member's `residual` is within the lock's bound
+    /// ([`Tolerances::is_lock_exact`] at the problem's scale): with a loosened `gimbal_lock`
+    /// the pose is up to about that far from the lock, and the lock is the answer.
+    fn is_lock_exact(&self, residual: T) -> bool {
+        self.tolerances().is_lock_exact(residual, self.scale())
+    }
     /// Whether `residual` is within the rounding of composing a set back, `ROUNDING_ULPS`
     /// times `eps` times the problem's scale (a numerical switch, not a kind: an answer above
     /// it is still exact up to [`Judge::is_exact`]).
@@ -363,6 +375,9 @@ impl<T: RealField + Copy> Judge<T> for Own<'_, T> {
     fn scale(&self) -> T {
         self.scale
     }
+    fn tolerances(&self) -> &Tolerances<T> {
+        &self.solver.tol
+    }
 }
 
 /// A solver for one line triple: what depends only on the lines is computed once here.
@@ -416,6 +431,30 @@ const POLISH_STEPS_FOLD: usize = 64;
 /// that were unreachable the roots were `4.7e-8..9.4e-8` from the double root and every one
 /// was found from `1e-7`; `1e-6` is the band's edge.
 const FOLD_STARTS: [f64; 2] = [1e-7, 1e-6];
+
+/// A regular or single set is next to a lock when `|z1 x z3|` of its joint axes is below this:
+/// the lock families' widest distance (ACCURACY.md). There the angles `a1`, `a3` are known
+/// only to about `eps / sine` and move with the slides, and the split of `d1 + s d3` only to
+/// about `eps / sine^2`: the 3C limits' held polish and the followers
+/// ([`crate::continuity::follow_dual`]) move it, with the other five variables polished.
+pub(crate) const NEAR_LOCK_SINE: f64 = 1e-4;
+
+/// The slide direction the joint axes `w` fix least: the right singular vector of the
+/// smallest singular value of `[z1, z2, z3]` (the columns of the slide system), `None` if
+/// the SVD fails.
+pub(crate) fn weak_slides<T: RealField + Copy>(w: &[Vector3<T>; 3]) -> Option<[T; 3]> {
+    let m = Matrix3::from_columns(w);
+    least_squares::min_norm3(&m, &Vector3::zeros(), Cut::Absolute(T::zero())).map(|s| s.null.into())
+}
+
+/// Past `FOLD_STARTS` the starts go on, in half decades, to this many times the orientation's
+/// uncertainty at the fold ([`DavenportSolver::fold_uncertainty`]); for well-separated axes
+/// that is below `FOLD_STARTS` and adds none. On the 3C robots with two tiny twists of
+/// `tests/singular_families.rs` the roots lay up to `2.3` uncertainties out; 8 leaves room.
+const FOLD_REACH: f64 = 8.0;
+
+/// ... but not past this distance in the angles, where the double root's neighbourhood ends.
+const FOLD_REACH_MAX: f64 = 0.5;
 
 /// `sqrt(eps)`: how far past tangency `|C| / sqrt(P^2 + Q^2)` of a lock's angle equation may be
 /// and still be one tangent root (a tangent root is known only to the square root of the

@@ -31,6 +31,30 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         self.polish_with(t, set, POLISH_STEPS, Some(hold))
     }
 
+    /// The member of `set` whose slides' split along the joint axes' weak direction is
+    /// `prev`'s, when `set` is next to a lock (`|z1 x z3| < NEAR_LOCK_SINE`): the slides moved
+    /// along that direction to `prev`'s projection, then the other five variables polished with
+    /// it held ([`Self::polish_holding`]). There the pose fixes the split only to about
+    /// `eps / sine^2` (0.26 at `1e-8` from a lock), so several members compose back to
+    /// rounding and a follower takes the one nearest the previous frame. `None` away from a
+    /// lock or when the SVD fails; the caller judges the member.
+    pub(crate) fn member_toward(
+        &self,
+        t: &Isometry3<T>,
+        set: &[Screw<T>; 3],
+        prev: &[T; 3],
+    ) -> Option<[Screw<T>; 3]> {
+        let w = least_squares::joint_lines(&self.lines, set).w;
+        if !(w[0].cross(&w[2]).norm() < nalgebra::convert(NEAR_LOCK_SINE)) {
+            return None;
+        }
+        let v = Vector3::from(weak_slides(&w)?);
+        let d = Vector3::from(set.map(|s| s.slide));
+        let moved = d + v * v.dot(&(Vector3::from(*prev) - d));
+        let start = core::array::from_fn(|i| Screw::new(set[i].angle, moved[i]));
+        Some(self.polish_holding(t, start, &v))
+    }
+
     /// [`Self::polish`], the steps' slide part orthogonal to `hold` when given.
     fn polish_with(
         &self,

@@ -24,11 +24,7 @@
 
 use super::*;
 
-/// A regular or single set is next to a lock, for the held polish ([`ThreeC::held_member`]),
-/// when `|z1 x z3|` of its joint axes is below this: the lock families' widest distance
-/// (ACCURACY.md). There the angles `a1`, `a3` are known only to about `eps / sine` and move
-/// with the slides; next to a fold (axes 1 and 3 apart) a set keeps its angles.
-const NEAR_LOCK_SINE: f64 = 1e-4;
+use crate::generalized_dual::{NEAR_LOCK_SINE, weak_slides};
 
 impl<T: RealField + Copy> ThreeC<T> {
     /// Checks joint values against the limits; an accepted angle is moved into its range.
@@ -105,7 +101,7 @@ impl<T: RealField + Copy> ThreeC<T> {
             // still composes back (`slide_member` judges it): far from both only a move of
             // rounding size passes.
             GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. } => {
-                (axes.as_ref().and_then(Self::weak_slides), None)
+                (axes.as_ref().and_then(weak_slides), None)
             }
             GeneralizedDual::Unreachable { .. } => (None, None),
         };
@@ -186,6 +182,23 @@ impl<T: RealField + Copy> ThreeC<T> {
         self.accepted_exact(&Joints::from_screws(&self.without_offsets(held)), pose)
     }
 
+    /// [`GeneralizedDualSolver::member_toward`] in joint variables: the member of `j` whose
+    /// slides' split along the joint axes' weak direction is `prev`'s, when `j` is next to a
+    /// lock. Angles wrapped; the caller judges it against the pose.
+    pub(crate) fn member_toward(
+        &self,
+        pose: &Isometry3<T>,
+        j: &Joints<T>,
+        prev: &Joints<T>,
+    ) -> Option<Joints<T>> {
+        let target = self.base_inv * pose * self.right;
+        let prev = self.dh_screws(prev).map(|s| s.slide);
+        let m = self
+            .solver
+            .member_toward(&target, &self.dh_screws(j), &prev)?;
+        Some(Joints::from_screws(&self.without_offsets(m)))
+    }
+
     /// `m` checked against the limits, kept when accepted and composing back to `pose`
     /// ([`ThreeC::is_exact`]).
     fn accepted_exact(&self, m: &Joints<T>, pose: &Isometry3<T>) -> Option<Checked<T>> {
@@ -202,15 +215,6 @@ impl<T: RealField + Copy> ThreeC<T> {
     /// The joint axes `[z1, z2, z3]` at `j` (unit, the base's frame).
     fn joint_axes(&self, j: &Joints<T>) -> [Vector3<T>; 3] {
         crate::least_squares::joint_lines(&self.solver.lines(), &self.dh_screws(j)).w
-    }
-
-    /// The slide direction the joint axes `w` fix least: the right singular vector of the
-    /// smallest singular value of `[z1, z2, z3]` (the columns of the slide system), `None` if
-    /// the SVD fails.
-    fn weak_slides(w: &[Vector3<T>; 3]) -> Option<[T; 3]> {
-        let m = Matrix3::from_columns(w);
-        let cut = crate::least_squares::Cut::Absolute(T::zero());
-        crate::least_squares::min_norm3(&m, &Vector3::zeros(), cut).map(|s| s.null.into())
     }
 
     /// The member `j + lambda dir` within every limit with the smallest `|lambda|`, if any and

@@ -737,6 +737,9 @@ impl<T: RealField + Copy> Judge<T> for PoseJudge<'_, T> {
     fn scale(&self) -> T {
         self.scale
     }
+    fn tolerances(&self) -> &Tolerances<T> {
+        self.robot.solver.tolerances()
+    }
 }
 
 /// A rotation matrix as its three columns: the forward kinematics mixes columns.
