@@ -467,7 +467,10 @@ def test_three_c_base_tool_offsets_limits():
         degrees=True,
     )
     lk = limited.inverse(poses, degrees=True)
-    assert np.array_equal(lk.status, ik.status)
+    # The unlimited kind where a solution is kept, `outside_limits` where both are dropped.
+    none_kept = ~lk.accepted.any(axis=-1)
+    assert none_kept.any() and not none_kept.all()
+    assert np.array_equal(lk.status, np.where(none_kept, "outside_limits", ik.status))
     th1 = lk.angles[..., 0]
     assert np.all((th1[lk.accepted] >= 0) & (th1[lk.accepted] <= 180))
     dropped = ~lk.accepted

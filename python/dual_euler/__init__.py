@@ -1466,7 +1466,9 @@ class ThreeC:
     ) -> InverseResult:
         """Every inverse-kinematics solution of poses ``(..., 4, 4)``: joint angles
         ``theta_i`` (in the joint ranges) and slides ``d_i``, ``(..., 2, 3)`` each, with the
-        joint limits' verdict per solution (see :class:`InverseResult`).
+        joint limits' verdict per solution (see :class:`InverseResult`); the status is
+        ``"outside_limits"`` where the pose has exact solutions and the limits drop every one
+        (the library's ``Inverse::kind``, as the CLI reports it).
 
         >>> import numpy as np, dual_euler
         >>> robot = dual_euler.ThreeC([[-30, 35], [70, 0], [0, 30]], degrees=True,
@@ -1599,7 +1601,8 @@ class ThreeC:
     ) -> FollowScrewResult:
         """Joint values along trajectories of poses ``(..., T, 4, 4)``: the solution nearest
         the previous frame's within the joint limits, unwrapped (``found`` is False, and the
-        joint values NaN, where no solution is within the limits). ``start`` is ``(angles,
+        joint values NaN, where no solution is within the limits; the status is the frame's
+        as :meth:`inverse` gives it). ``start`` is ``(angles,
         slides)`` before the first frame (default: the first pose's first accepted solution;
         for an unreachable first pose, its nearest solution when it is within the limits).
 

@@ -240,7 +240,9 @@ fn inverse_t<'py, T: Scalar>(
                     }
                 }
             }
-            Ok(ik.outcome.kind() as u8)
+            // The library's kind of the answer: `outside_limits` when the limits drop every
+            // solution (as the CLI reports it).
+            Ok(ik.kind() as u8)
         },
     )?;
     let mut reasons = reasons.into_inner().unwrap_or_else(|e| e.into_inner());
@@ -321,7 +323,7 @@ fn follow_t<'py, T: Scalar>(
                 }
                 None => first_three_c(robot, &ik),
             };
-            let kind = ik.outcome.kind() as u8;
+            let kind = ik.kind() as u8;
             Ok(match next {
                 Some(j) => {
                     let (a, s) = (j.angles, j.slides);

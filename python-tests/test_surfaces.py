@@ -1,0 +1,82 @@
+"""What the Python surface says (issue 31): the 3C robot's status when the joint limits drop
+every solution, SciPy's ``workers`` convention, and the dtypes a call runs in."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import dual_euler as de
+
+# The robot of the ThreeC docstring with every joint limited: angles in [0, 90] deg, slides in
+# [0, 5].
+LINKS = [[-30, 35], [70, 0], [0, 30]]
+LIMITS = [{"angle": (0, 90), "slide": (0, 5)}] * 3
+INSIDE = ([45.0, 40.0, 30.0], [1.0, 2.0, 3.0])
+# theta1 = -45 deg breaks its limit in one solution; which slides and angles the other solution
+# has is checked below against the unlimited robot (both must break a limit).
+OUTSIDE = ([-45.0, -40.0, -30.0], [-1.0, -2.0, -3.0])
+
+
+def robots():
+    free = de.ThreeC(LINKS, degrees=True)
+    limited = de.ThreeC(LINKS, degrees=True, limits=LIMITS)
+    return free, limited
+
+
+def within(angles, slides):
+    a = (np.asarray(angles) + 180) % 360 - 180  # the joint range [-180, 180)
+    s = np.asarray(slides)
+    return bool(np.all((a >= 0) & (a <= 90)) and np.all((s >= 0) & (s <= 5)))
+
+
+def test_three_c_inverse_outside_limits():
+    free, limited = robots()
+    pose = free.forward(*OUTSIDE, degrees=True)
+    # The pose is reachable: two exact solutions, each breaking some limit.
+    ik_free = free.inverse(pose, degrees=True)
+    assert ik_free.status == "regular"
+    for k in range(2):
+        assert np.allclose(free.forward(ik_free.angles[k], ik_free.slides[k], degrees=True), pose, atol=1e-9)
+        assert not within(ik_free.angles[k], ik_free.slides[k])
+    ik = limited.inverse(pose, degrees=True)
+    assert ik.accepted.tolist() == [False, False]
+    assert all(isinstance(r, str) and "outside" in r for r in ik.reasons)
+    assert ik.status == "outside_limits"
+    assert "outside_limits" in de.STATUSES
+    # Stacks say it per item, and float32 as float64.
+    stack = np.stack([pose, limited.forward(*INSIDE, degrees=True)])
+    assert limited.inverse(stack, degrees=True).status.tolist() == ["outside_limits", "regular"]
+    assert limited.inverse(stack.astype(np.float32), degrees=True).status.tolist() == [
+        "outside_limits",
+        "regular",
+    ]
+
+
+def test_three_c_inverse_inside_limits():
+    _, limited = robots()
+    pose = limited.forward(*INSIDE, degrees=True)
+    ik = limited.inverse(pose, degrees=True)
+    assert ik.status == "regular"
+    assert ik.accepted.any()
+    for k in np.flatnonzero(ik.accepted):
+        assert within(ik.angles[k], ik.slides[k])
+        back = limited.forward(ik.angles[k], ik.slides[k], degrees=True)
+        assert np.abs(back - pose).max() < 1e-9
+    # The joints the pose was built from are among the accepted solutions.
+    assert any(
+        np.allclose(ik.angles[k], INSIDE[0]) and np.allclose(ik.slides[k], INSIDE[1])
+        for k in np.flatnonzero(ik.accepted)
+    )
+
+
+def test_three_c_follow_outside_limits():
+    _, limited = robots()
+    inside = limited.forward(*INSIDE, degrees=True)
+    outside = limited.forward(*OUTSIDE, degrees=True)
+    res = limited.follow(np.stack([inside, outside, inside]), degrees=True)
+    assert res.found.tolist() == [True, False, True]
+    assert res.status.tolist() == ["regular", "outside_limits", "regular"]
+    assert np.isnan(res.angles[1]).all()
+    for i in (0, 2):
+        back = limited.forward(res.angles[i], res.slides[i], degrees=True)
+        assert np.abs(back - inside).max() < 1e-9
