@@ -314,6 +314,7 @@ def test_workers_give_the_same_answers_and_bad_counts_are_refused():
     for w in (1, -1, 2):
         with pytest.raises(ValueError, match=r"rotations\[12345\]"):
             dual_euler.euler_angles(bad, "ZXZ", workers=w, errors="raise")
-    for w in (0, -2, True, 1.5, "2"):
+    # -2 is SciPy's "all cores but one" (test_surfaces.py).
+    for w in (0, True, 1.5, "2"):
         with pytest.raises(ValueError, match="workers"):
             dual_euler.davenport_angles(r[:3], axes, workers=w)

@@ -80,3 +80,47 @@ def test_three_c_follow_outside_limits():
     for i in (0, 2):
         back = limited.forward(res.angles[i], res.slides[i], degrees=True)
         assert np.abs(back - inside).max() < 1e-9
+
+
+# --- workers ---------------------------------------------------------------------------------
+
+def batch(n=10000):
+    # More than one native range (4096 items), so that threads could be used.
+    return Rotation.random(n, random_state=5).as_matrix()
+
+
+def test_workers_negative_is_scipy_convention():
+    m = batch()
+    one = de.euler_decomposition(m, "ZXZ", workers=1)
+    for w in (-1, -2, -3, np.int64(-2), -(2**70)):
+        got = de.euler_decomposition(m, "ZXZ", workers=w)
+        assert np.array_equal(got.angles, one.angles, equal_nan=True), w
+        assert np.array_equal(got.status, one.status), w
+    # The counts: -k is all cores but k - 1, at least 1 (as scipy.fft), larger counts capped.
+    assert de._workers(-1) == de.MAX_WORKERS
+    assert de._workers(-2) == max(1, de.MAX_WORKERS - 1)
+    assert de._workers(-de.MAX_WORKERS - 5) == 1
+    assert de._workers(3) == min(3, de.MAX_WORKERS)
+
+
+def test_workers_zero_raises():
+    m = batch(10)
+    with pytest.raises(ValueError, match="zero"):
+        de.euler_angles(m, "ZXZ", workers=0)
+    _, limited = robots()
+    with pytest.raises(ValueError, match="workers.*zero"):
+        limited.inverse(limited.forward(*INSIDE, degrees=True), workers=0)
+
+
+def test_workers_huge_is_capped():
+    m = batch()
+    one = de.euler_angles(m, "ZXZ", workers=1)
+    for w in (2**70, 2**63, 10**6):
+        assert np.array_equal(de.euler_angles(m, "ZXZ", workers=w), one, equal_nan=True), w
+    assert de._workers(2**70) == de.MAX_WORKERS
+
+
+def test_workers_not_an_integer_raises():
+    for w in (1.5, True, "2", None):
+        with pytest.raises(ValueError, match="workers: expected an integer"):
+            de.euler_angles(batch(3), "ZXZ", workers=w)

@@ -11,8 +11,9 @@ as on any stack of them.
 
 Gaps are data: an item that is non-finite or not a rotation (a rigid motion, ...) gives NaN and
 the status ``"invalid"`` for that item only; ``errors="raise"`` raises instead, naming the first
-bad index. ``workers=`` is the number of threads (``-1``: all cores), capped at
-:data:`MAX_WORKERS` (the cores available to the process); thread pools are kept across calls.
+bad index. ``workers=`` is the number of threads in SciPy's convention (``-1``: all cores,
+``-k``: all but ``k - 1``, at least one; ``0`` raises), capped at :data:`MAX_WORKERS` (the
+cores available to the process); thread pools are kept across calls.
 
 The mathematics is the Rust library ``dual-euler``; this module checks shapes and dtypes, calls
 it (with the GIL released) and maps its answers to numpy arrays and result objects.
@@ -466,9 +467,19 @@ def _as_rotation(quaternions: np.ndarray) -> Any:
 
 
 def _workers(workers: Any) -> int:
+    """The thread count of a ``workers`` argument, in SciPy's convention (``scipy.fft``):
+    ``n > 0`` threads, ``-k`` all cores but ``k - 1`` (``-1`` all), clamped to
+    ``1..MAX_WORKERS``; ``0`` raises, as in SciPy."""
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)):
         raise ValueError(f"workers: expected an integer, got {workers!r}")
-    return int(workers)
+    n = int(workers)
+    if n == 0:
+        raise ValueError("workers: must not be zero (1 thread, -1 all cores, -k all but k - 1)")
+    if n < 0:
+        # The cores as the cap counts them (the process's, not os.cpu_count()'s machine).
+        n += MAX_WORKERS + 1
+    # Clamped here, so that any Python int (2**70 too) fits the native side's i64.
+    return min(max(n, 1), MAX_WORKERS)
 
 
 def _errors(errors: Any) -> bool:

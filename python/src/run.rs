@@ -30,14 +30,14 @@ pub fn max_workers() -> usize {
     *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
-/// Threads for a `workers` argument: `1`, `-1` (all cores) or `n > 1`, capped at
-/// [`max_workers`].
+/// Threads for a `workers` argument, capped at [`max_workers`]. The Python half resolves
+/// SciPy's convention (`0`, negative counts, Python ints beyond `i64`) in `_workers`, one
+/// place for every function; here only a thread count arrives.
 pub fn threads(workers: i64) -> PyResult<usize> {
     match workers {
-        -1 => Ok(max_workers()),
         n if n >= 1 => Ok((n as u64).min(max_workers() as u64) as usize),
         n => Err(PyValueError::new_err(format!(
-            "workers: expected 1, -1 (all cores) or a thread count > 1, got {n}"
+            "internal: workers: expected a thread count >= 1, got {n}"
         ))),
     }
 }
