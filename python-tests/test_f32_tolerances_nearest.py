@@ -70,7 +70,8 @@ def test_float32_in_float32_out_everywhere():
     # Mixed float32 and float64 per-item arguments, integers and lists compute in float64.
     assert de.from_dual_zxz_angles(a, s.astype(np.float64)).dtype == np.float64
     assert de.euler_angles(np.eye(3, dtype=np.int32), "ZXZ").dtype == np.float64
-    assert de.euler_angles(m.astype(np.float16), "ZXZ").dtype == np.float64
+    # float16 is refused (test_surfaces.py), a big-endian float32 is float32.
+    assert de.euler_angles(m.astype(">f4"), "ZXZ").dtype == np.float32
     assert de.euler_angles(r, "ZXZ").dtype == np.float64  # a Rotation's quaternions are float64
 
 

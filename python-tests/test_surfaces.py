@@ -124,3 +124,57 @@ def test_workers_not_an_integer_raises():
     for w in (1.5, True, "2", None):
         with pytest.raises(ValueError, match="workers: expected an integer"):
             de.euler_angles(batch(3), "ZXZ", workers=w)
+
+
+# --- dtypes ----------------------------------------------------------------------------------
+
+def test_big_endian_float32_runs_float32():
+    m = batch(50).astype(np.float32)
+    big = m.astype(">f4")
+    assert big.dtype.byteorder == ">"
+    ref = de.euler_angles(m, "ZXZ")
+    assert ref.dtype == np.float32
+    got = de.euler_angles(big, "ZXZ")
+    assert got.dtype == np.float32
+    assert np.array_equal(got, ref)
+    # A two-argument composition and the robot take the same path.
+    a, s = ref, ref[:, ::-1].copy()
+    ref2 = de.from_dual_zxz_angles(a, s)
+    got2 = de.from_dual_zxz_angles(a.astype(">f4"), s.astype(">f4"))
+    assert ref2.dtype == got2.dtype == np.float32
+    assert np.array_equal(got2, ref2)
+    _, limited = robots()
+    poses = limited.forward(*INSIDE, degrees=True).astype(np.float32)
+    ik_ref = limited.inverse(poses)
+    ik = limited.inverse(poses.astype(">f4"))
+    assert ik.angles.dtype == np.float32
+    assert np.array_equal(ik.angles, ik_ref.angles, equal_nan=True)
+
+
+def test_big_endian_float64_runs_float64():
+    m = batch(50)
+    got = de.euler_angles(m.astype(">f8"), "ZXZ")
+    assert got.dtype == np.float64
+    assert np.array_equal(got, de.euler_angles(m, "ZXZ"))
+
+
+def test_float16_raises():
+    m = batch(5).astype(np.float16)
+    with pytest.raises(TypeError, match="rotations: dtype float16") as e:
+        de.euler_angles(m, "ZXZ")
+    assert "float32 or float64" in str(e.value) and "tolerances=" in str(e.value)
+    with pytest.raises(TypeError, match="float16"):
+        de.from_euler_angles(np.zeros(3, np.float16), "ZXZ")
+    with pytest.raises(TypeError, match="links: dtype float16"):
+        de.ThreeC(np.array(LINKS, np.float16), degrees=True)
+
+
+def test_integers_and_longdouble_run_float64():
+    # Integers are exact in float64; longdouble is rounded to float64 (within every float64
+    # tolerance) and the answer's dtype says float64.
+    eye = np.eye(3, dtype=np.int32)
+    assert de.euler_decomposition(eye, "ZXZ").status == "gimbal_lock"
+    m = batch(20)
+    got = de.euler_angles(m.astype(np.longdouble), "ZXZ")
+    assert got.dtype == np.float64
+    assert np.array_equal(got, de.euler_angles(m, "ZXZ"))

@@ -13,7 +13,9 @@ Gaps are data: an item that is non-finite or not a rotation (a rigid motion, ...
 the status ``"invalid"`` for that item only; ``errors="raise"`` raises instead, naming the first
 bad index. ``workers=`` is the number of threads in SciPy's convention (``-1``: all cores,
 ``-k``: all but ``k - 1``, at least one; ``0`` raises), capped at :data:`MAX_WORKERS` (the
-cores available to the process); thread pools are kept across calls.
+cores available to the process); thread pools are kept across calls. float32 input (every
+per-item argument, either byte order) runs in float32; integers, float64 and other floats run
+in float64; float16 raises (its rounding fails the library's checks).
 
 The mathematics is the Rust library ``dual-euler``; this module checks shapes and dtypes, calls
 it (with the GIL released) and maps its answers to numpy arrays and result objects.
@@ -390,11 +392,24 @@ def _optional_positive(x: Any, name: str) -> Any:
 
 
 def _float_array(x: Any, name: str, keep_float32: bool = False) -> np.ndarray:
+    """Every array argument's one dtype check: float32 (either byte order) stays float32 with
+    ``keep_float32``, other integers and floats become float64 (native byte order)."""
     a = np.asarray(x)
     # Signed and unsigned integers and floats; not bool, complex, strings or objects.
     if a.dtype.kind not in "iuf":
         raise TypeError(f"{name}: expected an array of real numbers, got dtype {a.dtype}")
-    dtype = np.float32 if keep_float32 and a.dtype == np.float32 else np.float64
+    if a.dtype.kind == "f" and a.dtype.itemsize < 4:
+        # float16's rounding (about 5e-4) is beyond every default tolerance: each rotation or
+        # rigid motion would be silently "invalid".
+        raise TypeError(
+            f"{name}: dtype {a.dtype.name} is not accepted (its rounding, about 5e-4, exceeds the"
+            " library's tolerances: rotations and rigid motions would be 'invalid'); convert to"
+            " float32 or float64 (x.astype(np.float32)), and for values already rounded to"
+            " float16 pass tolerances= or normalize them"
+        )
+    # Compared by kind and size: a big-endian float32 ('>f4') is not == np.float32.
+    f32 = a.dtype.kind == "f" and a.dtype.itemsize == 4
+    dtype = np.float32 if keep_float32 and f32 else np.float64
     # asarray with order="C" keeps 0-d arrays 0-d (ascontiguousarray would make them 1-d).
     return np.asarray(a, dtype=dtype, order="C")
 
