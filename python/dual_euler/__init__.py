@@ -11,8 +11,11 @@ as on any stack of them.
 
 Gaps are data: an item that is non-finite or not a rotation (a rigid motion, ...) gives NaN and
 the status ``"invalid"`` for that item only; ``errors="raise"`` raises instead, naming the first
-bad index. ``workers=`` is the number of threads (``-1``: all cores), capped at
-:data:`MAX_WORKERS` (the cores available to the process); thread pools are kept across calls.
+bad index. ``workers=`` is the number of threads in SciPy's convention (``-1``: all cores,
+``-k``: all but ``k - 1``, at least one; ``0`` raises), capped at :data:`MAX_WORKERS` (the
+cores available to the process); thread pools are kept across calls. float32 input (every
+per-item argument, either byte order) runs in float32; integers, float64 and other floats run
+in float64; float16 raises (its rounding fails the library's checks).
 
 The mathematics is the Rust library ``dual-euler``; this module checks shapes and dtypes, calls
 it (with the GIL released) and maps its answers to numpy arrays and result objects.
@@ -389,11 +392,24 @@ def _optional_positive(x: Any, name: str) -> Any:
 
 
 def _float_array(x: Any, name: str, keep_float32: bool = False) -> np.ndarray:
+    """Every array argument's one dtype check: float32 (either byte order) stays float32 with
+    ``keep_float32``, other integers and floats become float64 (native byte order)."""
     a = np.asarray(x)
     # Signed and unsigned integers and floats; not bool, complex, strings or objects.
     if a.dtype.kind not in "iuf":
         raise TypeError(f"{name}: expected an array of real numbers, got dtype {a.dtype}")
-    dtype = np.float32 if keep_float32 and a.dtype == np.float32 else np.float64
+    if a.dtype.kind == "f" and a.dtype.itemsize < 4:
+        # float16's rounding (about 5e-4) is beyond every default tolerance: each rotation or
+        # rigid motion would be silently "invalid".
+        raise TypeError(
+            f"{name}: dtype {a.dtype.name} is not accepted (its rounding, about 5e-4, exceeds the"
+            " library's tolerances: rotations and rigid motions would be 'invalid'); convert to"
+            " float32 or float64 (x.astype(np.float32)), and for values already rounded to"
+            " float16 pass tolerances= or normalize them"
+        )
+    # Compared by kind and size: a big-endian float32 ('>f4') is not == np.float32.
+    f32 = a.dtype.kind == "f" and a.dtype.itemsize == 4
+    dtype = np.float32 if keep_float32 and f32 else np.float64
     # asarray with order="C" keeps 0-d arrays 0-d (ascontiguousarray would make them 1-d).
     return np.asarray(a, dtype=dtype, order="C")
 
@@ -466,9 +482,19 @@ def _as_rotation(quaternions: np.ndarray) -> Any:
 
 
 def _workers(workers: Any) -> int:
+    """The thread count of a ``workers`` argument, in SciPy's convention (``scipy.fft``):
+    ``n > 0`` threads, ``-k`` all cores but ``k - 1`` (``-1`` all), clamped to
+    ``1..MAX_WORKERS``; ``0`` raises, as in SciPy."""
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)):
         raise ValueError(f"workers: expected an integer, got {workers!r}")
-    return int(workers)
+    n = int(workers)
+    if n == 0:
+        raise ValueError("workers: must not be zero (1 thread, -1 all cores, -k all but k - 1)")
+    if n < 0:
+        # The cores as the cap counts them (the process's, not os.cpu_count()'s machine).
+        n += MAX_WORKERS + 1
+    # Clamped here, so that any Python int (2**70 too) fits the native side's i64.
+    return min(max(n, 1), MAX_WORKERS)
 
 
 def _errors(errors: Any) -> bool:
@@ -1466,7 +1492,9 @@ class ThreeC:
     ) -> InverseResult:
         """Every inverse-kinematics solution of poses ``(..., 4, 4)``: joint angles
         ``theta_i`` (in the joint ranges) and slides ``d_i``, ``(..., 2, 3)`` each, with the
-        joint limits' verdict per solution (see :class:`InverseResult`).
+        joint limits' verdict per solution (see :class:`InverseResult`); the status is
+        ``"outside_limits"`` where the pose has exact solutions and the limits drop every one
+        (the library's ``Inverse::kind``, as the CLI reports it).
 
         >>> import numpy as np, dual_euler
         >>> robot = dual_euler.ThreeC([[-30, 35], [70, 0], [0, 30]], degrees=True,
@@ -1599,7 +1627,8 @@ class ThreeC:
     ) -> FollowScrewResult:
         """Joint values along trajectories of poses ``(..., T, 4, 4)``: the solution nearest
         the previous frame's within the joint limits, unwrapped (``found`` is False, and the
-        joint values NaN, where no solution is within the limits). ``start`` is ``(angles,
+        joint values NaN, where no solution is within the limits; the status is the frame's
+        as :meth:`inverse` gives it). ``start`` is ``(angles,
         slides)`` before the first frame (default: the first pose's first accepted solution;
         for an unreachable first pose, its nearest solution when it is within the limits).
 
