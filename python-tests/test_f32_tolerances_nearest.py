@@ -74,31 +74,62 @@ def test_float32_in_float32_out_everywhere():
     assert de.euler_angles(r, "ZXZ").dtype == np.float64  # a Rotation's quaternions are float64
 
 
+def entry_max(x, y):
+    return np.abs(np.asarray(x, float) - np.asarray(y, float)).reshape(len(x), -1).max(axis=1)
+
+
 def test_float32_accuracy_against_float64():
-    """The documented f32 accuracy: the same float32 input decomposed in f32 and in f64."""
+    """The README's f32 accuracy: the same float32 input decomposed in f32 and in f64.
+
+    The bounds are the README's, the maxima of `scripts/f32_accuracy.py 1e6 1e5`, whose random
+    rows draw from these generators: these 2e4 inputs are their first 2e4, so a bound fails only
+    if the f32 path got less accurate on one of them (or the script's figures were not updated)."""
     r = Rotation.random(20000, random_state=11)
     for x in (r.as_matrix().astype(np.float32), r.as_quat().astype(np.float32)):
         for conv in ("ZXZ", "xyz"):
             d32 = de.euler_decomposition(x, conv)
             d64 = de.euler_decomposition(x.astype(np.float64), conv)
             assert np.all(d32.status == "regular") and np.all(d64.status == "regular")
-            assert angle_diff(d32.angles, d64.angles).max() < 2e-6
-            back = de.from_euler_angles(d32.angles[:, 0], conv)
-            assert back.dtype == np.float32
-            ref = de.from_euler_angles(d64.angles[:, 0], conv)
-            assert np.abs(back.astype(float) - ref).max() < 2e-6
-    # Davenport and screws: every answer composes back to the f32 input within 1e-5.
+            assert angle_diff(d32.angles, d64.angles).max() < 7.0e-7
+            for k, bound in ((0, 7.9e-7), (1, 9.8e-7)):
+                back = de.from_euler_angles(d32.angles[:, k], conv)
+                assert back.dtype == np.float32
+                ref = de.from_euler_angles(d64.angles[:, k], conv)
+                assert entry_max(back, ref).max() < bound
+    # Davenport and screws: every answer composes back to the f32 input.
     a = np.random.default_rng(3).uniform(-3, 3, (20000, 3))
     rr = de.from_davenport_angles(a, AXES).astype(np.float32)
     d = de.davenport_angles(rr, AXES)
     assert set(np.unique(d.status)) <= {"regular", "double_root"}
     for k in range(2):
-        assert np.abs(de.from_davenport_angles(d.angles[:, k], AXES) - rr).max() < 1e-5
+        assert entry_max(de.from_davenport_angles(d.angles[:, k], AXES), rr).max() < 1.3e-6
     s = np.random.default_rng(4).uniform(-2, 2, (20000, 3))
     t = de.from_screw_angles(a, s, LINES).astype(np.float32)
     g = de.screw_angles(t, LINES)
     assert set(np.unique(g.status)) <= {"regular", "double_root"}
-    assert np.abs(de.from_screw_angles(g.angles[:, 0], g.slides[:, 0], LINES) - t).max() < 5e-5
+    regular = g.status == "regular"
+    for k in range(2):
+        back = entry_max(de.from_screw_angles(g.angles[:, k], g.slides[:, k], LINES), t)
+        assert back[regular].max() < 9.8e-6
+        assert back.max() < 5.8e-4  # the double roots next to the reachability boundary
+
+
+def test_float32_lock_threshold():
+    """f32's gimbal_lock default is 16 eps = 1.9e-6: a middle angle of 1e-6..1.9e-6 is a lock in
+    f32 and regular in f64 (3.6e-15); the lock's representative composes back within 2 sin b."""
+    assert de.Tolerances().values(np.float32)["gimbal_lock"] == 16 * np.finfo(np.float32).eps
+    for b in (1e-6, 1.5e-6, 1.8e-6):
+        m = de.from_euler_angles([0.3, b, 0.5], "ZXZ").astype(np.float32)
+        r32, r64 = de.euler_decomposition(m, "ZXZ"), de.euler_decomposition(m.astype(float), "ZXZ")
+        assert r32.status == "gimbal_lock" and r64.status == "regular"
+        assert r32.lock_combination == "sum" and abs(r32.lock_value - 0.8) < 1e-6
+        assert r32.angles[0, 2] == 0 and abs(r32.angles[0, 0] - 0.8) < 1e-6
+        back = np.abs(de.from_euler_angles(r32.angles[0], "ZXZ").astype(float) - m).max()
+        assert 0.4 * b < back < 2 * np.sin(0.25) * b + 1e-7  # 2 |sin(c / 2)| b
+        # f64's regular answer composes back within the input's float32 rounding.
+        assert np.abs(de.from_euler_angles(r64.angles[0], "ZXZ") - m).max() < 6e-8
+    m = de.from_euler_angles([0.3, 2.5e-6, 0.5], "ZXZ").astype(np.float32)
+    assert de.euler_decomposition(m, "ZXZ").status == "regular"
 
 
 def test_float32_gaps_and_defaults():
