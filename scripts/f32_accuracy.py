@@ -23,6 +23,9 @@ The quantities are the README's (a float32 call runs the library's `f32` instant
   root), only where neither answer is `unreachable` (not in the screw lock rows, where only
   `a2` and `a1 + s a3` are determined).
 
+- Screws also: `back reg`, both sets where the f32 answer is `regular`; `f64 back`, the f64
+  answer's first set composed back to the same input where the f32 answer is not `regular`.
+
 Families next to a singular configuration are built from known angles in float64 (composed by
 the library in f64), then cast to float32. Each decade `1e-k` holds distances log-uniform in
 `[1e-k, 1e-(k-1))`, `k = 7..2` (so `1e-7` to `1e-1`), either side:
@@ -62,7 +65,8 @@ def angle_diff(a, b):
 
 def entry_max(x, y):
     """max_ij |x - y| per item (x, y stacks of matrices)."""
-    return np.abs(np.asarray(x, float) - np.asarray(y, float)).reshape(len(x), -1).max(axis=1)
+    d = np.abs(np.asarray(x, float) - np.asarray(y, float))
+    return d.reshape(len(x), -1).max(axis=1) if len(x) else np.empty(0)
 
 
 class Acc:
@@ -218,10 +222,16 @@ def screw_measure(t, lines, q, s32, s64, angles=True):
     g64 = de.screw_angles(t.astype(np.float64), lines)
     counts(s32, g.status)
     counts(s64, g64.status)
+    reg = g.status == "regular"
+    worst = np.zeros(len(t))
     for k, key in ((0, "back s1"), (1, "back s2")):
         b = de.from_screw_angles(g.angles[:, k], g.slides[:, k], lines)
         assert b.dtype == np.float32
         q[key].add(entry_max(b, t))
+        worst = np.maximum(worst, entry_max(b, t))
+    q["back reg"].add(worst[reg])
+    # f64's first set on the same inputs where f32 is not regular (double roots, locks, single).
+    q["f64 back"].add(entry_max(de.from_screw_angles(g64.angles[~reg, 0], g64.slides[~reg, 0], lines), t[~reg]))
     if angles:  # not next to a lock, where only a2 and a1 + s a3 are determined
         ok = (g.status != "unreachable") & (g64.status != "unreachable")
         q["angles"].add(nearest_set_diff(g.angles[ok], g64.angles[ok]))
@@ -229,7 +239,7 @@ def screw_measure(t, lines, q, s32, s64, angles=True):
 
 def screw_random(n):
     ra, rs = np.random.default_rng(3), np.random.default_rng(4)
-    q = {k: Acc() for k in ("angles", "back s1", "back s2")}
+    q = {k: Acc() for k in ("angles", "back s1", "back s2", "back reg", "f64 back")}
     s32, s64 = {}, {}
     done = 0
     while done < n:
@@ -258,7 +268,7 @@ def screw_singular(per):
             a = rng.uniform(-np.pi, np.pi, (per, 3))
             a[:, 1] = a2 + np.where(rng.random(per) < 0.5, -1.0, 1.0) * d
             s = rng.uniform(-2, 2, (per, 3))
-            q = {k2: Acc() for k2 in ("angles", "back s1", "back s2")}
+            q = {k2: Acc() for k2 in ("angles", "back s1", "back s2", "back reg", "f64 back")}
             s32, s64 = {}, {}
             screw_measure(de.from_screw_angles(a, s, lines).astype(np.float32), lines, q, s32, s64,
                           angles=ci == 0)
@@ -292,7 +302,7 @@ def main():
     davenport_boundary(per)
     screw_random(n)
     screw_singular(per)
-    keys = ["angles", "back s1", "back s2", "vs input", "back/d"]
+    keys = ["angles", "back s1", "back s2", "vs input", "back/d", "back reg", "f64 back"]
     print(f"python scripts/f32_accuracy.py {n:g} {per:g}  (dual_euler {de.__version__})")
     print("max (99.99th percentile); statuses f32 / f64; '-' where not measured\n")
     print("| row | n | f32 status | f64 status | " + " | ".join(keys) + " |")
