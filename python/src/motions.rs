@@ -34,7 +34,8 @@ fn screws<T: Real>(a: [T; 3], s: [T; 3]) -> [Screw<T>; 3] {
 }
 
 /// The screw record: angles of both solutions `[0..6]`, their slides `[6..12]`, the lock's
-/// combination code `[12]` and angle value `[13]` (NaN without a lock), the residual `[14]`,
+/// combination code `[12]` and angle value `[13]` (NaN without a lock), the residual `[14]`
+/// (an unreachable answer's, a lock's; zero for the others),
 /// the free slide direction `[15..18]` (zero when the slides are determined) and whether the
 /// lock's angles are free too `[18]`.
 pub fn dual_record<T: Real>(rec: &mut [T], g: &GeneralizedDual<T>, u: Units) {
@@ -49,7 +50,7 @@ pub fn dual_record<T: Real>(rec: &mut [T], g: &GeneralizedDual<T>, u: Units) {
         GeneralizedDual::GimbalLock(l) => (
             l.sets,
             Some((l.rotation.combination, l.rotation.value)),
-            zero,
+            l.residual,
             l.free_slides,
             l.angle_free,
         ),
@@ -637,9 +638,10 @@ fn follow_screw_t<'py, T: Real>(
         start,
         seed,
         |i, prev| {
-            let g = solver.decompose_matrix(&matrix4(&t[i]))?;
+            let rigid = check_rigid(&matrix4(&t[i]), solver.tolerances())?;
+            let g = solver.decompose(&rigid);
             let s = match prev {
-                Some(p) => follow_dual(unpack(&p), &g),
+                Some(p) => follow_dual(&solver, &rigid, unpack(&p), &g),
                 None => first_dual(&g),
             };
             Ok((pack(&s), g.kind() as u8, true))

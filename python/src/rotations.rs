@@ -152,7 +152,15 @@ fn euler_t<'py, T: Real>(
                     if let Err(e) = euler_kernels(conv, &rots, start, &tol, &mut sets, &mut kinds) {
                         return Some((start, e.to_string()));
                     }
-                    let parts = |j: usize| single(j).map(|e| (euler_parts(&e), T::zero()));
+                    let parts = |j: usize| {
+                        single(j).map(|e| {
+                            let residual = match &e {
+                                EulerAngles::GimbalLock(l) => l.residual,
+                                EulerAngles::Regular { .. } => T::zero(),
+                            };
+                            (euler_parts(&e), residual)
+                        })
+                    };
                     return full_records(start, recs, codes, (&sets, &kinds), u, parts);
                 }
             };

@@ -94,6 +94,9 @@ pub struct Lock {
     pub free_slides: Option<[f64; 3]>,
     /// Always [`Kind::GimbalLock`].
     pub kind: KindName,
+    /// How far the family composes back from the input (`GimbalLock::residual`): rounding at
+    /// the default `gimbal_lock`, about the distance to the lock with a loosened one.
+    pub residual: f64,
     /// The determined combination's value.
     pub value: Angle,
 }
@@ -424,6 +427,7 @@ impl<'a> Answer<'a> {
                         out.push_str(&format!("  determined: {}\n", l.determined));
                         out.push_str(&format!("  value: {} {unit}\n", l.value.0));
                         out.push_str(&format!("  free: {}\n", l.free));
+                        out.push_str(&format!("  residual: {:e}\n", l.residual));
                         if let Some(f) = l.free_slides {
                             out.push_str(&format!("  free_slides: {}\n", json_text(&f)));
                         }
@@ -498,6 +502,7 @@ fn rotation_lock(lock: &dual_euler::GimbalLock<f64>) -> (Vec<Solution>, Option<D
             free: ROTATION_LOCK_FREE,
             free_slides: None,
             kind: KindName(Kind::GimbalLock),
+            residual: lock.residual,
             value: Angle(lock.value),
         })),
     )
@@ -596,6 +601,7 @@ pub fn dual_body(g: &GeneralizedDual<f64>) -> Body {
                 },
                 free_slides: Some(lock.free_slides),
                 kind: KindName(Kind::GimbalLock),
+                residual: lock.residual,
                 value: Angle(lock.rotation.value),
             })),
         ),

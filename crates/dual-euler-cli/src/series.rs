@@ -18,8 +18,9 @@
 //!
 //! # Output columns
 //! `t, a1, a2, a3[, d1, d2, d3], kind, residual`: `kind` is the library's outcome name
-//! ([`dual_euler::Kind::name`]), `residual` is empty for exact answers and the nearest
-//! solution's residual for unreachable ones. As `batch` answers a bad line in-band, a bad row
+//! ([`dual_euler::Kind::name`]), `residual` is the nearest solution's residual for unreachable
+//! answers, a gimbal lock's ([`dual_euler::GimbalLock::residual`]) and empty for the other
+//! exact ones. As `batch` answers a bad line in-band, a bad row
 //! (not numbers, a wrong number of columns, a non-finite time, not a rotation) gets its own row
 //! with kind `invalid` and empty values, its message goes to standard error, and the run goes on;
 //! a robot pose with no solution within the joint limits gets kind `outside_limits`.
@@ -65,7 +66,7 @@ pub struct Row {
     pub slides: Option<[f64; 3]>,
     /// The outcome, or why the row has none.
     pub kind: RowKind,
-    /// The residual of the nearest solution when the pose is unreachable.
+    /// The residual of the nearest solution when the pose is unreachable, of a gimbal lock.
     pub residual: Option<f64>,
 }
 
@@ -161,7 +162,7 @@ pub struct Follower {
 }
 
 fn kind_of_dual(d: &GeneralizedDual<f64>) -> (RowKind, Option<f64>) {
-    (RowKind::Outcome(d.kind()), d.unreachable_residual())
+    (RowKind::Outcome(d.kind()), d.residual())
 }
 
 impl Follower {
@@ -226,7 +227,7 @@ impl Follower {
                     angles,
                     slides: None,
                     kind,
-                    residual: None,
+                    residual: e.residual(),
                 }
             }
             Target::Davenport(solver) => {
@@ -237,7 +238,7 @@ impl Follower {
                     Some(p) => follow_davenport(p, &d),
                     None => first_davenport(&d),
                 };
-                let (kind, residual) = (RowKind::Outcome(d.kind()), d.unreachable_residual());
+                let (kind, residual) = (RowKind::Outcome(d.kind()), d.residual());
                 self.prev = Some(Previous::Angles(angles));
                 Row {
                     t,

@@ -120,6 +120,15 @@ impl<T: RealField + Copy> EulerAngles<T> {
         }
     }
 
+    /// The residual an answer reports: a lock's ([`GimbalLock::residual`]); `None` for a
+    /// regular answer (exact to rounding).
+    pub fn residual(&self) -> Option<T> {
+        match self {
+            EulerAngles::Regular { .. } => None,
+            EulerAngles::GimbalLock(lock) => Some(lock.residual),
+        }
+    }
+
     /// Whether the rotation is at gimbal lock.
     pub fn is_gimbal_lock(&self) -> bool {
         matches!(self, EulerAngles::GimbalLock(_))

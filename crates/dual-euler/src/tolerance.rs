@@ -89,7 +89,7 @@ pub fn motion_scale<T: RealField + Copy>(length: T, min_sine: T) -> T {
 }
 
 /// The factor of [`Tolerances::gimbal_lock`] a lock answer's residual may reach
-/// ([`Tolerances::is_lock_exact`]): twice the measured largest, `2.0`.
+/// ([`Tolerances::is_lock_exact`]): twice the measured largest, `1.98` (Euler angles).
 pub const LOCK_SLACK: f64 = 4.0;
 
 impl<T: RealField + Copy> Default for Tolerances<T> {
@@ -134,8 +134,9 @@ impl<T: RealField + Copy> Tolerances<T> {
     /// A lock is decided on the middle angle's sine, `sin g1 <= gimbal_lock`; the input is then
     /// up to about `sin g1` (in the angles, times the scale's `1 / min |n_a x n_b|`) from the
     /// family, and its representative composes back within about twice that (the outer angle
-    /// moved into the other, measured in `tests/singular_families.rs`: at most `2.0`
-    /// `gimbal_lock * scale`). A loosened `gimbal_lock` is a choice to accept the family within
+    /// moved into the other; `DUAL_EULER_FAMILY_N=10000 cargo test --release -p dual-euler
+    /// --test singular_families`: at most `1.98 gimbal_lock * scale` for Euler angles, `0.94`
+    /// Davenport, `0.40` screws, `0.79` the 3C robot). A loosened `gimbal_lock` is a choice to accept the family within
     /// it: such an answer is the lock with its true residual ([`crate::GimbalLock::residual`]),
     /// never unreachable. With the default (`16 eps`) the bound adds `64 eps` to
     /// [`Tolerances::exact`]'s `4096 eps`.

@@ -490,9 +490,10 @@ fn follow_davenport_with_loosened_tolerances_answers_every_frame() {
         let mut prev = None;
         for f in 0..=200 {
             let s = f64::from(f - 100) / 100.0;
-            // Within 1e-8 of the lock over the middle third of the path.
-            let d = 1e-8 * s * s.abs() * 1e6;
-            let r = solver.compose([a + s, lock + d.clamp(-1e-1, 1e-1), c - s]);
+            // 1e-10 from the lock at the frames next to the middle one, 1e-6 at the ends: a
+            // third of the path within the threshold.
+            let d = 1e-10 * f64::from((f - 100) * (f - 100_i32).abs());
+            let r = solver.compose([a + s, lock + d, c - s]);
             let out = solver.decompose(&r);
             study.kind(d.abs(), out.kind());
             if !out.is_reachable() {
@@ -507,6 +508,12 @@ fn follow_davenport_with_loosened_tolerances_answers_every_frame() {
     }
     study.check("follow_davenport, gimbal_lock 1e-7");
 }
+
+/// How close the followed paths pass to the lock: through it, and `1e-12..1e-4` either side
+/// (the cases are `1e-8` and `1e-10`).
+const CLOSEST: [f64; 11] = [
+    0.0, 1e-12, -1e-12, 1e-10, -1e-10, 1e-8, -1e-8, 1e-6, -1e-6, 1e-4, -1e-4,
+];
 
 /// Screws along a smooth path whose middle angle passes `closest` from the lock at frame 100.
 fn lock_path(lock: f64, closest: f64, f: i32) -> [Screw<f64>; 3] {
@@ -523,14 +530,14 @@ fn slide_error(a: &[Screw<f64>; 3], b: &[Screw<f64>; 3]) -> f64 {
     (0..3).fold(0.0f64, |m, i| m.max((a[i].slide - b[i].slide).abs()))
 }
 
-/// Family 3: `follow_dual` through a path passing `1e-8` and `1e-10` from a lock stays on it
+/// Family 3: `follow_dual` along a path passing through and `1e-12..1e-4` from a lock stays on it
 /// (the path's per-frame step in the slides is about `0.01`).
 #[test]
 fn follow_dual_stays_on_a_path_through_a_near_lock() {
     let mut g = rng(3107);
     let mut study = Study::default();
-    for k in 0..cases(40).div_ceil(4) {
-        let closest = [1e-8, 1e-10, -1e-8, -1e-10][k % 4];
+    for k in 0..cases(60).div_ceil(4) {
+        let closest = CLOSEST[k % CLOSEST.len()];
         let (dirs, lock) = lock_axes(&mut g);
         let lines = dirs.map(|n| Line::new(n, point(&mut g)).expect("line"));
         let solver = GeneralizedDualSolver::new(lines).expect("lines");
@@ -573,8 +580,8 @@ fn follow_dual_stays_on_a_path_through_a_near_lock() {
 fn follow_three_c_stays_on_a_path_through_a_near_lock() {
     let mut g = rng(3108);
     let mut study = Study::default();
-    for k in 0..cases(40).div_ceil(4) {
-        let closest = [1e-8, 1e-10, -1e-8, -1e-10][k % 4];
+    for k in 0..cases(60).div_ceil(4) {
+        let closest = CLOSEST[k % CLOSEST.len()];
         let (robot, lock) = lockable_robot(&mut g, &Tolerances::default());
         let path = |f: i32| as_joints(&lock_path(lock, closest, f));
         let mut prev = path(0);

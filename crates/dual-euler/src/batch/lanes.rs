@@ -633,7 +633,7 @@ pub(super) fn davenport_outcome<T: RealField + Copy>(d: Davenport<T>) -> ([[T; 3
     match d {
         Davenport::Regular { sets } => (sets, Kind::Regular, T::zero()),
         Davenport::DoubleRoot { set } => ([set; 2], Kind::DoubleRoot, T::zero()),
-        Davenport::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock, T::zero()),
+        Davenport::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock, l.residual),
         Davenport::Unreachable { nearest, residual } => ([nearest; 2], Kind::Unreachable, residual),
     }
 }

@@ -13,8 +13,9 @@
 //!
 //! Each item has a [`Kind`]. For two-set outputs, a kind with a single solution (a double root,
 //! the representative of a gimbal-lock family, the nearest solution of an unreachable input)
-//! stores it in both slots. `residual` outputs hold the residual of unreachable inputs and `0`
-//! for exact ones.
+//! stores it in both slots. `residual` outputs hold the residual of unreachable inputs and of
+//! gimbal locks (rounding at the default `gimbal_lock`, about the distance to the lock with a
+//! loosened one: [`crate::GimbalLock::residual`]), and `0` for the other exact ones.
 
 use crate::davenport::DavenportSolver;
 use crate::error::{Error, Result};
@@ -354,7 +355,7 @@ fn dual_parts<T: RealField + Copy>(g: &GeneralizedDual<T>) -> ([[Screw<T>; 3]; 2
         GeneralizedDual::Regular { sets } => (*sets, Kind::Regular, T::zero()),
         GeneralizedDual::Single { set, .. } => ([*set; 2], Kind::Single, T::zero()),
         GeneralizedDual::DoubleRoot { set, .. } => ([*set; 2], Kind::DoubleRoot, T::zero()),
-        GeneralizedDual::GimbalLock(l) => (l.sets, Kind::GimbalLock, T::zero()),
+        GeneralizedDual::GimbalLock(l) => (l.sets, Kind::GimbalLock, l.residual),
         GeneralizedDual::Unreachable { nearest, residual } => {
             ([*nearest; 2], Kind::Unreachable, *residual)
         }

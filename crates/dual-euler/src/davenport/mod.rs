@@ -174,6 +174,16 @@ impl<T: RealField + Copy> Davenport<T> {
         }
     }
 
+    /// The residual an answer reports: an unreachable answer's nearest set's, a lock's
+    /// ([`GimbalLock::residual`]); `None` for the others (exact to rounding).
+    pub fn residual(&self) -> Option<T> {
+        match self {
+            Davenport::Unreachable { residual, .. } => Some(*residual),
+            Davenport::GimbalLock(lock) => Some(lock.residual),
+            _ => None,
+        }
+    }
+
     /// The kind of the answer (its name is the one the CLI and the Python package use).
     pub fn kind(&self) -> Kind {
         match self {

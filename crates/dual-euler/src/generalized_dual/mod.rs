@@ -234,6 +234,17 @@ impl<T: RealField + Copy> GeneralizedDual<T> {
         }
     }
 
+    /// The residual an answer reports: an unreachable answer's nearest solution's, a lock's
+    /// ([`DualGimbalLock::residual`]); `None` for the others (exact to rounding; a single
+    /// answer's other root has its own `other_residual`).
+    pub fn residual(&self) -> Option<T> {
+        match self {
+            GeneralizedDual::Unreachable { residual, .. } => Some(*residual),
+            GeneralizedDual::GimbalLock(lock) => Some(lock.residual),
+            _ => None,
+        }
+    }
+
     /// The kind of the answer (its name is the one the CLI and the Python package use).
     pub fn kind(&self) -> Kind {
         match self {
