@@ -152,9 +152,10 @@ fn slide_along<T: RealField + Copy>(prev: [T; 3], d: [T; 3], v: [T; 3]) -> [T; 3
 /// the rotation family when `angle_free`), with `d1 + s d3` split as the previous frame did.
 /// Unreachable: the nearest set, unwrapped. Next to a lock (joint axes 1 and 3 within
 /// `1e-4` of parallel) a regular or single set's split of `d1 + s d3` is fixed by the pose only
-/// to about `eps / distance^2` (0.26 at `1e-8`): there the member whose split is the previous
-/// frame's is taken when it composes back to `t` ([`GeneralizedDualSolver::is_exact`]), as a
-/// lock's member is.
+/// to about `eps scale / distance^2` (0.26 at `1e-8`): there the slides are moved towards the
+/// previous frame's split within that, the other five variables following, and the member is
+/// taken when it composes back as well as the solver's own set (within the rounding of
+/// composition), as a lock's member is.
 ///
 /// ```
 /// use dual_euler::continuity::follow_dual;
@@ -193,15 +194,27 @@ pub fn follow_dual<T: RealField + Copy>(
         return chosen;
     }
     let ps = prev.map(|x| x.slide);
-    match solver.member_toward(t, &chosen, &ps) {
+    let scale = solver.scale(t);
+    let residual = |s: &[Screw<T>; 3]| crate::screw::motion_residual(&solver.compose(*s), t);
+    let length = scale / solver.rotation_solver().scale();
+    match solver.member_toward(t, &chosen, &ps, length) {
         Some(m)
-            if solver.is_exact(crate::screw::motion_residual(&solver.compose(m), t), t)
+            if no_worse(residual(&m), residual(&chosen), scale)
                 && slide_gap(&m, &ps) < slide_gap(&chosen, &ps) =>
         {
             with_angles(&m, unwrap(angles_of(&prev), angles_of(&m)))
         }
         _ => chosen,
     }
+}
+
+/// Whether a member moved towards the previous frame is as good an answer as the solver's
+/// own: its residual within the rounding of composing a set back (`ROUNDING_ULPS eps scale`)
+/// or the solver's set's. The exactness bound alone would admit moves that shift what the
+/// pose determines (`d1 + s d3`, the angles) by up to the bound over the distance to the lock.
+fn no_worse<T: RealField + Copy>(moved: T, own: T, scale: T) -> bool {
+    let ulps: T = nalgebra::convert(crate::generalized_dual::ROUNDING_ULPS);
+    moved <= own.max(ulps * T::default_epsilon() * scale)
 }
 
 /// The largest slide difference of `s` from `prev`'s slides.
@@ -275,9 +288,10 @@ pub fn follow_three_c<T: RealField + Copy>(
         ik.outcome,
         GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
     ) && let Some(m) = robot.member_toward(&ik.pose, &joints, prev)
-        && robot.is_exact(
+        && no_worse(
             crate::screw::motion_residual(&robot.forward(&m), &ik.pose),
-            &ik.pose,
+            crate::screw::motion_residual(&robot.forward(&joints), &ik.pose),
+            robot.scale(&ik.pose),
         )
         && distance(&m.slides, &prev.slides) < distance(&joints.slides, &prev.slides)
     {

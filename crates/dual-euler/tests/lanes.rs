@@ -295,7 +295,7 @@ fn davenport_parts<T: RealField + Copy>(d: Davenport<T>) -> ([[T; 3]; 2], Kind, 
     match d {
         Davenport::Regular { sets } => (sets, kind, T::zero()),
         Davenport::DoubleRoot { set } => ([set; 2], kind, T::zero()),
-        Davenport::GimbalLock(l) => ([l.representative; 2], kind, T::zero()),
+        Davenport::GimbalLock(l) => ([l.representative; 2], kind, l.residual),
         Davenport::Unreachable { nearest, residual } => ([nearest; 2], kind, residual),
     }
 }

@@ -73,8 +73,15 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         // uncertainty at the fold: with nearly parallel joint axes (a 3C robot with two tiny
         // twists) the roots the translation fixes lie up to about `0.02` from the double root
         // the orientation reads (`DavenportSolver::fold_uncertainty`).
-        let reach = (self.rot.fold_uncertainty() * nalgebra::convert(FOLD_REACH))
-            .min(nalgebra::convert(FOLD_REACH_MAX));
+        // Only for ill-conditioned axes: elsewhere FOLD_STARTS reach the band (ACCURACY.md),
+        // and in f32 the uncertainty (`3.5e-3` at sines of 0.1) would reach roots that meet
+        // only f32's loose bound, with long slides, for poses f64 calls unreachable.
+        let reach = if self.rot.is_ill_conditioned() {
+            (self.rot.fold_uncertainty() * nalgebra::convert(FOLD_REACH))
+                .min(nalgebra::convert(FOLD_REACH_MAX))
+        } else {
+            T::zero()
+        };
         let half_decade: T = nalgebra::convert(10f64.sqrt());
         let last: T = nalgebra::convert(FOLD_STARTS[FOLD_STARTS.len() - 1]);
         let further = core::iter::successors(Some(last * half_decade), |h| Some(*h * half_decade))

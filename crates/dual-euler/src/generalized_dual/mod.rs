@@ -366,7 +366,7 @@ const EVAL_ULPS: f64 = 4.0;
 /// which the regular solve solves its slides again ([`Judge::is_rounding`]): composing a set
 /// back rounds by a few `eps` per term at the problem's scale, and most closed-form sets
 /// compose back within that; the tail above it is where equation (6)'s rounding shows.
-const ROUNDING_ULPS: f64 = 16.0;
+pub(crate) const ROUNDING_ULPS: f64 = 16.0;
 
 /// The solver's own judge: [`motion_residual`] of the composed screws against `t`, at
 /// [`GeneralizedDualSolver::scale`].

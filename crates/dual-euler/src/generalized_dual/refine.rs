@@ -31,26 +31,36 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         self.polish_with(t, set, POLISH_STEPS, Some(hold))
     }
 
-    /// The member of `set` whose slides' split along the joint axes' weak direction is
-    /// `prev`'s, when `set` is next to a lock (`|z1 x z3| < NEAR_LOCK_SINE`): the slides moved
-    /// along that direction to `prev`'s projection, then the other five variables polished with
-    /// it held ([`Self::polish_holding`]). There the pose fixes the split only to about
-    /// `eps / sine^2` (0.26 at `1e-8` from a lock), so several members compose back to
-    /// rounding and a follower takes the one nearest the previous frame. `None` away from a
-    /// lock or when the SVD fails; the caller judges the member.
+    /// The member of `set` nearest `prev` along the joint axes' weak slide direction, when
+    /// `set` is next to a lock (`|z1 x z3| < NEAR_LOCK_SINE`): the slides moved along that
+    /// direction towards `prev`'s projection, by at most what the pose leaves undetermined,
+    /// then the other five variables polished with it held ([`Self::polish_holding`]).
+    ///
+    /// At a sine `sigma = |z1 x z3|` the pose fixes the split only to about
+    /// `eps length / sigma^2` (`length`: `1 +` the problem's lengths; moving the split by `x`,
+    /// the other five variables following, changes the pose by about `sigma^2 x`): 0.26 and
+    /// more at `1e-8` from a lock, where several members compose back to rounding and a
+    /// follower takes the one nearest the previous frame; `1e-4` at `5e-6`, where the solver's
+    /// own split is the answer (and the weak direction, tilted by about `sigma length` from
+    /// `(1, 0, -s)`, would move `d1 + s d3` too). `None` away
+    /// from a lock or when the SVD fails; the caller judges the member against the pose.
     pub(crate) fn member_toward(
         &self,
         t: &Isometry3<T>,
         set: &[Screw<T>; 3],
         prev: &[T; 3],
+        length: T,
     ) -> Option<[Screw<T>; 3]> {
         let w = least_squares::joint_lines(&self.lines, set).w;
-        if !(w[0].cross(&w[2]).norm() < nalgebra::convert(NEAR_LOCK_SINE)) {
+        let sine = w[0].cross(&w[2]).norm();
+        if !(sine < nalgebra::convert(NEAR_LOCK_SINE)) {
             return None;
         }
         let v = Vector3::from(weak_slides(&w)?);
         let d = Vector3::from(set.map(|s| s.slide));
-        let moved = d + v * v.dot(&(Vector3::from(*prev) - d));
+        let free = T::default_epsilon() * length / (sine * sine);
+        let lambda = v.dot(&(Vector3::from(*prev) - d)).max(-free).min(free);
+        let moved = d + v * lambda;
         let start = core::array::from_fn(|i| Screw::new(set[i].angle, moved[i]));
         Some(self.polish_holding(t, start, &v))
     }

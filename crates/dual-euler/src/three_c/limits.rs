@@ -192,10 +192,11 @@ impl<T: RealField + Copy> ThreeC<T> {
         prev: &Joints<T>,
     ) -> Option<Joints<T>> {
         let target = self.base_inv * pose * self.right;
+        let length = self.scale(pose) / self.solver.rotation_solver().scale();
         let prev = self.dh_screws(prev).map(|s| s.slide);
         let m = self
             .solver
-            .member_toward(&target, &self.dh_screws(j), &prev)?;
+            .member_toward(&target, &self.dh_screws(j), &prev, length)?;
         Some(Joints::from_screws(&self.without_offsets(m)))
     }
 
