@@ -213,7 +213,11 @@ def test_euler_decomposition_kinds_and_locks(conv):
     assert np.all(res.status[:100] == "gimbal_lock")
     assert np.all(res.status[100:] == "regular")
     assert np.all(res.lock_combination[100:] == "") and np.isnan(res.lock_value[100:]).all()
-    assert np.all(res.residual == 0)
+    # A regular answer reports 0; a lock the residual its representative composes back with.
+    assert np.all(res.residual[100:] == 0)
+    rep = Rotation.from_euler(conv, res.angles[:100, 0]).as_matrix()
+    assert np.allclose(res.residual[:100], np.abs(rep - m[:100]).max(axis=(1, 2)), rtol=0, atol=1e-15)
+    assert np.all(res.residual[:100] < 1e-14)
     # The lock's combination of the generating angles is the value reported.
     comb = res.lock_combination[:100]
     assert set(comb) <= {"sum", "difference"}

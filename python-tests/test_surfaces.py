@@ -178,3 +178,45 @@ def test_integers_and_longdouble_run_float64():
     got = de.euler_angles(m.astype(np.longdouble), "ZXZ")
     assert got.dtype == np.float64
     assert np.array_equal(got, de.euler_angles(m, "ZXZ"))
+
+
+def test_davenport_first_set_is_scipys():
+    # Issue 31 item 5: SciPy's set was our second for Tait-Bryan axes (ZXY).
+    from scipy.spatial.transform import Rotation
+
+    r = Rotation.from_euler("ZXY", [0.1, 0.2, 0.3])
+    axes = [[0, 0, 1], [1, 0, 0], [0, 1, 0]]
+    res = de.davenport_angles(r.as_matrix(), axes)
+    assert res.status == "regular"
+    np.testing.assert_allclose(res.angles[0], [0.1, 0.2, 0.3], atol=1e-12)
+    # Every consecutive-orthogonal axis triple SciPy accepts, both orders: our first set is
+    # SciPy's (away from its range's ends, where either is SciPy's up to rounding).
+    rng = np.random.default_rng(31)
+    compared = 0
+    for k in range(400):
+        n1 = rng.normal(size=3)
+        n1 /= np.linalg.norm(n1)
+        n2 = np.cross(n1, rng.normal(size=3))
+        n2 /= np.linalg.norm(n2)
+        n3 = np.cross(n2, rng.normal(size=3))
+        n3 /= np.linalg.norm(n3)
+        if k % 4 == 0:
+            # Basis axes, proper and Tait-Bryan (random proper axes are SciPy's own noise:
+            # its offset's sign is that of a rounded n1.(n1 x n2)).
+            e = np.eye(3)
+            i, j = rng.choice(3, 2, replace=False)
+            n1, n2 = e[i], e[j]
+            n3 = n1 if k % 8 == 0 else e[3 - i - j]
+        ax = np.array([n1, n2, n3])
+        rot = Rotation.random(random_state=k)
+        for order, extrinsic in [("intrinsic", False), ("extrinsic", True)]:
+            ours = de.davenport_angles(rot.as_matrix(), ax, extrinsic)
+            assert ours.status == "regular"
+            theirs = rot.as_davenport(ax, order)
+            gap = np.abs(np.angle(np.exp(1j * (ours.angles[0] - theirs)))).max()
+            other = np.abs(np.angle(np.exp(1j * (ours.angles[1] - theirs)))).max()
+            if min(gap, other) > 1e-9:
+                continue  # SciPy's own middle-angle edge
+            assert gap < 1e-9, (k, order, ours.angles, theirs)
+            compared += 1
+    assert compared > 700

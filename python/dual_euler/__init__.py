@@ -208,7 +208,10 @@ class EulerResult(NamedTuple):
     representative, third angle zero, twice). ``status``: ``"regular"``, ``"gimbal_lock"`` or
     ``"invalid"`` per rotation. ``lock_combination``: ``"sum"`` (``a + c`` is determined),
     ``"difference"`` (``a - c``) or ``""`` (no lock); ``lock_value`` its value (NaN without a
-    lock). ``residual`` is 0 (every rotation has Euler angles), NaN for invalid items.
+    lock). ``residual`` is 0 for a regular answer (every rotation has Euler angles), the largest
+    entry of ``R - compose(representative)`` at a gimbal lock (rounding with the default
+    tolerances; about the distance to the lock with a looser ``gimbal_lock``, such as
+    ``Tolerances.scipy()``'s), NaN for invalid items.
     """
 
     angles: np.ndarray
@@ -225,7 +228,9 @@ class DavenportResult(NamedTuple):
     lock's representative or the nearest set of an unreachable rotation, is stored twice).
     ``status`` names the kind per rotation (``"regular"``, ``"double_root"``, ``"gimbal_lock"``,
     ``"unreachable"`` or ``"invalid"``); ``residual`` is the largest entry of
-    ``R - compose(angles)`` for unreachable rotations and 0 for the others.
+    ``R - compose(angles)`` for unreachable rotations and gimbal locks (rounding with the default
+    tolerances; about the distance to the lock with a looser ``gimbal_lock``) and 0 for the
+    others.
     ``lock_combination`` and ``lock_value`` as in :class:`EulerResult`.
     """
 
@@ -260,7 +265,8 @@ class ScrewResult(NamedTuple):
     ``angles`` and ``slides`` have shape ``(..., 2, 3)`` (both solutions; a single one twice);
     ``status`` is ``"regular"``, ``"single"``, ``"double_root"``, ``"gimbal_lock"``,
     ``"unreachable"`` or ``"invalid"`` per motion and ``residual`` the residual of the nearest
-    solution of unreachable motions (0 otherwise). ``lock_combination`` and ``lock_value``: the
+    solution of unreachable motions, of a gimbal lock's members (about the distance to the lock
+    with a looser ``gimbal_lock``), 0 otherwise. ``lock_combination`` and ``lock_value``: the
     rotation family at a lock; ``free_slides`` ``(..., 3)``: the unit direction the slides are
     free along (double root, lock; zero otherwise); ``angle_free``: at a lock with joint lines 1
     and 3 coincident, the split of the angles is free too.

@@ -21,6 +21,9 @@
 //! [`EulerAngles::GimbalLock`], naming the combination and its value, with SciPy's representative
 //! (third angle zero). The test is `sin(distance of the middle angle to the singular value) <=
 //! Tolerances::gimbal_lock` (default `16 eps`; [`Tolerances::scipy`] gives SciPy's `1e-7`).
+//! A looser threshold ([`Tolerances::scipy`]'s `1e-7`) calls rotations up to that far from the
+//! lock a lock: the representative then composes back only to about twice the distance, which
+//! the answer reports ([`GimbalLock::residual`], measured in `tests/singular_families.rs`).
 //!
 //! # Accuracy
 //! From a matrix, the middle angle is `atan2` of a hypotenuse and a diagonal entry (never `acos`

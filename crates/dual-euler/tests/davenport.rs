@@ -175,11 +175,14 @@ fn random_rotations_reachability_and_nearest() {
             d => {
                 assert!(lhs <= rhs + 1e-12, "{d:?}");
                 if let Davenport::Regular { sets } = d {
-                    // The documented order: sin(a2 - phi) >= 0 first.
-                    let phi = n1
-                        .dot(&n2.cross(&n3))
-                        .atan2(n1.dot(&n3) - n1.dot(&n2) * n2.dot(&n3));
-                    assert!((sets[0][1] - phi).sin() >= 0.0 && (sets[1][1] - phi).sin() <= 0.0);
+                    // The documented order: sin(a2 - phi) >= 0 first, or <= 0 first when
+                    // n1.(n2 x n3) > sqrt(eps) (SciPy's range, generalized).
+                    let det = n1.dot(&n2.cross(&n3));
+                    let phi = det.atan2(n1.dot(&n3) - n1.dot(&n2) * n2.dot(&n3));
+                    let s = if det > f64::EPSILON.sqrt() { -1.0 } else { 1.0 };
+                    assert!(
+                        s * (sets[0][1] - phi).sin() >= 0.0 && s * (sets[1][1] - phi).sin() <= 0.0
+                    );
                 }
                 reachable += 1;
                 for set in d.sets() {

@@ -72,7 +72,7 @@ impl Study {
         if d == 0.0 {
             -99
         } else {
-            d.log10().floor() as i32
+            d.abs().log10().floor() as i32
         }
     }
     fn kind(&mut self, d: f64, k: Kind) {

@@ -40,11 +40,15 @@
 //! - **Reachability.** `R` has an exact decomposition iff
 //!   `|n1.R n3 - (n1.n2)(n2.n3)| <= |n1 x n2| |n2 x n3|` (`|cos t1| <= 1`). The margin
 //!   `|n1 x n2||n2 x n3| - |W|` is compared with [`Tolerances::boundary`].
-//! - [`Davenport::Regular`]: two sets. `sets[0]` is the root of
-//!   `n1 . R_n2(a2) n3 = n1 . R n3` at which the left side decreases with `a2`, that is
-//!   `sin(a2 - phi) >= 0` with `phi = atan2(n1.(n2 x n3), n1.n3 - (n1.n2)(n2.n3))`. For proper
-//!   Euler axes (`n1 = n3 _|_ n2`) this is SciPy's primary set (middle angle in `[0, pi]`), and
-//!   for the paper's example it is the set the paper lists first.
+//! - [`Davenport::Regular`]: two sets. `sets[0]` is SciPy's wherever SciPy has one: with
+//!   `phi = atan2(n1.(n2 x n3), n1.n3 - (n1.n2)(n2.n3))` (product order), the root of
+//!   `n1 . R_n2(a2) n3 = n1 . R n3` with `sin(a2 - phi) >= 0` when `n1.(n2 x n3) <= sqrt(eps)`,
+//!   and with `sin(a2 - phi) <= 0` when `n1.(n2 x n3) > sqrt(eps)` (SciPy's test is `> 0`; within
+//!   rounding of coplanar axes, such as proper Euler axes given to rounding, its sign is noise). For consecutive orthogonal axes this is
+//!   `Rotation.as_davenport`'s set (SciPy takes the middle angle in `[-lambda, pi - lambda]`,
+//!   `lambda = |phi|`, about `n2` or `-n2`): proper Euler axes (`[0, pi]`), Tait-Bryan axes
+//!   (`[-pi/2, pi/2]`, as [`crate::euler`] and `as_euler`); for the paper's example it is the
+//!   set the paper lists first.
 //! - [`Davenport::DoubleRoot`]: the margin is within the tolerance; the two sets coincide.
 //! - [`Davenport::GimbalLock`]: `R n3 = +-n1` (`sin g1 = 0`); only `a1 + a3` (for `+n1`) or
 //!   `a1 - a3` (for `-n1`) is determined. Possible only when `n1.n2 = +-n2.n3`.
@@ -82,6 +86,14 @@
 //!
 //! Every degenerate answer is judged by [`DavenportSolver::is_exact`]: a degenerate kind is
 //! never reported for a set that does not compose back.
+//!
+//! **What feeds what.** A loosened [`Tolerances::gimbal_lock`] feeds the judge: a rotation up to
+//! that far from a lock is decided a lock in step 1, and its representative composes back only
+//! to about that distance. Such a lock is accepted within [`Tolerances::is_lock_exact`] and
+//! reports its true residual ([`GimbalLock::residual`]); it is never unreachable
+//! (`tests/singular_families.rs`, at and `1e-12..10 gimbal_lock` from the lock). The fold feeds
+//! the motions' slides ([`crate::generalized_dual`]): next to it the orientation cannot tell its
+//! two roots apart within `fold_uncertainty` (about `sqrt(2 eps / (|n1 x n2||n2 x n3|))`).
 //!
 //! # Accuracy
 //! Next to gimbal lock (`sin g1 < 1/2`) the phases `beta_1`, `delta_1` are ill-conditioned
@@ -126,7 +138,7 @@ mod refine;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Davenport<T> {
-    /// Two distinct exact sets, ordered as the module docs say (`sin(a2 - phi) >= 0` first).
+    /// Two distinct exact sets, ordered as the module docs say (SciPy's set first wherever SciPy has one).
     Regular {
         /// `[a1, a2, a3]` each, in `[-pi, pi]`.
         sets: [[T; 3]; 2],
@@ -230,6 +242,9 @@ pub struct DavenportSolver<T: RealField + Copy> {
     /// `n1.n2 = n2.n3 = 0` exactly: the second set is the first's half turns
     /// ([`DavenportSolver::second_set`]).
     half_turns: bool,
+    /// The sign of `Y` in the first set: `-1`, or `+1` when `n1.(n2 x n3) > 0` (product
+    /// order), so that the first set is SciPy's range generalized (module docs).
+    first_y: T,
     /// `2 arg e^{-i (delta_2 + beta_3)}`, wrapped: the second set's `a2` is this minus the first's.
     mirror_a2: T,
 }
@@ -428,6 +443,16 @@ impl<T: RealField + Copy> DavenportSolver<T> {
                 < nalgebra::convert(ILL_CONDITIONED),
             min_sine: p1.cross(&p2).norm().min(p2.cross(&p3).norm()),
             half_turns: c2 == T::zero() && c3 == T::zero(),
+            // SciPy's `as_davenport` flips n2 when its offset `lambda = atan2(-n1.(n2 x n3),
+            // n1.n3)` (product order) is negative, and takes the middle angle in
+            // `[-lambda, pi - lambda]`: the other root.
+            // Within rounding of coplanar axes (proper Euler axes given to rounding, where the
+            // sign of the determinant is noise) the order of exactly coplanar ones.
+            first_y: if p1.dot(&p2.cross(&p3)) > half_digits() {
+                T::one()
+            } else {
+                -T::one()
+            },
             mirror_a2: wrap(arg(rot_d2b3) * nalgebra::convert(2.0)),
         })
     }
@@ -561,8 +586,9 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         if fold <= tol.boundary {
             self.double_root(m, finish(solve(y)), w)
         } else {
+            let first = self.first_y * y;
             Davenport::Regular {
-                sets: [finish(solve(-y)), finish(solve(y))],
+                sets: [finish(solve(first)), finish(solve(-first))],
             }
         }
     }
@@ -685,10 +711,10 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let refit = REFIT & near_lock;
         (
             [
-                self.lane_args(&at, x, -y, q1, q3, refit),
+                self.lane_args(&at, x, self.first_y * y, q1, q3, refit),
                 // With half turns the second set's a3 is the first's plus a half turn, refit or
                 // not (`second_set`): its own refit is not needed.
-                self.lane_args(&at, x, y, q1, q3, refit & !HALF_TURNS),
+                self.lane_args(&at, x, -(self.first_y * y), q1, q3, refit & !HALF_TURNS),
             ],
             Lane { regular, near_lock },
         )

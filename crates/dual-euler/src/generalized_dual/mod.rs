@@ -96,6 +96,18 @@
 //!      slides.
 //! 2. Nothing else downgrades an answer: an exact set is never reported unreachable.
 //!
+//! **What feeds what** (`tests/singular_families.rs` holds each at and `1e-12..1e-1` from it):
+//! - The orientation's double root feeds the slides. With nearly parallel joint axes (a 3C robot
+//!   with two tiny twists) the orientation reads a double root while the roots the translation
+//!   fixes lie up to `DavenportSolver::fold_uncertainty` away (`0.02` for twists of `1e-6`):
+//!   the fold's starts reach `FOLD_REACH` times that for ill-conditioned axes.
+//! - A loosened `gimbal_lock` feeds the judge: the lock's members compose back only to about the
+//!   distance to the lock, and are accepted within [`Tolerances::is_lock_exact`], reporting
+//!   [`DualGimbalLock::residual`].
+//! - The lock feeds the follower: next to it (`|z1 x z3| < NEAR_LOCK_SINE`) the split of
+//!   `d1 + s d3` is fixed only to about `eps length / sigma^2`, and
+//!   [`crate::continuity::follow_dual`] takes the member nearest the previous frame within it.
+//!
 //! # Example: screws about three lines, composed and decomposed
 //! ```
 //! use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
