@@ -169,7 +169,7 @@ fn loosened(k: usize) -> Tolerances<f64> {
 /// Distance from the lock in the middle angle: zero, or `1e-12` up to the threshold over the
 /// axes' conditioning (where it still reads as a lock) and a decade past it (where it is regular).
 fn lock_distance(g: &mut StdRng, k: usize, tol: &Tolerances<f64>) -> f64 {
-    if k % 7 == 0 {
+    if k.is_multiple_of(7) {
         return 0.0;
     }
     let hi = (tol.gimbal_lock * 10.0).log10();
@@ -320,6 +320,7 @@ fn point(g: &mut StdRng) -> Vector3<f64> {
 
 /// Judges a motion answer: exact kind, every set within the bound (a lock's within the lock's),
 /// a lock's reported residual the measured one.
+#[allow(clippy::too_many_arguments)]
 fn judge_motion(
     study: &mut Study,
     slack: &mut Slack,

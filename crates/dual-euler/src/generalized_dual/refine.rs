@@ -53,7 +53,9 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
     ) -> Option<[Screw<T>; 3]> {
         let w = least_squares::joint_lines(&self.lines, set).w;
         let sine = w[0].cross(&w[2]).norm();
-        if !(sine < nalgebra::convert(NEAR_LOCK_SINE)) {
+        // A NaN sine (non-finite set) is not next to a lock.
+        let near: T = nalgebra::convert(NEAR_LOCK_SINE);
+        if sine.partial_cmp(&near) != Some(core::cmp::Ordering::Less) {
             return None;
         }
         let v = Vector3::from(weak_slides(&w)?);
