@@ -34,6 +34,7 @@ pub use crate::angle::{unwrap, unwrap_angle};
 use crate::davenport::Davenport;
 use crate::euler::{EulerAngles, GimbalLock};
 use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use crate::outcome::Outcome;
 use crate::screw::Screw;
 use crate::three_c::{Checked, Inverse, Joints, ThreeC};
 use nalgebra::{Isometry3, RealField, Vector3};
@@ -63,32 +64,28 @@ pub fn lock_member<T: RealField + Copy>(prev: [T; 3], lock: &GimbalLock<T>) -> [
     [first, unwrap_angle(prev[1], lock.representative[1]), third]
 }
 
-/// The standard Euler angles of a trajectory's first frame: the primary set, or the lock's
-/// representative ([`EulerAngles::primary`]).
+/// The solution of a trajectory's first frame, which has no previous frame to follow: the
+/// first slot ([`Outcome::slots`]): the first set (standard Euler angles: the primary one), a
+/// double root's or `single` answer's set, a lock's representative (a screw lock's first
+/// member), an unreachable frame's nearest solution.
+pub fn first<O: Outcome>(first: &O) -> O::Set {
+    first.slots()[0]
+}
+
+/// [`first`] of standard Euler angles: the primary set, or the lock's representative
+/// ([`EulerAngles::primary`]).
 pub fn first_euler<T: RealField + Copy>(first: &EulerAngles<T>) -> [T; 3] {
-    first.primary()
+    self::first(first)
 }
 
-/// The generalized Euler angles of a trajectory's first frame: the first set, the double root,
-/// the lock's representative, or an unreachable frame's nearest set.
+/// [`first`] of generalized Euler angles.
 pub fn first_davenport<T: RealField + Copy>(first: &Davenport<T>) -> [T; 3] {
-    match first {
-        Davenport::Regular { sets } => sets[0],
-        Davenport::DoubleRoot { set } => *set,
-        Davenport::GimbalLock(lock) => lock.representative,
-        Davenport::Unreachable { nearest, .. } => *nearest,
-    }
+    self::first(first)
 }
 
-/// The screws of a trajectory's first frame: the first set (of a lock family, its first
-/// member), or an unreachable frame's nearest set.
+/// [`first`] of screws.
 pub fn first_dual<T: RealField + Copy>(first: &GeneralizedDual<T>) -> [Screw<T>; 3] {
-    match first {
-        GeneralizedDual::Regular { sets } => sets[0],
-        GeneralizedDual::Single { set, .. } | GeneralizedDual::DoubleRoot { set, .. } => *set,
-        GeneralizedDual::GimbalLock(lock) => lock.sets[0],
-        GeneralizedDual::Unreachable { nearest, .. } => *nearest,
-    }
+    self::first(first)
 }
 
 /// The joint values of a 3C trajectory's first frame: the first solution accepted within the

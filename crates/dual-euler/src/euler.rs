@@ -147,6 +147,35 @@ impl<T: RealField + Copy> EulerAngles<T> {
     }
 }
 
+impl<T: RealField + Copy> crate::outcome::Outcome for EulerAngles<T> {
+    type Scalar = T;
+    type Set = [T; 3];
+    fn kind(&self) -> Kind {
+        EulerAngles::kind(self)
+    }
+    fn slots(&self) -> [[T; 3]; 2] {
+        match self {
+            EulerAngles::Regular { primary, alternate } => [*primary, *alternate],
+            EulerAngles::GimbalLock(l) => [l.representative; 2],
+        }
+    }
+    fn exact_count(&self) -> usize {
+        match self {
+            EulerAngles::Regular { .. } => 2,
+            EulerAngles::GimbalLock(_) => 1,
+        }
+    }
+    fn residual(&self) -> Option<T> {
+        EulerAngles::residual(self)
+    }
+    fn lock(&self) -> Option<(Combination, T)> {
+        match self {
+            EulerAngles::Regular { .. } => None,
+            EulerAngles::GimbalLock(l) => Some((l.combination, l.value)),
+        }
+    }
+}
+
 /// One of the 24 Euler-angle conventions.
 ///
 /// Each convention composes elementary rotations as its name says; for instance intrinsic `XYZ`

@@ -3,6 +3,8 @@
 //! family ([`GimbalLock`], [`Combination`]) and the frame of a rotation sequence ([`Frame`]).
 //!
 //! Every result type has a `kind()`; [`Kind::name`] is the only place that names outcomes.
+//! Every result type implements [`Outcome`], through which the batch outputs and the
+//! followers read an answer whatever its kind.
 
 use crate::angle::wrap;
 use nalgebra::RealField;
@@ -181,4 +183,63 @@ impl<T: RealField + Copy> GimbalLock<T> {
             wrap(third),
         ]
     }
+}
+
+/// One answer of a decomposition, whatever its kind: what the layers above the solvers (the
+/// batch outputs, the followers, the CLI and the Python package) read of it, in one place per
+/// result type.
+///
+/// ```
+/// use dual_euler::outcome::Outcome;
+/// use dual_euler::{Convention, Kind};
+/// let zxz = Convention::parse("ZXZ")?;
+/// let locked = zxz.decompose(&zxz.compose([0.3f64, 0.0, 0.2]));
+/// assert_eq!(Outcome::kind(&locked), Kind::GimbalLock);
+/// assert_eq!(locked.exact_count(), 1);
+/// let [first, second] = locked.slots(); // a single solution is stored in both slots
+/// assert_eq!(first, second);
+/// assert!((locked.lock().unwrap().1 - 0.5).abs() < 1e-15); // a + c
+/// # Ok::<(), dual_euler::Error>(())
+/// ```
+pub trait Outcome {
+    /// The scalar type.
+    type Scalar: RealField + Copy;
+    /// One solution: three angles, or three screws.
+    type Set: Copy;
+    /// The kind of the answer.
+    fn kind(&self) -> Kind;
+    /// The solutions in two slots, as the batch outputs store them: both sets when regular; a
+    /// single solution (a double root, a lock's representative, a `single` answer's exact set,
+    /// an unreachable input's nearest) in both; a screw lock's two members.
+    fn slots(&self) -> [Self::Set; 2];
+    /// How many of the slots hold exact solutions: 2 regular (and a screw lock's members), 1
+    /// double root, rotation lock, single; 0 unreachable.
+    fn exact_count(&self) -> usize;
+    /// The residual the answer reports: an unreachable answer's nearest solution's, a lock's;
+    /// `None` for the others (exact to rounding).
+    fn residual(&self) -> Option<Self::Scalar>;
+    /// A lock's determined combination of the first and third angles and its value.
+    fn lock(&self) -> Option<(Combination, Self::Scalar)>;
+    /// The unit direction in slide space along which the slides are free (a screw double root
+    /// or lock).
+    fn free_slides(&self) -> Option<[Self::Scalar; 3]> {
+        None
+    }
+    /// A `single` answer's other root and its residual.
+    fn other(&self) -> Option<(Self::Set, Self::Scalar)> {
+        None
+    }
+    /// The slots, the kind and the residual (zero for an exact answer without one): the batch
+    /// outputs' record.
+    fn stored(&self) -> ([Self::Set; 2], Kind, Self::Scalar) {
+        (
+            self.slots(),
+            self.kind(),
+            self.residual().unwrap_or_else(zero_of::<Self::Scalar>),
+        )
+    }
+}
+
+fn zero_of<T: RealField>() -> T {
+    T::zero()
 }

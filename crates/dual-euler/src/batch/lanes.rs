@@ -628,14 +628,10 @@ fn davenport_sets<T: RealField + Copy>(
     [order(a), order(b)]
 }
 
-/// The stored outcome of a Davenport decomposition: both slots, kind, residual.
+/// The stored outcome of a Davenport decomposition: both slots, kind, residual
+/// ([`crate::outcome::Outcome::stored`]).
 pub(super) fn davenport_outcome<T: RealField + Copy>(d: Davenport<T>) -> ([[T; 3]; 2], Kind, T) {
-    match d {
-        Davenport::Regular { sets } => (sets, Kind::Regular, T::zero()),
-        Davenport::DoubleRoot { set } => ([set; 2], Kind::DoubleRoot, T::zero()),
-        Davenport::GimbalLock(l) => ([l.representative; 2], Kind::GimbalLock, l.residual),
-        Davenport::Unreachable { nearest, residual } => ([nearest; 2], Kind::Unreachable, residual),
-    }
+    crate::outcome::Outcome::stored(&d)
 }
 
 /// The scalar path for one matrix: checked, decomposed, or invalid.

@@ -351,15 +351,7 @@ pub fn davenport<T: RealField + Copy>(
 }
 
 fn dual_parts<T: RealField + Copy>(g: &GeneralizedDual<T>) -> ([[Screw<T>; 3]; 2], Kind, T) {
-    match g {
-        GeneralizedDual::Regular { sets } => (*sets, Kind::Regular, T::zero()),
-        GeneralizedDual::Single { set, .. } => ([*set; 2], Kind::Single, T::zero()),
-        GeneralizedDual::DoubleRoot { set, .. } => ([*set; 2], Kind::DoubleRoot, T::zero()),
-        GeneralizedDual::GimbalLock(l) => (l.sets, Kind::GimbalLock, l.residual),
-        GeneralizedDual::Unreachable { nearest, residual } => {
-            ([*nearest; 2], Kind::Unreachable, *residual)
-        }
-    }
+    crate::outcome::Outcome::stored(g)
 }
 
 /// The loop shared by the screw-valued batch entry points: `solve` each row-major 4x4 input and

@@ -207,6 +207,34 @@ impl<T: RealField + Copy> Davenport<T> {
     }
 }
 
+impl<T: RealField + Copy> crate::outcome::Outcome for Davenport<T> {
+    type Scalar = T;
+    type Set = [T; 3];
+    fn kind(&self) -> Kind {
+        Davenport::kind(self)
+    }
+    fn slots(&self) -> [[T; 3]; 2] {
+        match self {
+            Davenport::Regular { sets } => *sets,
+            Davenport::DoubleRoot { set } => [*set; 2],
+            Davenport::GimbalLock(l) => [l.representative; 2],
+            Davenport::Unreachable { nearest, .. } => [*nearest; 2],
+        }
+    }
+    fn exact_count(&self) -> usize {
+        self.sets().len()
+    }
+    fn residual(&self) -> Option<T> {
+        Davenport::residual(self)
+    }
+    fn lock(&self) -> Option<(Combination, T)> {
+        match self {
+            Davenport::GimbalLock(l) => Some((l.combination, l.value)),
+            _ => None,
+        }
+    }
+}
+
 /// A solver for one axis triple: all that depends only on the axes is computed once here.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DavenportSolver<T: RealField + Copy> {

@@ -304,6 +304,53 @@ impl<T: RealField + Copy> GeneralizedDual<T> {
     }
 }
 
+impl<T: RealField + Copy> crate::outcome::Outcome for GeneralizedDual<T> {
+    type Scalar = T;
+    type Set = [Screw<T>; 3];
+    fn kind(&self) -> Kind {
+        GeneralizedDual::kind(self)
+    }
+    fn slots(&self) -> [[Screw<T>; 3]; 2] {
+        match self {
+            GeneralizedDual::Regular { sets } => *sets,
+            GeneralizedDual::Single { set, .. } | GeneralizedDual::DoubleRoot { set, .. } => {
+                [*set; 2]
+            }
+            GeneralizedDual::GimbalLock(lock) => lock.sets,
+            GeneralizedDual::Unreachable { nearest, .. } => [*nearest; 2],
+        }
+    }
+    fn exact_count(&self) -> usize {
+        self.sets().len()
+    }
+    fn residual(&self) -> Option<T> {
+        GeneralizedDual::residual(self)
+    }
+    fn lock(&self) -> Option<(crate::outcome::Combination, T)> {
+        match self {
+            GeneralizedDual::GimbalLock(l) => Some((l.rotation.combination, l.rotation.value)),
+            _ => None,
+        }
+    }
+    fn free_slides(&self) -> Option<[T; 3]> {
+        match self {
+            GeneralizedDual::DoubleRoot { free_slides, .. } => Some(*free_slides),
+            GeneralizedDual::GimbalLock(l) => Some(l.free_slides),
+            _ => None,
+        }
+    }
+    fn other(&self) -> Option<([Screw<T>; 3], T)> {
+        match self {
+            GeneralizedDual::Single {
+                other,
+                other_residual,
+                ..
+            } => Some((*other, *other_residual)),
+            _ => None,
+        }
+    }
+}
+
 /// How the solutions of one decomposition are judged: the residual of a set and whether a
 /// residual is exact. [`GeneralizedDualSolver::decompose`] judges against its target in its
 /// own frame at [`GeneralizedDualSolver::scale`]; [`crate::three_c::ThreeC::inverse`] judges

@@ -269,6 +269,34 @@ impl<T: RealField + Copy> Inverse<T> {
     }
 }
 
+/// The answer as it leaves the library: [`Inverse::kind`] (`outside_limits` when the limits drop
+/// every solution) and the solutions of [`Inverse::outcome_in_range`], in joint variables.
+impl<T: RealField + Copy> crate::outcome::Outcome for Inverse<T> {
+    type Scalar = T;
+    type Set = [Screw<T>; 3];
+    fn kind(&self) -> crate::outcome::Kind {
+        Inverse::kind(self)
+    }
+    fn slots(&self) -> [[Screw<T>; 3]; 2] {
+        self.outcome_in_range().slots()
+    }
+    fn exact_count(&self) -> usize {
+        self.outcome.exact_count()
+    }
+    fn residual(&self) -> Option<T> {
+        self.outcome.residual()
+    }
+    fn lock(&self) -> Option<(crate::outcome::Combination, T)> {
+        self.outcome.lock()
+    }
+    fn free_slides(&self) -> Option<[T; 3]> {
+        self.outcome.free_slides()
+    }
+    fn other(&self) -> Option<([Screw<T>; 3], T)> {
+        self.outcome.other()
+    }
+}
+
 /// A 3C manipulator; see the module docs for the chain.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThreeC<T: RealField + Copy> {
