@@ -145,20 +145,54 @@ impl<T: RealField + Copy> Tolerances<T> {
         residual <= (self.exact + slack * self.gimbal_lock) * scale
     }
 
+    /// Every field's name, in declaration order: the one list the Python package and the
+    /// docs take the fields from ([`Tolerances::fields`], [`Tolerances::field_mut`]).
+    pub const FIELDS: [&'static str; 9] = [
+        "orthonormality",
+        "determinant",
+        "unit_norm",
+        "parallel",
+        "rank",
+        "dual_gimbal_lock",
+        "gimbal_lock",
+        "boundary",
+        "exact",
+    ];
+
+    /// Every field's value, in the order of [`Tolerances::FIELDS`].
+    pub fn fields(&self) -> [T; 9] {
+        [
+            self.orthonormality,
+            self.determinant,
+            self.unit_norm,
+            self.parallel,
+            self.rank,
+            self.dual_gimbal_lock,
+            self.gimbal_lock,
+            self.boundary,
+            self.exact,
+        ]
+    }
+
+    /// The field named `name` ([`Tolerances::FIELDS`]), `None` for another name.
+    pub fn field_mut(&mut self, name: &str) -> Option<&mut T> {
+        Some(match name {
+            "orthonormality" => &mut self.orthonormality,
+            "determinant" => &mut self.determinant,
+            "unit_norm" => &mut self.unit_norm,
+            "parallel" => &mut self.parallel,
+            "rank" => &mut self.rank,
+            "dual_gimbal_lock" => &mut self.dual_gimbal_lock,
+            "gimbal_lock" => &mut self.gimbal_lock,
+            "boundary" => &mut self.boundary,
+            "exact" => &mut self.exact,
+            _ => return None,
+        })
+    }
+
     /// Checks that every tolerance is finite and non-negative.
     pub fn validate(&self) -> Result<Self> {
-        let fields = [
-            ("orthonormality", self.orthonormality),
-            ("determinant", self.determinant),
-            ("unit_norm", self.unit_norm),
-            ("parallel", self.parallel),
-            ("rank", self.rank),
-            ("dual_gimbal_lock", self.dual_gimbal_lock),
-            ("gimbal_lock", self.gimbal_lock),
-            ("boundary", self.boundary),
-            ("exact", self.exact),
-        ];
-        for (what, value) in fields {
+        for (what, value) in Self::FIELDS.into_iter().zip(self.fields()) {
             if !value.is_finite() || value < T::zero() {
                 return Err(Error::BadTolerance {
                     what,
@@ -167,5 +201,29 @@ impl<T: RealField + Copy> Tolerances<T> {
             }
         }
         Ok(*self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `FIELDS`, `fields` and `field_mut` name and order the same fields: each field set
+    /// through `field_mut` reads back in its own place only.
+    #[test]
+    fn field_list_is_one() {
+        for (k, name) in Tolerances::<f64>::FIELDS.iter().enumerate() {
+            let mut t = Tolerances::<f64>::default();
+            let before = t.fields();
+            *t.field_mut(name).unwrap() = 123.0;
+            let after = t.fields();
+            for j in 0..9 {
+                assert_eq!(after[j] == 123.0, j == k, "{name}");
+                if j != k {
+                    assert_eq!(after[j], before[j]);
+                }
+            }
+        }
+        assert!(Tolerances::<f64>::default().field_mut("nope").is_none());
     }
 }
