@@ -615,3 +615,54 @@ fn two_roots_just_off_the_fold_are_found() {
         assert_sets_compose_back(&robot, &ik.outcome, &target);
     }
 }
+
+/// `RobotDescription::build_with` builds the described robot in `f32` and with the given
+/// tolerances: the `f64` robot rounded once (forward kinematics within `f32` rounding of it),
+/// the tolerances carried, and the description's degrees converted as `build` does.
+#[test]
+fn description_builds_in_f32_with_tolerances() {
+    use dual_euler::three_c::RobotDescription;
+    let description = RobotDescription {
+        degrees: true,
+        links: [
+            Link::new(-30.0, 35.0),
+            Link::new(70.0, 0.0),
+            Link::new(0.0, 30.0),
+        ],
+        base: None,
+        tool: Some([
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 50.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ]),
+        offsets: None,
+        limits: None,
+    };
+    let r64 = description.build().unwrap();
+    let tol = dual_euler::Tolerances::<f32> {
+        gimbal_lock: 1e-4,
+        ..Default::default()
+    };
+    let r32 = description.build_with(&tol).unwrap();
+    assert_eq!(r32.tolerances().gimbal_lock, 1e-4);
+    assert!(r32.degrees() && r64.degrees());
+    assert!((r32.links()[1].alpha - 70f32.to_radians()).abs() < 1e-6);
+    let j = |a: [f64; 3]| Joints {
+        angles: a,
+        slides: [52.49, 2.90, 89.54],
+    };
+    let a = [0.75, -2.25, 1.17];
+    let p64 = r64.forward(&j(a)).to_homogeneous();
+    let j32 = Joints {
+        angles: a.map(|x| x as f32),
+        slides: [52.49f32, 2.90, 89.54],
+    };
+    let p32 = r32.forward(&j32).to_homogeneous();
+    for (x, y) in p64.iter().zip(p32.iter()) {
+        assert!(
+            (x - f64::from(*y)).abs() < 1e-4 * (1.0 + x.abs()),
+            "{p64} {p32}"
+        );
+    }
+}

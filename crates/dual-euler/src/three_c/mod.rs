@@ -837,32 +837,41 @@ fn matrix(rows: &[[f64; 4]; 4]) -> Matrix4<f64> {
 }
 
 impl RobotDescription {
-    /// Builds the robot, checking every part (angles converted to radians).
+    /// Builds the robot in `f64` with the default tolerances ([`RobotDescription::build_with`]).
     pub fn build(&self) -> Result<ThreeC<f64>> {
+        self.build_with(&Tolerances::default())
+    }
+
+    /// Builds the robot in `T` with tolerances `tol`, checking every part: angles in degrees
+    /// converted to radians in `f64`, then every value converted to `T` (so the `f32` robot
+    /// of a description is the `f64` one rounded once), base and tool checked as rigid motions
+    /// with `tol`.
+    pub fn build_with<T: RealField + Copy>(&self, tol: &Tolerances<T>) -> Result<ThreeC<T>> {
         let k = if self.degrees {
             core::f64::consts::PI / 180.0
         } else {
             1.0
         };
-        let links = self.links.map(|l| Link::new(l.alpha * k, l.a));
-        let tol = Tolerances::default();
-        let mut robot = ThreeC::new(links)?.with_degrees(self.degrees);
+        let cv = nalgebra::convert::<f64, T>;
+        let links = self.links.map(|l| Link::new(cv(l.alpha * k), cv(l.a)));
+        let mut robot = ThreeC::with_tolerances(links, tol)?.with_degrees(self.degrees);
+        let rigid = |rows: &[[f64; 4]; 4]| check_rigid(&matrix(rows).map(cv), tol);
         if let Some(b) = &self.base {
-            robot = robot.with_base(check_rigid(&matrix(b), &tol)?)?;
+            robot = robot.with_base(rigid(b)?)?;
         }
         if let Some(t) = &self.tool {
-            robot = robot.with_tool(check_rigid(&matrix(t), &tol)?)?;
+            robot = robot.with_tool(rigid(t)?)?;
         }
         if let Some(o) = &self.offsets {
             robot = robot.with_offsets(Joints {
-                angles: o.angles.map(|a| a * k),
-                slides: o.slides,
+                angles: o.angles.map(|a| cv(a * k)),
+                slides: o.slides.map(cv),
             })?;
         }
         if let Some(l) = &self.limits {
             robot = robot.with_limits(l.map(|j| JointLimit {
-                angle: j.angle.map(|r| r.map(|a| a * k)),
-                slide: j.slide,
+                angle: j.angle.map(|r| r.map(|a| cv(a * k))),
+                slide: j.slide.map(|r| r.map(cv)),
             }))?;
         }
         Ok(robot)
