@@ -54,7 +54,10 @@ pub struct Tolerances<T> {
     /// [`crate::screw`]).
     pub dual_gimbal_lock: T,
     /// Gimbal lock is reported when the sine of the middle angle's distance to its singular
-    /// value (`sin gamma_1` in the paper's notation) is at most `gimbal_lock`.
+    /// value (`sin gamma_1` in the paper's notation) is at most `gimbal_lock`. A value above
+    /// rounding (SciPy's `1e-7`, [`Tolerances::scipy`]) accepts the family that far from the
+    /// input: the answer is then the lock with its true residual, within
+    /// [`Tolerances::is_lock_exact`], never unreachable.
     pub gimbal_lock: T,
     /// A rotation whose reachability margin `|n1 x n2||n2 x n3| - |n1.R n3 - (n1.n2)(n2.n3)|`,
     /// divided by `min(1, sin^2 g1)` (`sin g1 = |n1 x R n3|`), lies in `[-boundary, boundary]`
