@@ -29,18 +29,26 @@ enum Command {
     Davenport(cmd::davenport::Args),
     /// Generalized dual Euler angles: three screws about three lines.
     Screw(cmd::screw::Args),
+    /// Angles to a rotation: the matrix and the quaternion (x,y,z,w; w first with
+    /// --scalar-first), from a convention (--convention) or three axes (--axes).
+    Compose(cmd::compose::Args),
     /// Inverse kinematics of a 3C robot: every solution.
     Ik3c(cmd::ik3c::Args),
     /// Forward kinematics of a 3C robot.
     Fk3c(cmd::fk3c::Args),
     /// Answer JSON Lines requests from standard input, one answer line per request line.
+    #[command(after_long_help = dual_euler_cli::protocol::ops_help())]
     Batch(cmd::batch::Args),
     /// Decompose a CSV of poses frame by frame, following the solution without jumps.
     ///
-    /// Input columns: `t,qw,qx,qy,qz` or `t,qw,qx,qy,qz,x,y,z` (quaternion, translation),
-    /// `t` and a row-major 3x3 matrix (10 columns) or 3x4 `[R|t]` (13 columns). Output columns:
-    /// `t,a1,a2,a3[,d1,d2,d3],kind,residual`; a bad row gets kind `invalid` (its message on
-    /// standard error) and the run goes on.
+    /// Input columns: `t,qx,qy,qz,qw` or `t,qx,qy,qz,qw,x,y,z` (quaternion, translation),
+    /// `t` and a row-major 3x3 matrix (10 columns) or 3x4 `[R|t]` (13 columns). A header row
+    /// (`t,...`) names the quaternion's columns `qx,qy,qz,qw` in any order (`t,qw,qx,qy,qz` is
+    /// read w first); without one the quaternion is `x,y,z,w` (SciPy's order) or with
+    /// --scalar-first `w,x,y,z`. A 5- or 8-column header without those names is an error. Output
+    /// columns: `t,a1,a2,a3[,d1,d2,d3],kind,residual`; a bad row gets kind `invalid` (its
+    /// message on standard error) and the run goes on. With --robot, angles (output, --start,
+    /// --plot) are in the robot file's unit.
     Series(cmd::series::Args),
     /// Draw a 3C robot in every inverse-kinematics configuration of a pose (or in one
     /// configuration) side by side, as SVG.
@@ -65,6 +73,7 @@ fn main() -> ExitCode {
         Command::Euler(a) => cmd::euler::run(a),
         Command::Davenport(a) => cmd::davenport::run(a),
         Command::Screw(a) => cmd::screw::run(a),
+        Command::Compose(a) => cmd::compose::run(a),
         Command::Ik3c(a) => cmd::ik3c::run(a),
         Command::Fk3c(a) => cmd::fk3c::run(a),
         Command::Batch(a) => cmd::batch::run(a),

@@ -230,13 +230,7 @@ pub fn series_svg(rows: &[Row], path: &Path, degrees: bool) -> Result<(), String
     } else {
         "angle (rad)"
     };
-    let angle = |r: &Row, k: usize| {
-        if degrees {
-            r.angles[k].to_degrees()
-        } else {
-            r.angles[k]
-        }
-    };
+    let angle = |r: &Row, k: usize| crate::units::angle_out(r.angles[k], degrees);
     if slides {
         let areas = root.split_evenly((2, 1));
         panel(&areas[0], rows, "angles", unit, ["a1", "a2", "a3"], angle)?;

@@ -17,7 +17,7 @@ use dual_euler::generalized_dual::GeneralizedDual;
 use dual_euler::screw::{Line, Screw};
 use dual_euler::three_c::{Checked, Joints, LimitViolation, RobotDescription, Variable};
 use dual_euler::{Combination, Convention, DavenportSolver, GeneralizedDualSolver, Kind, ThreeC};
-use nalgebra::{Matrix3, Matrix4, Quaternion, Vector3};
+use nalgebra::{Matrix3, Matrix4, Quaternion, UnitQuaternion, Vector3};
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
@@ -178,6 +178,9 @@ pub struct Dropped {
 pub enum Body {
     /// `"ok"` with exact solutions (every solution within the limits).
     Exact {
+        /// The answer's kind: the degenerate case's, `regular`, or for ik3c the library's
+        /// [`Inverse::kind`](dual_euler::three_c::Inverse::kind) (`outside_limits`).
+        kind: Kind,
         /// The solutions.
         solutions: Vec<Solution>,
         /// Present when the kind is not regular.
@@ -197,11 +200,30 @@ pub enum Body {
         /// Row-major 4x4.
         pose: [[f64; 4]; 4],
     },
+    /// `"ok"` with a rotation (compose).
+    Composed {
+        /// Row-major 3x3.
+        matrix: [[f64; 3]; 3],
+        /// The unit quaternion, `[x, y, z, w]` or with `scalar_first` `[w, x, y, z]`.
+        quaternion: [f64; 4],
+    },
     /// `"error"`.
     Error {
         /// The message.
         error: String,
     },
+}
+
+/// How far a typed input was from a unit quaternion or a rotation, when the request asked for
+/// it to be normalized (`"normalize": true`, `--normalize`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Normalized {
+    /// `|norm(q) - 1|` for a quaternion (divided by its norm); for a matrix, the largest entry
+    /// of `M - R`, `R` its nearest rotation (the SVD polar factor,
+    /// [`dual_euler::rotation::nearest_rotation`]).
+    pub distance: f64,
+    /// `"quaternion"` or `"rotation"`.
+    pub input: &'static str,
 }
 
 /// One answer: the request's id, echoed byte for byte, and what the library said.
@@ -211,11 +233,19 @@ pub struct Answer<'a> {
     pub id: Option<&'a RawValue>,
     /// The answer.
     pub body: Body,
+    /// The angles are in degrees already (a robot in degrees answers in its unit):
+    /// [`Answer::in_degrees`] leaves them.
+    pub degrees: bool,
+    /// The normalization of the input, when asked for.
+    pub normalized: Option<Normalized>,
 }
 
 impl PartialEq for Answer<'_> {
     fn eq(&self, other: &Self) -> bool {
-        self.id.map(RawValue::get) == other.id.map(RawValue::get) && self.body == other.body
+        self.id.map(RawValue::get) == other.id.map(RawValue::get)
+            && self.body == other.body
+            && self.degrees == other.degrees
+            && self.normalized == other.normalized
     }
 }
 
@@ -223,11 +253,13 @@ impl PartialEq for Answer<'_> {
 impl Serialize for Answer<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(None)?;
+        let kind = KindName(self.kind());
         match &self.body {
             Body::Exact {
                 solutions,
                 degenerate,
                 dropped,
+                ..
             } => {
                 if let Some(d) = degenerate {
                     m.serialize_entry("degenerate", d)?;
@@ -236,23 +268,40 @@ impl Serialize for Answer<'_> {
                     m.serialize_entry("dropped", dropped)?;
                 }
                 m.serialize_entry("id", &self.id)?;
+                m.serialize_entry("kind", &kind)?;
+                if let Some(n) = &self.normalized {
+                    m.serialize_entry("normalized", n)?;
+                }
                 m.serialize_entry("solutions", solutions)?;
                 m.serialize_entry("status", "ok")?;
             }
             Body::Unreachable { nearest, residual } => {
                 m.serialize_entry("id", &self.id)?;
+                m.serialize_entry("kind", &kind)?;
                 m.serialize_entry("nearest", nearest)?;
+                if let Some(n) = &self.normalized {
+                    m.serialize_entry("normalized", n)?;
+                }
                 m.serialize_entry("residual", residual)?;
                 m.serialize_entry("status", Kind::Unreachable.name())?;
             }
             Body::Pose { pose } => {
                 m.serialize_entry("id", &self.id)?;
+                m.serialize_entry("kind", &kind)?;
                 m.serialize_entry("pose", pose)?;
+                m.serialize_entry("status", "ok")?;
+            }
+            Body::Composed { matrix, quaternion } => {
+                m.serialize_entry("id", &self.id)?;
+                m.serialize_entry("kind", &kind)?;
+                m.serialize_entry("matrix", matrix)?;
+                m.serialize_entry("quaternion", quaternion)?;
                 m.serialize_entry("status", "ok")?;
             }
             Body::Error { error } => {
                 m.serialize_entry("error", error)?;
                 m.serialize_entry("id", &self.id)?;
+                m.serialize_entry("kind", &kind)?;
                 m.serialize_entry("status", "error")?;
             }
         }
@@ -267,7 +316,7 @@ trait Units {
 
 impl Units for Angle {
     fn degrees(&mut self) {
-        self.0 = self.0.to_degrees();
+        self.0 = crate::units::angle_out(self.0, true);
     }
 }
 
@@ -295,8 +344,8 @@ impl Units for Reason {
     fn degrees(&mut self) {
         let v = &mut self.0;
         if v.variable == Variable::Angle && !v.degrees {
-            v.value = v.value.to_degrees();
-            v.range = v.range.map(f64::to_degrees);
+            v.value = crate::units::angle_out(v.value, true);
+            v.range = v.range.map(|x| crate::units::angle_out(x, true));
             v.degrees = true;
         }
     }
@@ -326,13 +375,14 @@ impl Units for Body {
                 solutions,
                 degenerate,
                 dropped,
+                ..
             } => {
                 solutions.degrees();
                 degenerate.degrees();
                 dropped.degrees();
             }
             Body::Unreachable { nearest, .. } => nearest.degrees(),
-            Body::Pose { .. } | Body::Error { .. } => {}
+            Body::Pose { .. } | Body::Composed { .. } | Body::Error { .. } => {}
         }
     }
 }
@@ -359,27 +409,38 @@ fn json_text(v: &impl Serialize) -> String {
 impl<'a> Answer<'a> {
     /// An error answer.
     pub fn error(id: Option<&'a RawValue>, error: String) -> Self {
+        Self::new(id, Body::Error { error })
+    }
+
+    /// An answer in radians, with no normalization.
+    pub fn new(id: Option<&'a RawValue>, body: Body) -> Self {
         Self {
             id,
-            body: Body::Error { error },
+            body,
+            degrees: false,
+            normalized: None,
         }
     }
 
-    /// The kind of an answer with solutions (`None` for poses and errors).
-    pub fn kind(&self) -> Option<Kind> {
+    /// The `"kind"` of every answer: the decomposition's kind, `regular` for a pose or a
+    /// composed rotation (one answer, always), `invalid` for an error.
+    pub fn kind(&self) -> Kind {
         match &self.body {
-            Body::Exact { degenerate, .. } => {
-                Some(degenerate.as_ref().map_or(Kind::Regular, Degenerate::kind))
-            }
-            Body::Unreachable { .. } => Some(Kind::Unreachable),
-            Body::Pose { .. } | Body::Error { .. } => None,
+            Body::Exact { kind, .. } => *kind,
+            Body::Unreachable { .. } => Kind::Unreachable,
+            Body::Pose { .. } | Body::Composed { .. } => Kind::Regular,
+            Body::Error { .. } => Kind::Invalid,
         }
     }
 
     /// The same answer with every angle in degrees (solutions, nearest, a lock's value, the
-    /// other root of a single answer, dropped solutions and their reasons).
+    /// other root of a single answer, dropped solutions and their reasons); an answer in
+    /// degrees already (a robot's in degrees) is left as it is.
     pub fn in_degrees(mut self) -> Self {
-        self.body.degrees();
+        if !self.degrees {
+            self.body.degrees();
+            self.degrees = true;
+        }
         self
     }
 
@@ -388,11 +449,27 @@ impl<'a> Answer<'a> {
         json_text(self)
     }
 
-    /// The one-shot subcommands' table; `unit` labels the angles.
-    pub fn table(&self, unit: &str) -> String {
+    /// The one-shot subcommands' table, angles labelled `deg` or `rad`.
+    pub fn table(&self) -> String {
+        let unit = if self.degrees { "deg" } else { "rad" };
         let mut out = String::new();
         let kind = |k: Kind| format!("kind: {}\n", k.name().replace('_', " "));
+        if let Some(n) = &self.normalized {
+            out.push_str(&format!(
+                "normalized: the {} was {:e} from unit (largest entry of the projection)\n",
+                n.input, n.distance
+            ));
+        }
         match &self.body {
+            Body::Composed { matrix, quaternion } => {
+                out.push_str("matrix (3x3, row-major):\n");
+                for r in matrix {
+                    let row: Vec<String> = r.iter().map(|x| format!("{x:>14.9}")).collect();
+                    out.push_str(&format!("  {}\n", row.join(" ")));
+                }
+                let q: Vec<String> = quaternion.iter().map(|x| format!("{x:.9}")).collect();
+                out.push_str(&format!("quaternion {}\n", q.join(" ")));
+            }
             Body::Pose { pose } => {
                 out.push_str("pose (4x4, row-major):\n");
                 for r in pose {
@@ -415,8 +492,9 @@ impl<'a> Answer<'a> {
                 solutions,
                 degenerate,
                 dropped,
+                ..
             } => {
-                out.push_str(&kind(self.kind().unwrap_or_default()));
+                out.push_str(&kind(self.kind()));
                 for (i, s) in solutions.iter().enumerate() {
                     let label = format!("solution {}", i + 1);
                     out.push_str(&table_row(&label, unit, &s.angles, s.slides.as_ref()));
@@ -465,7 +543,7 @@ impl<'a> Answer<'a> {
     pub fn to_value(&self) -> Value {
         let mut v = serde_json::to_value(Answer {
             id: None,
-            body: self.body.clone(),
+            ..self.clone()
         })
         .unwrap_or(Value::Null);
         if let (Some(id), Some(o)) = (self.id, v.as_object_mut()) {
@@ -510,6 +588,7 @@ fn rotation_lock(lock: &dual_euler::GimbalLock<f64>) -> (Vec<Solution>, Option<D
 
 fn exact(solutions: Vec<Solution>, degenerate: Option<Degenerate>) -> Body {
     Body::Exact {
+        kind: degenerate.as_ref().map_or(Kind::Regular, Degenerate::kind),
         solutions,
         degenerate,
         dropped: vec![],
@@ -620,9 +699,13 @@ pub fn dual_body(g: &GeneralizedDual<f64>) -> Body {
 pub fn ik3c_body(ik: &dual_euler::three_c::Inverse<f64>) -> Body {
     let mut body = dual_body(&ik.outcome_in_range());
     if let Body::Exact {
-        solutions, dropped, ..
+        kind,
+        solutions,
+        dropped,
+        ..
     } = &mut body
     {
+        *kind = ik.kind();
         *solutions = ik.accepted().map(Solution::joints).collect();
         *dropped = ik
             .checked
@@ -666,9 +749,15 @@ pub struct Request<'a> {
     #[serde(default, deserialize_with = "present")]
     quaternion: Option<Value>,
     #[serde(default, deserialize_with = "present")]
+    scalar_first: Option<Value>,
+    #[serde(default, deserialize_with = "present")]
+    normalize: Option<Value>,
+    #[serde(default, deserialize_with = "present")]
     axes: Option<Value>,
     #[serde(default, deserialize_with = "present")]
     extrinsic: Option<Value>,
+    #[serde(default, deserialize_with = "present")]
+    angles: Option<Value>,
     #[serde(default, deserialize_with = "present")]
     lines: Option<Value>,
     #[serde(default, deserialize_with = "present")]
@@ -715,54 +804,167 @@ fn parse(line: &str) -> Result<Request<'_>, (Option<&RawValue>, String)> {
     }
 }
 
-/// The ops and their fields.
+/// The ops.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Op {
+pub enum Op {
+    /// Euler angles in one of the 24 conventions.
     Euler,
+    /// Davenport angles about three axes.
     Davenport,
+    /// Screws about three lines.
     Screw,
+    /// 3C inverse kinematics.
     Ik3c,
+    /// 3C forward kinematics.
     Fk3c,
+    /// Angles to a rotation.
+    Compose,
 }
 
-impl Op {
-    fn parse(v: Option<&Value>) -> Result<Op, String> {
-        match v {
-            None => Err("missing field `op`".into()),
-            Some(Value::String(op)) => match op.as_str() {
-                "euler" => Ok(Op::Euler),
-                "davenport" => Ok(Op::Davenport),
-                "screw" => Ok(Op::Screw),
-                "ik3c" => Ok(Op::Ik3c),
-                "fk3c" => Ok(Op::Fk3c),
-                other => Err(format!(
-                    "unknown op {other:?}: expected euler, davenport, screw, ik3c or fk3c"
-                )),
-            },
-            Some(_) => Err("field `op` must be a string".into()),
-        }
-    }
+const ROTATION: (&str, &str) = (
+    "rotation",
+    "3x3 rotation matrix, row-major (orthonormal to 1e-6, determinant +1); or `quaternion`",
+);
+const QUATERNION: (&str, &str) = (
+    "quaternion",
+    "[x, y, z, w] (SciPy's order), unit to 1e-6; [w, x, y, z] with `scalar_first`",
+);
+const SCALAR_FIRST: (&str, &str) = (
+    "scalar_first",
+    "bool, default false: quaternions are [w, x, y, z] (SciPy's from_quat(q, scalar_first=True))",
+);
+const NORMALIZE: (&str, &str) = (
+    "normalize",
+    "bool, default false: normalize the quaternion, or project the matrix onto its nearest \
+     rotation, and report how far it was (`normalized`)",
+);
+const EXTRINSIC: (&str, &str) = (
+    "extrinsic",
+    "bool, default false: R = R_n3(a3) R_n2(a2) R_n1(a1) instead of R_n1(a1) R_n2(a2) R_n3(a3)",
+);
+const AXES: (&str, &str) = ("axes", "three 3-vectors (normalized by the tool)");
+const CONVENTION: (&str, &str) = (
+    "convention",
+    "one of the 24, SciPy style (\"ZXZ\" intrinsic, \"zxz\" extrinsic)",
+);
+const ROBOT: (&str, &str) = (
+    "robot",
+    "{\"links\": [{\"alpha\", \"a\"} x3], \"base\"?, \"tool\"?, \"offsets\"?, \"limits\"?, \
+     \"degrees\"?}: its angles in and out (joints, solutions) are in its unit",
+);
 
-    fn name(self) -> &'static str {
+impl Op {
+    /// Every op, in the order the help lists them.
+    pub const ALL: [Op; 6] = [
+        Op::Euler,
+        Op::Davenport,
+        Op::Screw,
+        Op::Ik3c,
+        Op::Fk3c,
+        Op::Compose,
+    ];
+
+    /// The op's name in requests.
+    pub fn name(self) -> &'static str {
         match self {
             Op::Euler => "euler",
             Op::Davenport => "davenport",
             Op::Screw => "screw",
             Op::Ik3c => "ik3c",
             Op::Fk3c => "fk3c",
+            Op::Compose => "compose",
+        }
+    }
+
+    /// The fields the op takes besides `id` and `op`, each with what it is: the one definition
+    /// the field check and `dual-euler batch --help` read.
+    pub fn fields(self) -> &'static [(&'static str, &'static str)] {
+        match self {
+            Op::Euler => &[CONVENTION, ROTATION, QUATERNION, SCALAR_FIRST, NORMALIZE],
+            Op::Davenport => &[
+                AXES,
+                EXTRINSIC,
+                ROTATION,
+                QUATERNION,
+                SCALAR_FIRST,
+                NORMALIZE,
+            ],
+            Op::Screw => &[
+                (
+                    "lines",
+                    "three objects {\"direction\": [3], \"point\": [3]}",
+                ),
+                ("transform", "4x4 rigid motion, row-major"),
+            ],
+            Op::Ik3c => &[ROBOT, ("pose", "4x4 rigid motion, row-major")],
+            Op::Fk3c => &[
+                ROBOT,
+                (
+                    "joints",
+                    "{\"angles\": [3], \"slides\": [3]}, the angles in the robot's unit",
+                ),
+            ],
+            Op::Compose => &[
+                CONVENTION,
+                AXES,
+                EXTRINSIC,
+                (
+                    "angles",
+                    "[3], radians: the Euler angles (with `convention`) or \
+                  Davenport angles (with `axes`)",
+                ),
+                SCALAR_FIRST,
+            ],
+        }
+    }
+
+    fn parse(v: Option<&Value>) -> Result<Op, String> {
+        let names = || {
+            Op::ALL
+                .iter()
+                .map(|o| o.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        match v {
+            None => Err("missing field `op`".into()),
+            Some(Value::String(op)) => Op::ALL
+                .into_iter()
+                .find(|o| o.name() == op)
+                .ok_or_else(|| format!("unknown op {op:?}: expected one of {}", names())),
+            Some(_) => Err("field `op` must be a string".into()),
         }
     }
 }
 
+/// The list of ops and their fields, for `dual-euler batch --help` and the manual page.
+pub fn ops_help() -> String {
+    let mut out = String::from("Ops and their fields (besides \"id\" and \"op\"):\n");
+    for op in Op::ALL {
+        out.push_str(&format!("\n  \"{}\"\n", op.name()));
+        for (name, what) in op.fields() {
+            out.push_str(&format!("      {name}: {what}\n"));
+        }
+    }
+    out.push_str(
+        "\nAngles are radians, except a robot's in degrees (\"degrees\": true). Every answer has \
+         \"id\", \"kind\" and \"status\"; docs/batch-protocol.md specifies them.\n",
+    );
+    out
+}
+
 impl Request<'_> {
     /// The fields given besides `id` and `op`, by name.
-    fn given(&self) -> [(&'static str, bool); 10] {
+    fn given(&self) -> [(&'static str, bool); 13] {
         [
             ("convention", self.convention.is_some()),
             ("rotation", self.rotation.is_some()),
             ("quaternion", self.quaternion.is_some()),
+            ("scalar_first", self.scalar_first.is_some()),
+            ("normalize", self.normalize.is_some()),
             ("axes", self.axes.is_some()),
             ("extrinsic", self.extrinsic.is_some()),
+            ("angles", self.angles.is_some()),
             ("lines", self.lines.is_some()),
             ("transform", self.transform.is_some()),
             ("robot", self.robot.is_some()),
@@ -773,24 +975,18 @@ impl Request<'_> {
 
     /// Refuses a field the op does not take.
     fn check_fields(&self, op: Op) -> Result<(), String> {
-        let takes: &[&str] = match op {
-            Op::Euler => &["convention", "rotation", "quaternion"],
-            Op::Davenport => &["axes", "extrinsic", "rotation"],
-            Op::Screw => &["lines", "transform"],
-            Op::Ik3c => &["robot", "pose"],
-            Op::Fk3c => &["robot", "joints"],
-        };
+        let takes = op.fields();
         match self
             .given()
             .iter()
-            .find(|(name, given)| *given && !takes.contains(name))
+            .find(|(name, given)| *given && !takes.iter().any(|(t, _)| t == name))
         {
             Some((name, _)) => Err(format!(
                 "unknown field `{name}` for op \"{}\": it takes {}",
                 op.name(),
                 takes
                     .iter()
-                    .map(|t| format!("`{t}`"))
+                    .map(|(t, _)| format!("`{t}`"))
                     .collect::<Vec<_>>()
                     .join(", ")
             )),
@@ -803,6 +999,8 @@ impl Request<'_> {
         match op {
             Op::Euler => [self.convention.as_ref(), None],
             Op::Davenport => [self.axes.as_ref(), self.extrinsic.as_ref()],
+            Op::Compose if self.convention.is_some() => [self.convention.as_ref(), None],
+            Op::Compose => [self.axes.as_ref(), self.extrinsic.as_ref()],
             Op::Screw => [self.lines.as_ref(), None],
             Op::Ik3c | Op::Fk3c => [self.robot.as_ref(), None],
         }
@@ -921,28 +1119,52 @@ enum Solver {
     Robot(Box<ThreeC<f64>>),
 }
 
+fn flag(v: &Option<Value>, name: &str) -> Result<bool, String> {
+    match v {
+        None => Ok(false),
+        Some(Value::Bool(b)) => Ok(*b),
+        Some(_) => Err(format!("field `{name}` must be a boolean")),
+    }
+}
+
+fn davenport_solver(req: &Request) -> Result<Solver, String> {
+    let ax = axes(field(&req.axes, "axes")?)?;
+    let solver = if flag(&req.extrinsic, "extrinsic")? {
+        DavenportSolver::extrinsic(ax)
+    } else {
+        DavenportSolver::new(ax)
+    };
+    Ok(Solver::Davenport(Box::new(
+        solver.map_err(|e| core_error("axes", e))?,
+    )))
+}
+
+fn euler_solver(req: &Request) -> Result<Solver, String> {
+    let name = field(&req.convention, "convention")?
+        .as_str()
+        .ok_or("field `convention` must be a string")?;
+    Ok(Solver::Euler(
+        Convention::parse(name).map_err(|e| core_error("convention", e))?,
+    ))
+}
+
 fn build_solver(op: Op, req: &Request) -> Result<Solver, String> {
     Ok(match op {
-        Op::Euler => {
-            let name = field(&req.convention, "convention")?
-                .as_str()
-                .ok_or("field `convention` must be a string")?;
-            Solver::Euler(Convention::parse(name).map_err(|e| core_error("convention", e))?)
-        }
-        Op::Davenport => {
-            let ax = axes(field(&req.axes, "axes")?)?;
-            let extrinsic = match &req.extrinsic {
-                None => false,
-                Some(Value::Bool(b)) => *b,
-                Some(_) => return Err("field `extrinsic` must be a boolean".into()),
-            };
-            let solver = if extrinsic {
-                DavenportSolver::extrinsic(ax)
-            } else {
-                DavenportSolver::new(ax)
-            };
-            Solver::Davenport(Box::new(solver.map_err(|e| core_error("axes", e))?))
-        }
+        Op::Euler => euler_solver(req)?,
+        Op::Davenport => davenport_solver(req)?,
+        Op::Compose => match (&req.convention, &req.axes) {
+            (Some(_), None) if req.extrinsic.is_some() => {
+                return Err(
+                    "field `extrinsic` goes with `axes`; a convention says its frame by \
+                            its case (\"ZXZ\" intrinsic, \"zxz\" extrinsic)"
+                        .into(),
+                );
+            }
+            (Some(_), None) => euler_solver(req)?,
+            (None, Some(_)) => davenport_solver(req)?,
+            (Some(_), Some(_)) => return Err("give `convention` or `axes`, not both".into()),
+            (None, None) => return Err("missing field `convention` (or `axes`)".into()),
+        },
         Op::Screw => Solver::Screw(Box::new(
             GeneralizedDualSolver::new(lines(field(&req.lines, "lines")?)?)
                 .map_err(|e| core_error("lines", e))?,
@@ -951,49 +1173,163 @@ fn build_solver(op: Op, req: &Request) -> Result<Solver, String> {
     })
 }
 
+/// A request's rotation as it was given.
+enum RotationIn {
+    Matrix(Matrix3<f64>),
+    Quaternion(Quaternion<f64>),
+}
+
+const NORMALIZE_HINT: &str =
+    " (\"normalize\": true, or --normalize on the command line, normalizes it)";
+
+/// A check of a typed rotation failed: the message says how to have it normalized.
+fn rotation_error(what: &str, e: dual_euler::Error) -> String {
+    use dual_euler::Error as E;
+    let hint = match e {
+        E::NotOrthonormal { .. } | E::NotProperRotation { .. } | E::NotUnitQuaternion { .. } => {
+            NORMALIZE_HINT
+        }
+        _ => "",
+    };
+    format!("{}{hint}", core_error(what, e))
+}
+
+/// The rotation of an euler or davenport request: `rotation` or `quaternion` (in the order
+/// `scalar_first` says), normalized when `normalize` asks, with how far it was.
+fn rotation_in(req: &Request) -> Result<(RotationIn, Option<Normalized>), String> {
+    let normalize = flag(&req.normalize, "normalize")?;
+    let scalar_first = flag(&req.scalar_first, "scalar_first")?;
+    match (&req.rotation, &req.quaternion) {
+        (Some(_), None) if req.scalar_first.is_some() => {
+            Err("field `scalar_first` goes with `quaternion`, not `rotation`".into())
+        }
+        (Some(r), None) => {
+            let m = matrix3(r, "rotation")?;
+            if !normalize {
+                return Ok((RotationIn::Matrix(m), None));
+            }
+            let n = dual_euler::rotation::nearest_rotation(&m)
+                .map_err(|e| core_error("rotation", e))?;
+            let distance = dual_euler::rotation::residual(&m, n.matrix());
+            Ok((
+                RotationIn::Matrix(*n.matrix()),
+                Some(Normalized {
+                    distance,
+                    input: "rotation",
+                }),
+            ))
+        }
+        (None, Some(q)) => {
+            let v = vector::<4>(q, "quaternion")?;
+            let q = if scalar_first {
+                Quaternion::new(v[0], v[1], v[2], v[3])
+            } else {
+                Quaternion::new(v[3], v[0], v[1], v[2])
+            };
+            if !normalize {
+                return Ok((RotationIn::Quaternion(q), None));
+            }
+            let u = UnitQuaternion::try_new(q, f64::MIN_POSITIVE)
+                .ok_or("quaternion: a zero quaternion cannot be normalized")?;
+            Ok((
+                RotationIn::Quaternion(u.into_inner()),
+                Some(Normalized {
+                    distance: (q.norm() - 1.0).abs(),
+                    input: "quaternion",
+                }),
+            ))
+        }
+        (Some(_), Some(_)) => Err("give `rotation` or `quaternion`, not both".into()),
+        (None, None) => Err("missing field `rotation` (or `quaternion`)".into()),
+    }
+}
+
+/// What one request answers: the body, whether its angles are in degrees (a robot in degrees),
+/// and the input's normalization.
+struct Solved {
+    body: Body,
+    degrees: bool,
+    normalized: Option<Normalized>,
+}
+
+impl From<Body> for Solved {
+    fn from(body: Body) -> Self {
+        Solved {
+            body,
+            degrees: false,
+            normalized: None,
+        }
+    }
+}
+
 /// The single-request function: one request, its solver built, the library's answer.
-fn solve(op: Op, solver: &Solver, req: &Request) -> Result<Body, String> {
+fn solve(op: Op, solver: &Solver, req: &Request) -> Result<Solved, String> {
     match (op, solver) {
         (Op::Euler, Solver::Euler(conv)) => {
-            let result = match (&req.rotation, &req.quaternion) {
-                (Some(r), None) => conv
-                    .decompose_matrix(&matrix3(r, "rotation")?, &Default::default())
-                    .map_err(|e| core_error("rotation", e))?,
-                (None, Some(q)) => {
-                    let [w, x, y, z] = vector::<4>(q, "quaternion")?;
-                    conv.decompose_quaternion_checked(
-                        &Quaternion::new(w, x, y, z),
-                        &Default::default(),
-                    )
-                    .map_err(|e| core_error("quaternion", e))?
-                }
-                (Some(_), Some(_)) => {
-                    return Err("give `rotation` or `quaternion`, not both".into());
-                }
-                (None, None) => return Err("missing field `rotation` (or `quaternion`)".into()),
+            let (input, normalized) = rotation_in(req)?;
+            let result = match input {
+                RotationIn::Matrix(m) => conv
+                    .decompose_matrix(&m, &Default::default())
+                    .map_err(|e| rotation_error("rotation", e))?,
+                RotationIn::Quaternion(q) => conv
+                    .decompose_quaternion_checked(&q, &Default::default())
+                    .map_err(|e| rotation_error("quaternion", e))?,
             };
-            Ok(euler_body(&result))
+            Ok(Solved {
+                normalized,
+                ..euler_body(&result).into()
+            })
         }
         (Op::Davenport, Solver::Davenport(solver)) => {
-            let r = matrix3(field(&req.rotation, "rotation")?, "rotation")?;
-            let result = solver
-                .decompose_matrix(&r)
-                .map_err(|e| core_error("rotation", e))?;
-            Ok(davenport_body(&result))
+            let (input, normalized) = rotation_in(req)?;
+            let result = match input {
+                RotationIn::Matrix(m) => solver
+                    .decompose_matrix(&m)
+                    .map_err(|e| rotation_error("rotation", e))?,
+                RotationIn::Quaternion(q) => solver.decompose_quaternion(
+                    &dual_euler::rotation::check_unit_quaternion(&q, solver.tolerances())
+                        .map_err(|e| rotation_error("quaternion", e))?,
+                ),
+            };
+            Ok(Solved {
+                normalized,
+                ..davenport_body(&result).into()
+            })
+        }
+        (Op::Compose, solver) => {
+            let a = vector::<3>(field(&req.angles, "angles")?, "angles")?;
+            let (r, q) = match solver {
+                Solver::Euler(conv) => (conv.compose(a), conv.compose_quaternion(a)),
+                Solver::Davenport(solver) => {
+                    let r = solver.compose(a);
+                    (r, UnitQuaternion::from_rotation_matrix(&r))
+                }
+                _ => return Err("internal: the solver does not match the op".into()),
+            };
+            let q = q.into_inner();
+            Ok(Body::Composed {
+                matrix: core::array::from_fn(|i| core::array::from_fn(|j| r[(i, j)])),
+                quaternion: if flag(&req.scalar_first, "scalar_first")? {
+                    [q.w, q.i, q.j, q.k]
+                } else {
+                    [q.i, q.j, q.k, q.w]
+                },
+            }
+            .into())
         }
         (Op::Screw, Solver::Screw(solver)) => {
             let t = matrix4(field(&req.transform, "transform")?, "transform")?;
             let g = solver
                 .decompose_matrix(&t)
                 .map_err(|e| core_error("transform", e))?;
-            Ok(dual_body(&g))
+            Ok(dual_body(&g).into())
         }
         (Op::Ik3c, Solver::Robot(robot)) => {
             let pose = matrix4(field(&req.pose, "pose")?, "pose")?;
             let ik = robot
                 .inverse_matrix(&pose)
                 .map_err(|e| core_error("pose", e))?;
-            Ok(ik3c_body(&ik))
+            Ok(in_robot_unit(ik3c_body(&ik), robot))
         }
         (Op::Fk3c, Solver::Robot(robot)) => {
             let j = field(&req.joints, "joints")?
@@ -1004,22 +1340,38 @@ fn solve(op: Op, solver: &Solver, req: &Request) -> Result<Body, String> {
                     "joints: unknown field `{k}`, expected `angles` or `slides`"
                 ));
             }
+            let angles = vector::<3>(
+                get(j, "angles").map_err(|e| format!("joints: {e}"))?,
+                "joints.angles",
+            )?;
             let j = Joints {
-                angles: vector::<3>(
-                    get(j, "angles").map_err(|e| format!("joints: {e}"))?,
-                    "joints.angles",
-                )?,
+                angles: angles.map(|x| crate::units::angle_in(x, robot.degrees())),
                 slides: vector::<3>(
                     get(j, "slides").map_err(|e| format!("joints: {e}"))?,
                     "joints.slides",
                 )?,
             };
             let h = robot.forward(&j).to_homogeneous();
-            Ok(Body::Pose {
-                pose: core::array::from_fn(|r| core::array::from_fn(|c| h[(r, c)])),
-            })
+            Ok(in_robot_unit(
+                Body::Pose {
+                    pose: core::array::from_fn(|r| core::array::from_fn(|c| h[(r, c)])),
+                },
+                robot,
+            ))
         }
         _ => Err("internal: the solver does not match the op".into()),
+    }
+}
+
+/// A robot's answer in the robot's unit.
+fn in_robot_unit(mut body: Body, robot: &ThreeC<f64>) -> Solved {
+    if robot.degrees() {
+        body.degrees();
+    }
+    Solved {
+        body,
+        degrees: robot.degrees(),
+        normalized: None,
     }
 }
 
@@ -1050,14 +1402,18 @@ impl Answerer {
             Err((id, error)) => return Answer::error(id, error),
         };
         let id = req.id;
-        let body = match self.body(&req) {
-            Ok(b) => b,
-            Err(error) => Body::Error { error },
-        };
-        Answer { id, body }
+        match self.solved(&req) {
+            Ok(s) => Answer {
+                id,
+                body: s.body,
+                degrees: s.degrees,
+                normalized: s.normalized,
+            },
+            Err(error) => Answer::error(id, error),
+        }
     }
 
-    fn body(&mut self, req: &Request) -> Result<Body, String> {
+    fn solved(&mut self, req: &Request) -> Result<Solved, String> {
         let op = Op::parse(req.op.as_ref())?;
         req.check_fields(op)?;
         let key = req.solver_key(op);

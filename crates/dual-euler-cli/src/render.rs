@@ -85,7 +85,7 @@ fn scene(robot: &ThreeC<f64>, j: &Joints<f64>, reach: f64) -> Scene {
 fn fmt3(v: [f64; 3], degrees: bool) -> String {
     v.map(|x| {
         if degrees {
-            format!("{:.2}°", x.to_degrees())
+            format!("{:.2}°", crate::units::angle_out(x, true))
         } else {
             format!("{x:.4}")
         }

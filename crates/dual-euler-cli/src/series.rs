@@ -6,13 +6,19 @@
 //!
 //! | columns | layout |
 //! |---|---|
-//! | 5 | `t, qw, qx, qy, qz` (unit quaternion) |
-//! | 8 | `t, qw, qx, qy, qz, x, y, z` (unit quaternion, then translation) |
+//! | 5 | `t, qx, qy, qz, qw` (unit quaternion) |
+//! | 8 | `t, qx, qy, qz, qw, x, y, z` (unit quaternion, then translation) |
 //! | 10 | `t, m00, m01, m02, m10, ..., m22` (rotation matrix, row-major) |
 //! | 13 | `t, m00, m01, m02, m03, m10, ..., m23` (the 3x4 `[R | t]`, row-major) |
 //!
 //! A first row whose first cell is the name `t` (or `time`, any case) and whose cells are all
 //! names (none a number) is a header and is skipped ([`is_header`]); any other row is data.
+//! A quaternion is read by the header's names ([`Columns::from_header`]): the columns `qx`,
+//! `qy`, `qz`, `qw` (any case, in any order: `t,qw,qx,qy,qz` is read w first), the translation
+//! the other three columns in their order. Without a header it is `x, y, z, w` (SciPy's order),
+//! or `w, x, y, z` with `--scalar-first`. A header of 5 or 8 columns without those four names,
+//! or with some of them or one twice, is refused; so is `--scalar-first` against a header
+//! that names `qw` after `qx`.
 //! Blank lines and lines starting with `#` are skipped. Rotation-only targets (`--convention`,
 //! `--axes`) ignore the translation.
 //!
@@ -110,19 +116,120 @@ impl Row {
     }
 }
 
-/// A pose from one row's numbers after the time (module docs for the layouts): the 4x4
-/// homogeneous matrix, the rotation part checked only by the decomposition that takes it.
-pub fn pose(values: &[f64]) -> Result<Matrix4<f64>, String> {
+/// Where a quaternion row's numbers are (indices after the time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Columns {
+    /// No header: `x, y, z, w` then the translation, or `w, x, y, z` with `scalar_first`.
+    Positional {
+        /// `w` first.
+        scalar_first: bool,
+    },
+    /// The header's names: the indices of `x, y, z, w` and of the translation's `x, y, z`;
+    /// a quaternion row has as many numbers as the header has names after `t`.
+    Named {
+        /// Indices of `qx, qy, qz, qw`.
+        quaternion: [usize; 4],
+        /// Indices of the translation (the other three columns), with 8 columns.
+        translation: Option<[usize; 3]>,
+        /// The header's columns after `t`.
+        len: usize,
+    },
+    /// A header that names no quaternion columns (a matrix layout): a quaternion row is bad.
+    Unnamed,
+}
+
+const QUATERNION_NAMES: [&str; 4] = ["qx", "qy", "qz", "qw"];
+
+const EXPECTED: &str = "a quaternion's columns are named qx,qy,qz,qw, in any order: \
+                        t,qx,qy,qz,qw (SciPy's order), t,qw,qx,qy,qz (scalar first), and \
+                        ,x,y,z for a translation";
+
+impl Columns {
+    /// The layout a header names (`record` is a header, [`is_header`]); `scalar_first` is
+    /// `--scalar-first`, refused when the header names `qw` after `qx`.
+    pub fn from_header(record: &csv::StringRecord, scalar_first: bool) -> Result<Self, String> {
+        let names: Vec<&str> = record.iter().skip(1).map(str::trim).collect();
+        let text = record.iter().map(str::trim).collect::<Vec<_>>().join(",");
+        let at = |q: &str| -> Vec<usize> {
+            (0..names.len())
+                .filter(|&i| names[i].eq_ignore_ascii_case(q))
+                .collect()
+        };
+        let found = QUATERNION_NAMES.map(at);
+        if found.iter().all(Vec::is_empty) {
+            if names.len() == 4 || names.len() == 7 {
+                return Err(format!(
+                    "the header {text:?} has the columns of a quaternion and names none: {EXPECTED}"
+                ));
+            }
+            return Ok(Columns::Unnamed);
+        }
+        if found.iter().any(|f| f.len() != 1) || !(names.len() == 4 || names.len() == 7) {
+            return Err(format!(
+                "the header {text:?} is ambiguous: {EXPECTED} (5 or 8 columns, each name once)"
+            ));
+        }
+        let quaternion = found.map(|f| f[0]);
+        if scalar_first && quaternion[3] > quaternion[0] {
+            return Err(format!(
+                "--scalar-first says w first, and the header {text:?} names qw after qx: the \
+                 header's names say the order; drop --scalar-first"
+            ));
+        }
+        let rest: Vec<usize> = (0..names.len())
+            .filter(|i| !quaternion.contains(i))
+            .collect();
+        Ok(Columns::Named {
+            quaternion,
+            translation: (rest.len() == 3).then(|| [rest[0], rest[1], rest[2]]),
+            len: names.len(),
+        })
+    }
+
+    /// The quaternion's `[x, y, z, w]` and translation indices for a row of `n` numbers.
+    fn indices(self, n: usize) -> Result<([usize; 4], [usize; 3]), String> {
+        match self {
+            Columns::Positional {
+                scalar_first: false,
+            } => Ok(([0, 1, 2, 3], [4, 5, 6])),
+            Columns::Positional { scalar_first: true } => Ok(([1, 2, 3, 0], [4, 5, 6])),
+            Columns::Named {
+                quaternion,
+                translation,
+                len,
+            } => {
+                if n != len {
+                    return Err(format!(
+                        "{} columns, and the header names {}",
+                        n + 1,
+                        len + 1
+                    ));
+                }
+                Ok((quaternion, translation.unwrap_or([4, 5, 6])))
+            }
+            Columns::Unnamed => Err(format!(
+                "{} columns: a quaternion, and the header names no quaternion columns: {EXPECTED}",
+                n + 1
+            )),
+        }
+    }
+}
+
+/// A pose from one row's numbers after the time (module docs for the layouts), the quaternion
+/// read where `columns` says: the 4x4 homogeneous matrix, the rotation part checked only by the
+/// decomposition that takes it.
+pub fn pose(values: &[f64], columns: Columns) -> Result<Matrix4<f64>, String> {
     let mut m = Matrix4::identity();
     match values.len() {
         4 | 7 => {
-            let q = Quaternion::new(values[0], values[1], values[2], values[3]);
+            let ([x, y, z, w], t) = columns.indices(values.len())?;
+            let q = Quaternion::new(values[w], values[x], values[y], values[z]);
             let u = check_unit_quaternion(&q, &Default::default()).map_err(|e| e.to_string())?;
             m.fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(u.to_rotation_matrix().matrix());
             if values.len() == 7 {
                 for i in 0..3 {
-                    m[(i, 3)] = values[4 + i];
+                    m[(i, 3)] = values[t[i]];
                 }
             }
         }
@@ -359,7 +466,7 @@ fn cell(x: f64) -> String {
 /// One output record; angles in degrees when `degrees`. A row without values has empty cells
 /// (and an empty time when the time was not a number).
 pub fn record(row: &Row, degrees: bool) -> Vec<String> {
-    let angle = |a: f64| if degrees { a.to_degrees() } else { a };
+    let angle = |a: f64| crate::units::angle_out(a, degrees);
     let value = |x: f64| {
         if row.kind.has_values() {
             cell(x)

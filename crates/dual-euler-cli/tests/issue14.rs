@@ -75,8 +75,8 @@ fn close(got: &[f64], want: &[f64], tol: f64) -> bool {
     got.len() == want.len() && got.iter().zip(want).all(|(g, w)| (g - w).abs() < tol)
 }
 
-/// An accepted angle is reported where the limit put it, by `ik3c` (in degrees) and `batch`
-/// (in radians): the tool no longer wraps angles after the library's check.
+/// An accepted angle is reported where the limit put it, by `ik3c` and `batch` (in degrees, the
+/// robot's unit since issue 27): the tool no longer wraps angles after the library's check.
 #[test]
 fn accepted_angles_are_reported_inside_their_limits() {
     for (lo, hi, want) in [
@@ -98,7 +98,7 @@ fn accepted_angles_are_reported_inside_their_limits() {
         assert!(close(&got, &want, 1e-3), "[{lo}, {hi}]: {got:?} {ans}");
         let req = json!({"id": 1, "op": "ik3c", "robot": robot, "pose": pose_rows(E)});
         let ans = &batch(&format!("{req}\n{req}\n"))[1];
-        let got: Vec<f64> = theta1s(ans).iter().map(|x| x.to_degrees()).collect();
+        let got = theta1s(ans);
         assert!(close(&got, &want, 1e-3), "batch [{lo}, {hi}]: {got:?}");
         // The table too.
         let table = stdout(bin().args([
@@ -176,7 +176,7 @@ fn a_lock_family_is_kept_by_a_slide_limit_it_can_meet() {
     }
 }
 
-/// Drop reasons are in degrees for a `degrees = true` robot and under `--degrees`.
+/// Drop reasons are in the robot's units: degrees for a `degrees = true` robot, radians otherwise.
 #[test]
 fn drop_reasons_are_in_the_robots_units_and_in_degrees_under_degrees() {
     let (path, robot) = paper_robot("reason.json", theta1_limit(0.0, 100.0));
@@ -187,7 +187,7 @@ fn drop_reasons_are_in_the_robots_units_and_in_degrees_under_degrees() {
         reason.contains("136.8") && reason.contains("100"),
         "{reason}"
     );
-    // A robot in radians, asked for degrees.
+    // A robot in radians (answered in radians; asking it for degrees is refused since issue 27).
     let mut radians = robot.clone();
     radians["degrees"] = json!(false);
     radians["links"] = json!([
@@ -202,11 +202,13 @@ fn drop_reasons_are_in_the_robots_units_and_in_degrees_under_degrees() {
         rad_path.to_str().unwrap(),
         "--pose",
         E,
-        "--degrees",
         "--json",
     ]);
     let reason = ans["dropped"][0]["reason"].as_str().unwrap();
-    assert!(reason.contains("136.8"), "{reason}");
+    assert!(
+        reason.contains("2.388") && !reason.contains("deg"),
+        "{reason}"
+    );
     let table = stdout(bin().args([
         "ik3c",
         "--robot",

@@ -63,8 +63,8 @@ fn layout(m: &Matrix4<f64>, columns: usize) -> Vec<f64> {
     let q = UnitQuaternion::from_matrix(&r);
     let t = [m[(0, 3)], m[(1, 3)], m[(2, 3)]];
     match columns {
-        5 => vec![q.w, q.i, q.j, q.k],
-        8 => vec![q.w, q.i, q.j, q.k, t[0], t[1], t[2]],
+        5 => vec![q.i, q.j, q.k, q.w],
+        8 => vec![q.i, q.j, q.k, q.w, t[0], t[1], t[2]],
         10 => (0..9).map(|k| r[(k / 3, k % 3)]).collect(),
         13 => (0..12).map(|k| m[(k / 4, k % 4)]).collect(),
         _ => unreachable!(),
@@ -83,8 +83,13 @@ fn euler_series_round_trips_in_every_layout() {
     // Angles that run past pi (a1, a3) and through zero (a2): unwrapped output must follow.
     let truth = |t: f64| [0.3 + 4.0 * t, 0.4 - t, 1.0 - 5.0 * t];
     for columns in [5, 8, 10, 13] {
-        let mut csv =
-            String::from("# a comment line\ntime,c1,c2,c3,c4,c5,c6,c7,c8,c9,c10,c11,c12\n");
+        // A header names a quaternion's columns (issue 27); a matrix's names are free.
+        let names = match columns {
+            5 => "qx,qy,qz,qw",
+            8 => "qx,qy,qz,qw,x,y,z",
+            _ => "c1,c2,c3,c4,c5,c6,c7,c8,c9,c10,c11,c12",
+        };
+        let mut csv = format!("# a comment line\ntime,{names}\n");
         for k in 0..200 {
             let t = f64::from(k) / 199.0;
             let m = homogeneous(zxz.compose(truth(t)).matrix());
@@ -267,13 +272,20 @@ fn robot_series_follows_the_joints() {
         csv += &csv_row(t, &layout(&m, 8));
         csv.push('\n');
     }
-    let (_, rows) = run_series(&["--robot", ROBOT, "--start", "0.5,-1,2.5,10,0,40"], &csv);
+    // The paper's robot says `degrees = true`: --start and the angles are in degrees.
+    let start = format!(
+        "{},{},{},10,0,40",
+        0.5f64.to_degrees(),
+        (-1f64).to_degrees(),
+        2.5f64.to_degrees()
+    );
+    let (_, rows) = run_series(&["--robot", ROBOT, "--start", &start], &csv);
     assert_eq!(rows.len(), 101);
     for (k, row) in rows.iter().enumerate() {
         let want = truth(f64::from(k as u32) / 100.0);
         for i in 0..3 {
             assert!(
-                (num(&row[1 + i]) - want.angles[i]).abs() < 1e-9,
+                (num(&row[1 + i]).to_radians() - want.angles[i]).abs() < 1e-9,
                 "row {k}: {row:?}"
             );
             assert!(

@@ -11,7 +11,7 @@ pub struct RotationInput {
     /// Rotation matrix, 9 numbers row-major, comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     pub matrix: Option<String>,
-    /// Unit quaternion "w,x,y,z".
+    /// Unit quaternion "x,y,z,w" (SciPy's order; "w,x,y,z" with --scalar-first).
     #[arg(long, allow_hyphen_values = true)]
     pub quaternion: Option<String>,
     /// Axis and angle "x,y,z,angle".
@@ -19,10 +19,23 @@ pub struct RotationInput {
     pub axis_angle: Option<String>,
 }
 
+/// How the rotation is read.
+#[derive(Args)]
+pub struct RotationOptions {
+    /// The quaternion is "w,x,y,z" (SciPy's `from_quat(q, scalar_first=True)`).
+    #[arg(long)]
+    pub scalar_first: bool,
+    /// Accept a quaternion that is not unit (normalized) or a matrix that is not a rotation
+    /// (projected onto the nearest rotation, the SVD polar factor), and report how far it was.
+    #[arg(long)]
+    pub normalize: bool,
+}
+
 /// How a one-shot answer is printed.
 #[derive(Args)]
 pub struct Output {
-    /// Angles in degrees, in and out (robot files say their own unit).
+    /// Angles in degrees, in and out. A robot's angles are in its file's unit (`degrees = true`
+    /// or radians) with or without this flag; with a robot in radians it is refused.
     #[arg(long)]
     pub degrees: bool,
     /// Print the protocol's JSON answer instead of a table.
@@ -62,34 +75,60 @@ fn matrix_rows(m: &nalgebra::Rotation3<f64>) -> Value {
     )
 }
 
-/// The rotation's request field: the matrix as given, or converted (checked) by nalgebra; a
-/// quaternion is passed on as one when the op takes it.
-pub fn rotation_field(
+/// Angles as typed, in radians (the one input conversion, [`dual_euler_cli::units`]).
+pub fn angles_in(v: &mut [f64], degrees: bool) {
+    v.iter_mut()
+        .for_each(|x| *x = dual_euler_cli::units::angle_in(*x, degrees));
+}
+
+/// Adds the rotation's request fields: the matrix or the quaternion as given (the protocol
+/// checks them, in the order `scalar_first` says, normalized when asked), or the axis-angle's
+/// matrix.
+pub fn rotation_fields(
+    req: &mut Value,
     r: &RotationInput,
+    o: &RotationOptions,
     degrees: bool,
-    quaternion_ok: bool,
-) -> Result<(&'static str, Value), String> {
+) -> Result<(), String> {
+    if o.scalar_first && r.quaternion.is_none() {
+        return Err("--scalar-first goes with --quaternion".into());
+    }
+    if o.normalize {
+        req["normalize"] = json!(true);
+    }
     if let Some(m) = &r.matrix {
-        return Ok(("rotation", rows(&numbers(m, 9, "--matrix")?, 3)));
-    }
-    if let Some(q) = &r.quaternion {
-        let q = numbers(q, 4, "--quaternion")?;
-        if quaternion_ok {
-            return Ok(("quaternion", json!(q)));
+        req["rotation"] = rows(&numbers(m, 9, "--matrix")?, 3);
+    } else if let Some(q) = &r.quaternion {
+        req["quaternion"] = json!(numbers(q, 4, "--quaternion")?);
+        if o.scalar_first {
+            req["scalar_first"] = json!(true);
         }
-        let q = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
-        let u = dual_euler::rotation::check_unit_quaternion(&q, &Default::default())
-            .map_err(|e| format!("--quaternion: {e}"))?;
-        return Ok(("rotation", matrix_rows(&u.to_rotation_matrix())));
+    } else {
+        let mut aa = numbers(r.axis_angle.as_deref().unwrap_or(""), 4, "--axis-angle")?;
+        angles_in(&mut aa[3..], degrees);
+        let axis = dual_euler::rotation::unit_axis(&nalgebra::Vector3::new(aa[0], aa[1], aa[2]), 0)
+            .map_err(|e| format!("--axis-angle: {e}"))?;
+        req["rotation"] = matrix_rows(&nalgebra::Rotation3::from_axis_angle(&axis, aa[3]));
     }
-    let aa = numbers(r.axis_angle.as_deref().unwrap_or(""), 4, "--axis-angle")?;
-    let axis = dual_euler::rotation::unit_axis(&nalgebra::Vector3::new(aa[0], aa[1], aa[2]), 0)
-        .map_err(|e| format!("--axis-angle: {e}"))?;
-    let angle = if degrees { aa[3].to_radians() } else { aa[3] };
-    Ok((
-        "rotation",
-        matrix_rows(&nalgebra::Rotation3::from_axis_angle(&axis, angle)),
-    ))
+    Ok(())
+}
+
+/// The unit of a robot file's angles, checked against `--degrees`
+/// ([`dual_euler_cli::units::robot_degrees`]).
+pub fn robot_degrees(
+    path: &std::path::Path,
+    file_degrees: bool,
+    flag: bool,
+) -> Result<bool, String> {
+    dual_euler_cli::units::robot_degrees(file_degrees, flag, &format!("--robot {}", path.display()))
+}
+
+/// A robot file's `degrees` (false when absent; its type is checked when it is built).
+pub fn file_degrees(robot: &Value) -> bool {
+    robot
+        .get("degrees")
+        .and_then(Value::as_bool)
+        .unwrap_or(false)
 }
 
 /// A robot file (TOML, or JSON by extension) as the protocol's JSON.
@@ -182,7 +221,8 @@ pub fn parse_lines(lines: &[String]) -> Result<[dual_euler::screw::Line<f64>; 3]
 }
 
 /// Answers a one-shot request through the protocol and prints it: the JSON answer, or the
-/// table; angles in degrees when asked. An error answer is the command's error.
+/// table; angles in degrees when asked (a robot's answer is in its unit already). An error
+/// answer is the command's error; a refused typed rotation names `--normalize`.
 pub fn print_answer(request: Value, out: &Output) -> Result<(), String> {
     let text = request.to_string();
     let mut answer = dual_euler_cli::protocol::answer(&text);
@@ -195,7 +235,7 @@ pub fn print_answer(request: Value, out: &Output) -> Result<(), String> {
     if out.json {
         println!("{}", answer.to_json());
     } else {
-        print!("{}", answer.table(if out.degrees { "deg" } else { "rad" }));
+        print!("{}", answer.table());
     }
     Ok(())
 }

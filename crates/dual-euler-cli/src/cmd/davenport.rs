@@ -1,6 +1,8 @@
 //! `dual-euler davenport`: generalized (Davenport) Euler angles about three axes.
 
-use super::args::{Output, RotationInput, axes_parts, print_answer, rotation_field};
+use super::args::{
+    Output, RotationInput, RotationOptions, axes_parts, print_answer, rotation_fields,
+};
 use serde_json::json;
 
 /// Generalized (Davenport) Euler angles about three axes.
@@ -15,13 +17,14 @@ pub struct Args {
     #[command(flatten)]
     rotation: RotationInput,
     #[command(flatten)]
+    options: RotationOptions,
+    #[command(flatten)]
     out: Output,
 }
 
 pub fn run(a: &Args) -> Result<(), String> {
     let axes = axes_parts(&a.axes)?;
-    let (key, rotation) = rotation_field(&a.rotation, a.out.degrees, false)?;
     let mut req = json!({"op": "davenport", "axes": axes, "extrinsic": a.extrinsic});
-    req[key] = rotation;
+    rotation_fields(&mut req, &a.rotation, &a.options, a.out.degrees)?;
     print_answer(req, &a.out)
 }

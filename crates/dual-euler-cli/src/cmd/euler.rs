@@ -1,6 +1,6 @@
 //! `dual-euler euler`: Euler angles in one of the 24 conventions.
 
-use super::args::{Output, RotationInput, print_answer, rotation_field};
+use super::args::{Output, RotationInput, RotationOptions, print_answer, rotation_fields};
 use serde_json::json;
 
 /// Euler angles in one of the 24 conventions ("ZXZ" intrinsic, "zxz" extrinsic).
@@ -12,12 +12,13 @@ pub struct Args {
     #[command(flatten)]
     rotation: RotationInput,
     #[command(flatten)]
+    options: RotationOptions,
+    #[command(flatten)]
     out: Output,
 }
 
 pub fn run(a: &Args) -> Result<(), String> {
-    let (key, rotation) = rotation_field(&a.rotation, a.out.degrees, true)?;
     let mut req = json!({"op": "euler", "convention": a.convention});
-    req[key] = rotation;
+    rotation_fields(&mut req, &a.rotation, &a.options, a.out.degrees)?;
     print_answer(req, &a.out)
 }

@@ -1,6 +1,6 @@
 //! `dual-euler ik3c`: inverse kinematics of a 3C robot.
 
-use super::args::{Output, numbers, print_answer, read_robot, rows};
+use super::args::{Output, file_degrees, numbers, print_answer, read_robot, robot_degrees, rows};
 use serde_json::json;
 
 /// Inverse kinematics of a 3C robot: every solution.
@@ -17,7 +17,9 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> Result<(), String> {
+    // The answer is in the robot's unit.
     let robot = read_robot(&a.robot)?;
+    robot_degrees(&a.robot, file_degrees(&robot), a.out.degrees)?;
     let pose = rows(&numbers(&a.pose, 16, "--pose")?, 4);
     print_answer(json!({"op": "ik3c", "robot": robot, "pose": pose}), &a.out)
 }

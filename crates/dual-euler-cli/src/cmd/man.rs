@@ -17,6 +17,9 @@ pub struct Args {
 
 /// Prints the top-level page, or writes every page into `dir`.
 pub fn run(cmd: clap::Command, dir: Option<&Path>) -> std::io::Result<()> {
+    // The top-level page lists the batch protocol's ops too (dual-euler-batch(1) has them from
+    // `batch --help`): the protocol's one definition of them.
+    let cmd = cmd.after_long_help(dual_euler_cli::protocol::ops_help());
     match dir {
         Some(dir) => {
             std::fs::create_dir_all(dir)?;

@@ -3,6 +3,7 @@
 pub mod args;
 pub mod batch;
 pub mod completions;
+pub mod compose;
 pub mod davenport;
 pub mod euler;
 pub mod fk3c;

@@ -5,13 +5,14 @@ use dual_euler::DavenportSolver;
 use dual_euler::rotation::residual;
 use dual_euler::screw::{check_rigid, motion_residual};
 use dual_euler::three_c::RobotDescription;
+use dual_euler_cli::units::{angle_in, angle_out};
 use nalgebra::{Matrix4, Rotation3, Unit, Vector3};
 
 // The library crate's `examples/paper_3c.toml`, through a link that `cargo package` resolves.
 const ROBOT: &str = include_str!("../../paper_3c.toml");
 
 pub fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let d = f64::to_radians;
+    let d = |x: f64| angle_in(x, true);
     let n1 = Vector3::new(
         d(80.).cos() * d(45.).cos(),
         d(80.).cos() * d(45.).sin(),
@@ -39,7 +40,7 @@ pub fn run() -> Result<(), Box<dyn std::error::Error>> {
         "set", "a1, a2, a3 (deg)", "paper (reversed back)", "residual"
     );
     for (k, set) in result.sets().iter().enumerate() {
-        let g = set.map(f64::to_degrees);
+        let g = set.map(|x| angle_out(x, true));
         let p = printed[k];
         let res = residual(solver.compose(*set).matrix(), r.matrix());
         println!(
@@ -83,7 +84,7 @@ pub fn run() -> Result<(), Box<dyn std::error::Error>> {
     for (k, j) in sols.iter().enumerate() {
         let (pa, pd) = printed[k.min(1)];
         let res = motion_residual(&robot.forward(j), &pose);
-        let t = j.angles.map(f64::to_degrees);
+        let t = j.angles.map(|x| angle_out(x, true));
         println!(
             "  {:<4} {:>10.4}{:>10.4}{:>10.4}   {:>10.4}{:>10.4}{:>10.4}   {:>9.1e}",
             k + 1,

@@ -1,7 +1,7 @@
 //! `dual-euler render`: a 3C robot drawn in every inverse-kinematics configuration of a pose (or
 //! in one configuration), as SVG.
 
-use super::args::{build_robot, numbers};
+use super::args::{angles_in, build_robot, numbers, robot_degrees};
 use dual_euler::Kind;
 use dual_euler::generalized_dual::GeneralizedDual;
 use dual_euler::three_c::{Checked, Joints};
@@ -17,27 +17,28 @@ pub struct Args {
     /// The pose, 16 numbers of the 4x4 matrix, row-major, comma-separated.
     #[arg(long, allow_hyphen_values = true, required_unless_present = "joints")]
     pose: Option<String>,
-    /// One configuration instead: "t1,t2,t3;d1,d2,d3".
+    /// One configuration instead: "t1,t2,t3;d1,d2,d3", angles in the robot file's unit.
     #[arg(long, allow_hyphen_values = true, conflicts_with = "pose")]
     joints: Option<String>,
     /// The SVG file to write.
     #[arg(long)]
     output: std::path::PathBuf,
-    /// Joint angles in degrees (input and labels); robot files say their own unit.
+    /// Joint angles in degrees (input and labels): a robot's angles are in its file's unit
+    /// (`degrees = true` or radians) with or without this flag; with a robot in radians it is
+    /// refused.
     #[arg(long)]
     degrees: bool,
 }
 
 pub fn run(a: &Args) -> Result<(), String> {
     let r = build_robot(&a.robot)?;
+    let degrees = robot_degrees(&a.robot, r.degrees(), a.degrees)?;
     let figures = if let Some(j) = &a.joints {
         let Some((angles, slides)) = j.split_once(';') else {
             return Err("--joints: expected \"t1,t2,t3;d1,d2,d3\"".into());
         };
         let mut angles = numbers(angles, 3, "--joints angles")?;
-        if a.degrees {
-            angles.iter_mut().for_each(|x| *x = x.to_radians());
-        }
+        angles_in(&mut angles, degrees);
         let slides = numbers(slides, 3, "--joints slides")?;
         vec![Figure {
             joints: Joints {
@@ -96,5 +97,5 @@ pub fn run(a: &Args) -> Result<(), String> {
                 .collect(),
         }
     };
-    robot_svg(&r, &figures, &a.output, a.degrees)
+    robot_svg(&r, &figures, &a.output, degrees)
 }

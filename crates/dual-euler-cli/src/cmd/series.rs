@@ -2,16 +2,20 @@
 //! Rows are treated as `batch` treats lines: a bad row gets its own output row (kind `invalid`)
 //! and its message on standard error, and the run goes on.
 
-use super::args::{build_robot, numbers, parse_axes, parse_lines};
-use dual_euler_cli::series::{Follower, Row, Target, header, is_header, pose, record};
+use super::args::{angles_in, build_robot, numbers, parse_axes, parse_lines, robot_degrees};
+use dual_euler_cli::series::{Columns, Follower, Row, Target, header, is_header, pose, record};
 use std::io::{BufWriter, IsTerminal};
 
 /// Decompose a CSV of poses frame by frame, following the solution without jumps.
 ///
-/// Input columns: `t,qw,qx,qy,qz` or `t,qw,qx,qy,qz,x,y,z` (quaternion, translation),
-/// `t` and a row-major 3x3 matrix (10 columns) or 3x4 `[R|t]` (13 columns). Output columns:
+/// Input columns: `t,qx,qy,qz,qw` or `t,qx,qy,qz,qw,x,y,z` (quaternion, translation),
+/// `t` and a row-major 3x3 matrix (10 columns) or 3x4 `[R|t]` (13 columns). A header row
+/// (`t,...`) names the quaternion's columns `qx,qy,qz,qw` in any order (`t,qw,qx,qy,qz` is read
+/// w first); without one the quaternion is `x,y,z,w` (SciPy's order) or with --scalar-first
+/// `w,x,y,z`. A 5- or 8-column header without those names is an error. Output columns:
 /// `t,a1,a2,a3[,d1,d2,d3],kind,residual`; a bad row gets kind `invalid` (its message on
-/// standard error) and the run goes on.
+/// standard error) and the run goes on. With --robot, angles (output, --start, --plot) are in
+/// the robot file's unit.
 #[derive(clap::Args)]
 pub struct Args {
     /// Standard Euler angles in this convention.
@@ -46,9 +50,13 @@ pub struct Args {
     /// Also draw angles and slides against time into this SVG file.
     #[arg(long)]
     plot: Option<std::path::PathBuf>,
-    /// Angles in degrees (output and --start).
+    /// Angles in degrees (output and --start). With --robot, its file's unit governs (this
+    /// flag is refused for a robot in radians).
     #[arg(long)]
     degrees: bool,
+    /// Quaternion columns without a header are "w,x,y,z" (a header's names govern).
+    #[arg(long)]
+    scalar_first: bool,
 }
 
 fn target(a: &Args) -> Result<Target, String> {
@@ -83,14 +91,19 @@ fn is_broken_pipe(e: &csv::Error) -> bool {
 pub fn run(a: &Args) -> Result<(), String> {
     let target = target(a)?;
     let slides = target.has_slides();
+    let degrees = match (&target, &a.robot) {
+        (Target::Robot(r), Some(path)) => robot_degrees(path, r.degrees(), a.degrees)?,
+        _ => a.degrees,
+    };
+    let mut columns = Columns::Positional {
+        scalar_first: a.scalar_first,
+    };
     let start = match &a.start {
         None => None,
         Some(s) => {
             let n = if slides { 6 } else { 3 };
             let mut v = numbers(s, n, "--start")?;
-            if a.degrees {
-                v[..3].iter_mut().for_each(|x| *x = x.to_radians());
-            }
+            angles_in(&mut v[..3], degrees);
             Some(v)
         }
     };
@@ -150,7 +163,7 @@ pub fn run(a: &Args) -> Result<(), String> {
                     e.position().map_or(line, |p| p.line())
                 );
                 if let Err(e) =
-                    csv_out.write_record(record(&Row::invalid(f64::NAN, slides), a.degrees))
+                    csv_out.write_record(record(&Row::invalid(f64::NAN, slides), degrees))
                 {
                     return if is_broken_pipe(&e) {
                         Ok(())
@@ -164,13 +177,15 @@ pub fn run(a: &Args) -> Result<(), String> {
         line = record_buf.position().map_or(line + 1, |p| p.line());
         progress.set_position(record_buf.position().map_or(0, |p| p.byte()));
         if std::mem::take(&mut first) && is_header(&record_buf) {
+            columns = Columns::from_header(&record_buf, a.scalar_first)
+                .map_err(|e| format!("--input line {line}: {e}"))?;
             continue;
         }
-        let row = frame(&mut follower, &record_buf, slides).unwrap_or_else(|(t, e)| {
+        let row = frame(&mut follower, &record_buf, columns).unwrap_or_else(|(t, e)| {
             eprintln!("--input line {line}: {e}");
             Row::invalid(t, slides)
         });
-        match csv_out.write_record(record(&row, a.degrees)) {
+        match csv_out.write_record(record(&row, degrees)) {
             Ok(()) => {}
             Err(e) if is_broken_pipe(&e) => return Ok(()),
             Err(e) => return Err(format!("series: {e}")),
@@ -185,7 +200,7 @@ pub fn run(a: &Args) -> Result<(), String> {
     }
     progress.finish_and_clear();
     if let (Some(path), Some(p)) = (&a.plot, plot) {
-        dual_euler_cli::plot::series_svg(&p, path, a.degrees)?;
+        dual_euler_cli::plot::series_svg(&p, path, degrees)?;
     }
     Ok(())
 }
@@ -194,7 +209,7 @@ pub fn run(a: &Args) -> Result<(), String> {
 fn frame(
     follower: &mut Follower,
     record: &csv::StringRecord,
-    _slides: bool,
+    columns: Columns,
 ) -> Result<Row, (f64, String)> {
     let t = record
         .get(0)
@@ -208,6 +223,6 @@ fn frame(
     if let Some(x) = values[1..].iter().find(|x| !x.is_finite()) {
         return Err((t, format!("{x} is not a finite number")));
     }
-    let m = pose(&values[1..]).map_err(|e| (t, e))?;
+    let m = pose(&values[1..], columns).map_err(|e| (t, e))?;
     follower.next(values[0], &m).map_err(|e| (t, e))
 }
