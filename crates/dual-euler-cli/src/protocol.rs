@@ -455,10 +455,17 @@ impl<'a> Answer<'a> {
         let mut out = String::new();
         let kind = |k: Kind| format!("kind: {}\n", k.name().replace('_', " "));
         if let Some(n) = &self.normalized {
-            out.push_str(&format!(
-                "normalized: the {} was {:e} from unit (largest entry of the projection)\n",
-                n.input, n.distance
-            ));
+            out.push_str(&match n.input {
+                "quaternion" => format!(
+                    "normalized: the quaternion was {:e} from a unit quaternion (|norm - 1|)\n",
+                    n.distance
+                ),
+                _ => format!(
+                    "normalized: the matrix was {:e} from its nearest rotation (largest entry \
+                     of M - R)\n",
+                    n.distance
+                ),
+            });
         }
         match &self.body {
             Body::Composed { matrix, quaternion } => {
@@ -913,7 +920,11 @@ impl Op {
                     "[3], radians: the Euler angles (with `convention`) or \
                   Davenport angles (with `axes`)",
                 ),
-                SCALAR_FIRST,
+                (
+                    "scalar_first",
+                    "bool, default false: the answer's quaternion is [w, x, y, z] (SciPy's \
+                     as_quat(scalar_first=True)); [x, y, z, w] otherwise",
+                ),
             ],
         }
     }
