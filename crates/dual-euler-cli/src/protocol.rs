@@ -7,9 +7,9 @@
 //! in the joint range a limit sets).
 //!
 //! [`Answerer`] is the batch path: a cache of the last solver, keyed by the request's solver
-//! fields (`convention`; `axes` and `extrinsic`; `lines`; `robot`), in front of the one
-//! single-request function, so consecutive requests with the same solver build it once and every
-//! answer goes through the same serializer.
+//! fields (`convention`; `axes` and `extrinsic`; compose's three; `lines`; `robot`), in front
+//! of the one single-request function, so consecutive requests with the same solver build it
+//! once and every answer goes through the same serializer.
 
 use dual_euler::davenport::Davenport;
 use dual_euler::euler::EulerAngles;
@@ -1006,14 +1006,18 @@ impl Request<'_> {
     }
 
     /// The fields that build the op's solver: the cache key.
-    fn solver_key(&self, op: Op) -> [Option<&Value>; 2] {
+    fn solver_key(&self, op: Op) -> [Option<&Value>; 3] {
         match op {
-            Op::Euler => [self.convention.as_ref(), None],
-            Op::Davenport => [self.axes.as_ref(), self.extrinsic.as_ref()],
-            Op::Compose if self.convention.is_some() => [self.convention.as_ref(), None],
-            Op::Compose => [self.axes.as_ref(), self.extrinsic.as_ref()],
-            Op::Screw => [self.lines.as_ref(), None],
-            Op::Ik3c | Op::Fk3c => [self.robot.as_ref(), None],
+            Op::Euler => [self.convention.as_ref(), None, None],
+            Op::Davenport => [self.axes.as_ref(), self.extrinsic.as_ref(), None],
+            // Every field that decides which solver (or which error) compose builds.
+            Op::Compose => [
+                self.convention.as_ref(),
+                self.axes.as_ref(),
+                self.extrinsic.as_ref(),
+            ],
+            Op::Screw => [self.lines.as_ref(), None, None],
+            Op::Ik3c | Op::Fk3c => [self.robot.as_ref(), None, None],
         }
     }
 }
@@ -1389,7 +1393,7 @@ fn in_robot_unit(mut body: Body, robot: &ThreeC<f64>) -> Solved {
 /// The cached solver: the op, its solver fields, and the solver they built (or why not).
 struct Cached {
     op: Op,
-    key: [Option<Value>; 2],
+    key: [Option<Value>; 3],
     solver: Result<Solver, String>,
 }
 

@@ -632,6 +632,21 @@ fn compose_gives_the_matrix_and_quaternion_of_angles() {
     ] {
         assert_eq!(request(bad.clone())["status"], "error", "{bad}");
     }
+    // In a block (the solver cached), every answer is the one the line gets alone: a compose
+    // refused for giving both a convention and axes does not answer the next one.
+    let lines = [
+        json!({"op": "compose", "convention": "ZXZ", "axes": [[0,0,1],[1,0,0],[0,0,1]], "angles": a})
+            .to_string(),
+        json!({"op": "compose", "convention": "ZXZ", "angles": a}).to_string(),
+        json!({"op": "compose", "convention": "ZXZ", "extrinsic": false, "angles": a}).to_string(),
+        json!({"op": "compose", "convention": "ZXZ", "angles": a}).to_string(),
+    ];
+    let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
+    let block = dual_euler_cli::protocol::answer_lines(&lines);
+    for (l, b) in lines.iter().zip(&block) {
+        assert_eq!(b, &dual_euler_cli::protocol::answer_line(l), "{l}");
+    }
+    assert_eq!(block[1]["status"], "ok");
     bin()
         .args(["compose", "--angles", "1,2,3"])
         .assert()
