@@ -845,6 +845,11 @@ const NORMALIZE: (&str, &str) = (
     "bool, default false: normalize the quaternion, or project the matrix onto its nearest \
      rotation, and report how far it was (`normalized`)",
 );
+const NORMALIZE_BLOCK: (&str, &str) = (
+    "normalize",
+    "bool, default false: project the rotation block onto its nearest rotation, and report how \
+     far it was (`normalized`)",
+);
 const EXTRINSIC: (&str, &str) = (
     "extrinsic",
     "bool, default false: R = R_n3(a3) R_n2(a2) R_n1(a1) instead of R_n1(a1) R_n2(a2) R_n3(a3)",
@@ -902,8 +907,13 @@ impl Op {
                     "three objects {\"direction\": [3], \"point\": [3]}",
                 ),
                 ("transform", "4x4 rigid motion, row-major"),
+                NORMALIZE_BLOCK,
             ],
-            Op::Ik3c => &[ROBOT, ("pose", "4x4 rigid motion, row-major")],
+            Op::Ik3c => &[
+                ROBOT,
+                ("pose", "4x4 rigid motion, row-major"),
+                NORMALIZE_BLOCK,
+            ],
             Op::Fk3c => &[
                 ROBOT,
                 (
@@ -1259,6 +1269,29 @@ fn rotation_in(req: &Request) -> Result<(RotationIn, Option<Normalized>), String
     }
 }
 
+/// A request's 4x4 rigid motion, its rotation block replaced by the nearest rotation when
+/// `normalize` asks, with how far it was.
+fn rigid_in(
+    req: &Request,
+    v: &Option<Value>,
+    name: &str,
+) -> Result<(Matrix4<f64>, Option<Normalized>), String> {
+    let mut t = matrix4(field(v, name)?, name)?;
+    if !flag(&req.normalize, "normalize")? {
+        return Ok((t, None));
+    }
+    let block = t.fixed_view::<3, 3>(0, 0).into_owned();
+    let n = dual_euler::rotation::nearest_rotation(&block).map_err(|e| core_error(name, e))?;
+    t.fixed_view_mut::<3, 3>(0, 0).copy_from(n.matrix());
+    Ok((
+        t,
+        Some(Normalized {
+            distance: dual_euler::rotation::residual(&block, n.matrix()),
+            input: "rotation",
+        }),
+    ))
+}
+
 /// What one request answers: the body, whether its angles are in degrees (a robot in degrees),
 /// and the input's normalization.
 struct Solved {
@@ -1333,18 +1366,24 @@ fn solve(op: Op, solver: &Solver, req: &Request) -> Result<Solved, String> {
             .into())
         }
         (Op::Screw, Solver::Screw(solver)) => {
-            let t = matrix4(field(&req.transform, "transform")?, "transform")?;
+            let (t, normalized) = rigid_in(req, &req.transform, "transform")?;
             let g = solver
                 .decompose_matrix(&t)
-                .map_err(|e| core_error("transform", e))?;
-            Ok(dual_body(&g).into())
+                .map_err(|e| rotation_error("transform", e))?;
+            Ok(Solved {
+                normalized,
+                ..dual_body(&g).into()
+            })
         }
         (Op::Ik3c, Solver::Robot(robot)) => {
-            let pose = matrix4(field(&req.pose, "pose")?, "pose")?;
+            let (pose, normalized) = rigid_in(req, &req.pose, "pose")?;
             let ik = robot
                 .inverse_matrix(&pose)
-                .map_err(|e| core_error("pose", e))?;
-            Ok(in_robot_unit(ik3c_body(&ik), robot))
+                .map_err(|e| rotation_error("pose", e))?;
+            Ok(Solved {
+                normalized,
+                ..in_robot_unit(ik3c_body(&ik), robot)
+            })
         }
         (Op::Fk3c, Solver::Robot(robot)) => {
             let j = field(&req.joints, "joints")?

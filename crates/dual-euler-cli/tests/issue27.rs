@@ -524,6 +524,43 @@ fn typed_matrices_are_refused_naming_normalize_and_projected_on_request() {
     }
 }
 
+/// A pose typed to four decimals: the rotation block projected for ik3c and screw.
+#[test]
+fn typed_poses_are_refused_naming_normalize_and_projected_on_request() {
+    let pose = "0.0001,0,-1,-115,0,1,0,25,1,0,0,85,0,0,0,1";
+    for args in [
+        vec!["ik3c", "--robot", ROBOT, "--pose", pose],
+        vec![
+            "screw",
+            "--line",
+            "0,0,1;0,0,0",
+            "--line",
+            "1,0,0;0,1,0",
+            "--line",
+            "0,1,1;1,0,0",
+            "--transform",
+            pose,
+        ],
+    ] {
+        refused(bin().args(&args), &["--normalize"]);
+        let mut args = args.clone();
+        args.push("--normalize");
+        let ans = json_out(&args);
+        assert_eq!(ans["normalized"]["input"], "rotation", "{ans}");
+        let d = ans["normalized"]["distance"].as_f64().unwrap();
+        assert!((d - 5e-5).abs() < 1e-9, "{ans}");
+    }
+    let ans = json_out(&["ik3c", "--robot", ROBOT, "--pose", pose, "--normalize"]);
+    let mut t1: Vec<f64> = ans["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| floats(&s["angles"])[0])
+        .collect();
+    t1.sort_by(f64::total_cmp);
+    assert!(close(&t1, &[43.16, 136.84], 0.01), "{ans}");
+}
+
 // -------------------------------------------------------------------------------------------
 // 4. compose
 

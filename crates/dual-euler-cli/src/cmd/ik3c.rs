@@ -12,6 +12,10 @@ pub struct Args {
     /// The pose, 16 numbers of the 4x4 matrix, row-major, comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     pose: String,
+    /// Accept a rotation block that is not quite a rotation (typed to a few decimals): it is
+    /// projected onto the nearest rotation (the SVD polar factor) and the distance reported.
+    #[arg(long)]
+    normalize: bool,
     #[command(flatten)]
     out: Output,
 }
@@ -21,5 +25,9 @@ pub fn run(a: &Args) -> Result<(), String> {
     let robot = read_robot(&a.robot)?;
     robot_degrees(&a.robot, file_degrees(&robot), a.out.degrees)?;
     let pose = rows(&numbers(&a.pose, 16, "--pose")?, 4);
-    print_answer(json!({"op": "ik3c", "robot": robot, "pose": pose}), &a.out)
+    let mut req = json!({"op": "ik3c", "robot": robot, "pose": pose});
+    if a.normalize {
+        req["normalize"] = json!(true);
+    }
+    print_answer(req, &a.out)
 }

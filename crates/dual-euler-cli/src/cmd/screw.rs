@@ -17,6 +17,10 @@ pub struct Args {
     /// The rigid motion, 16 numbers of the 4x4 matrix, row-major, comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     transform: String,
+    /// Accept a rotation block that is not quite a rotation (typed to a few decimals): it is
+    /// projected onto the nearest rotation (the SVD polar factor) and the distance reported.
+    #[arg(long)]
+    normalize: bool,
     #[command(flatten)]
     out: Output,
 }
@@ -27,8 +31,9 @@ pub fn run(a: &Args) -> Result<(), String> {
         .map(|(d, p)| json!({"direction": d, "point": p}))
         .collect();
     let transform = rows(&numbers(&a.transform, 16, "--transform")?, 4);
-    print_answer(
-        json!({"op": "screw", "lines": lines, "transform": transform}),
-        &a.out,
-    )
+    let mut req = json!({"op": "screw", "lines": lines, "transform": transform});
+    if a.normalize {
+        req["normalize"] = json!(true);
+    }
+    print_answer(req, &a.out)
 }
