@@ -59,10 +59,10 @@ def test_every_vectorized_function_chunk_by_chunk(dtype):
         (dd.euler_angles(D(m), "ZXZ", both=True), de.euler_angles(m, "ZXZ", both=True)),
         (dd.euler_angles(D(q), "xyz", degrees=True), de.euler_angles(q, "xyz", degrees=True)),
         (dd.euler_decomposition(D(m), "ZYX"), de.euler_decomposition(m, "ZYX")),
-        (dd.from_euler_angles(D(a), "ZXZ", quaternion=True), de.from_euler_angles(a, "ZXZ", quaternion=True)),
+        (dd.from_euler_angles("ZXZ", D(a), quaternion=True), de.from_euler_angles("ZXZ", a, quaternion=True)),
         (dd.davenport_angles(D(m), AXES), de.davenport_angles(m, AXES)),
-        (dd.davenport_angles(D(q), AXES, extrinsic=True), de.davenport_angles(q, AXES, True)),
-        (dd.from_davenport_angles(D(a), AXES), de.from_davenport_angles(a, AXES)),
+        (dd.davenport_angles(D(q), AXES, order="extrinsic"), de.davenport_angles(q, AXES, "extrinsic")),
+        (dd.from_davenport_angles(AXES, "intrinsic", D(a)), de.from_davenport_angles(AXES, "intrinsic", a)),
         (dd.dual_zxz_angles(D(t)), de.dual_zxz_angles(t)),
         (dd.from_dual_zxz_angles(D(a), D(s)), de.from_dual_zxz_angles(a, s)),
         (dd.screw_angles(D(t), LINES), de.screw_angles(t, LINES)),
@@ -92,7 +92,7 @@ def test_following_across_chunk_boundaries(dtype):
     n = 1000
     tt = np.linspace(0, 12, n)
     gen = np.stack([tt, 0.6 * np.sin(tt), -2 * tt], axis=1)
-    m = de.from_euler_angles(gen, "ZXZ").astype(dtype)
+    m = de.from_euler_angles("ZXZ", gen).astype(dtype)
     m[[99, 300, 301]] = np.nan
     m[500:550] = np.nan
     chunks = (100, 100, 102, 98, 100, 50, 50, 100, 200, 100)
@@ -138,7 +138,7 @@ def test_local_cluster_two_processes_bit_for_bit():
     n = 100_000
     rng = np.random.default_rng(15)
     tt = np.linspace(0, 200, n)
-    m = de.from_euler_angles(np.stack([tt, 0.8 * np.sin(tt / 7), 0.3 * tt], axis=1), "ZXZ")
+    m = de.from_euler_angles("ZXZ", np.stack([tt, 0.8 * np.sin(tt / 7), 0.3 * tt], axis=1))
     m[rng.choice(n, 20, replace=False)] = np.nan
     x = da.from_array(m, chunks=(12_500, 3, 3))
     rb = robot()

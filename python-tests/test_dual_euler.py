@@ -44,7 +44,7 @@ def test_euler_angles_match_scipy(conv):
     for k in range(2):
         back = Rotation.from_euler(conv, both[:, k]).as_matrix()
         assert np.max(np.abs(back - r.as_matrix())) < 1e-14
-    m = dual_euler.from_euler_angles(ours, conv)
+    m = dual_euler.from_euler_angles(conv, ours)
     assert np.max(np.abs(m - r.as_matrix())) < 1e-14
 
 
@@ -97,7 +97,7 @@ def test_bad_values_name_the_argument_and_index():
     bad[0, 1] *= 2
     with pytest.raises(ValueError, match=r"rotations\[0, 1\]: .*not orthonormal"):
         dual_euler.davenport_angles(bad, np.eye(3), errors="raise")
-    with pytest.raises(ValueError, match=r"rotations\[\]: .*not a rotation"):
+    with pytest.raises(ValueError, match=r"^the rotation: .*not a rotation"):
         dual_euler.euler_angles(np.diag([1.0, 1.0, -1.0]), "ZXZ", errors="raise")
     with pytest.raises(ValueError, match="convention.*not one of the 24"):
         dual_euler.euler_angles(r, "ZZX")
@@ -110,7 +110,7 @@ def test_bad_values_name_the_argument_and_index():
     with pytest.raises(ValueError, match="axes: .*non-finite"):
         dual_euler.davenport_angles(r, [[1, 0, np.inf], [0, 1, 0], [0, 0, 1]])
     with pytest.raises(ValueError, match=r"angles\[1\]: .*non-finite"):
-        dual_euler.from_euler_angles([[0, 0, 0], [0, np.nan, 0]], "ZXZ", errors="raise")
+        dual_euler.from_euler_angles("ZXZ", [[0, 0, 0], [0, np.nan, 0]], errors="raise")
 
 
 def test_paper_section_2():
@@ -142,7 +142,7 @@ def test_davenport_against_scipy_and_composition():
         axes = np.array([n1, n2, n3])
         r = Rotation.random(200, random_state=trial)
         for order in ("intrinsic", "extrinsic"):
-            ours = dual_euler.davenport_angles(r, axes, extrinsic=order == "extrinsic")
+            ours = dual_euler.davenport_angles(r, axes, order)
             ok = ours.status == "regular"
             reached += int(ok.sum())
             ref = r.as_davenport(axes, order)
@@ -218,7 +218,7 @@ def test_screw_errors():
     lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 0], [0, 1, 0]), ([0, 1, 1], [1, 0, 0])]
     t = np.eye(4)
     t[3, 0] = 1
-    with pytest.raises(ValueError, match=r"transforms\[\]: .*not a homogeneous"):
+    with pytest.raises(ValueError, match=r"^the rigid motion: .*not a homogeneous"):
         dual_euler.screw_angles(t, lines, errors="raise")
     with pytest.raises(ValueError, match="lines: axes n1 and n2 are parallel"):
         dual_euler.screw_angles(np.eye(4), [([0, 0, 1], [0, 0, 0]), ([0, 0, 2], [1, 0, 0]), ([1, 0, 0], [0, 0, 0])])

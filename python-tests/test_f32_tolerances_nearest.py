@@ -42,10 +42,10 @@ def test_float32_in_float32_out_everywhere():
         "euler_angles": de.euler_angles(m, "ZXZ"),
         "euler_quat": de.euler_angles(q, "xyz", both=True),
         "euler_decomposition": de.euler_decomposition(m, "ZYX").angles,
-        "from_euler": de.from_euler_angles(a, "ZXZ"),
-        "from_euler_quat": de.from_euler_angles(a, "ZXZ", quaternion=True),
+        "from_euler": de.from_euler_angles("ZXZ", a),
+        "from_euler_quat": de.from_euler_angles("ZXZ", a, quaternion=True),
         "davenport": de.davenport_angles(m, AXES).angles,
-        "from_davenport": de.from_davenport_angles(a, AXES, True),
+        "from_davenport": de.from_davenport_angles(AXES, "extrinsic", a),
         "dual_zxz": de.dual_zxz_angles(de.from_dual_zxz_angles(a, s)).slides,
         "from_dual_zxz": de.from_dual_zxz_angles(a, s),
         "screws": de.screw_angles(t, LINES).slides,
@@ -93,17 +93,17 @@ def test_float32_accuracy_against_float64():
             assert np.all(d32.status == "regular") and np.all(d64.status == "regular")
             assert angle_diff(d32.angles, d64.angles).max() < 7.0e-7
             for k, bound in ((0, 7.9e-7), (1, 9.8e-7)):
-                back = de.from_euler_angles(d32.angles[:, k], conv)
+                back = de.from_euler_angles(conv, d32.angles[:, k])
                 assert back.dtype == np.float32
-                ref = de.from_euler_angles(d64.angles[:, k], conv)
+                ref = de.from_euler_angles(conv, d64.angles[:, k])
                 assert entry_max(back, ref).max() < bound
     # Davenport and screws: every answer composes back to the f32 input.
     a = np.random.default_rng(3).uniform(-3, 3, (20000, 3))
-    rr = de.from_davenport_angles(a, AXES).astype(np.float32)
+    rr = de.from_davenport_angles(AXES, "intrinsic", a).astype(np.float32)
     d = de.davenport_angles(rr, AXES)
     assert set(np.unique(d.status)) <= {"regular", "double_root"}
     for k in range(2):
-        assert entry_max(de.from_davenport_angles(d.angles[:, k], AXES), rr).max() < 1.3e-6
+        assert entry_max(de.from_davenport_angles(AXES, "intrinsic", d.angles[:, k]), rr).max() < 1.3e-6
     s = np.random.default_rng(4).uniform(-2, 2, (20000, 3))
     t = de.from_screw_angles(a, s, LINES).astype(np.float32)
     g = de.screw_angles(t, LINES)
@@ -120,16 +120,16 @@ def test_float32_lock_threshold():
     f32 and regular in f64 (3.6e-15); the lock's representative composes back within 2 sin b."""
     assert de.Tolerances().values(np.float32)["gimbal_lock"] == 16 * np.finfo(np.float32).eps
     for b in (1e-6, 1.5e-6, 1.8e-6):
-        m = de.from_euler_angles([0.3, b, 0.5], "ZXZ").astype(np.float32)
+        m = de.from_euler_angles("ZXZ", [0.3, b, 0.5]).astype(np.float32)
         r32, r64 = de.euler_decomposition(m, "ZXZ"), de.euler_decomposition(m.astype(float), "ZXZ")
         assert r32.status == "gimbal_lock" and r64.status == "regular"
         assert r32.lock_combination == "sum" and abs(r32.lock_value - 0.8) < 1e-6
         assert r32.angles[0, 2] == 0 and abs(r32.angles[0, 0] - 0.8) < 1e-6
-        back = np.abs(de.from_euler_angles(r32.angles[0], "ZXZ").astype(float) - m).max()
+        back = np.abs(de.from_euler_angles("ZXZ", r32.angles[0]).astype(float) - m).max()
         assert 0.4 * b < back < 2 * np.sin(0.25) * b + 1e-7  # 2 |sin(c / 2)| b
         # f64's regular answer composes back within the input's float32 rounding.
-        assert np.abs(de.from_euler_angles(r64.angles[0], "ZXZ") - m).max() < 6e-8
-    m = de.from_euler_angles([0.3, 2.5e-6, 0.5], "ZXZ").astype(np.float32)
+        assert np.abs(de.from_euler_angles("ZXZ", r64.angles[0]) - m).max() < 6e-8
+    m = de.from_euler_angles("ZXZ", [0.3, 2.5e-6, 0.5]).astype(np.float32)
     assert de.euler_decomposition(m, "ZXZ").status == "regular"
 
 
@@ -163,13 +163,13 @@ def test_tolerances_are_validated_used_and_pickle():
     with pytest.raises(TypeError, match="tolerances: expected a dual_euler.Tolerances"):
         de.euler_angles(np.eye(3), "ZXZ", tolerances={"gimbal_lock": 1.0})
     # A middle angle of 1e-4: regular by default, a gimbal lock with gimbal_lock = 1e-3.
-    r = de.from_euler_angles([0.3, 1e-4, 0.5], "ZXZ")
+    r = de.from_euler_angles("ZXZ", [0.3, 1e-4, 0.5])
     assert de.euler_decomposition(r, "ZXZ").status == "regular"
     locked = de.euler_decomposition(r, "ZXZ", tolerances=tol)
     assert locked.status == "gimbal_lock" and locked.lock_combination == "sum"
     assert abs(locked.lock_value - 0.8) < 1e-12
     # The SciPy threshold is the library's Tolerances::scipy.
-    near = de.from_euler_angles([0.3, 1e-8, 0.5], "ZXZ")
+    near = de.from_euler_angles("ZXZ", [0.3, 1e-8, 0.5])
     assert de.euler_decomposition(near, "ZXZ").status == "regular"
     assert de.euler_decomposition(near, "ZXZ", tolerances=de.Tolerances.scipy()).status == "gimbal_lock"
     # Orthonormality: a matrix off by 1e-5 is refused by default, accepted with 1e-4.
@@ -255,18 +255,18 @@ def test_nearest_in_pose_screws_stack_and_gap():
 def test_compositions_as_scipy_rotations():
     ang = np.random.default_rng(1).uniform(-3, 3, (30, 3))
     for conv in ("ZXZ", "xyz", "YXZ"):
-        r = de.from_euler_angles(ang, conv, as_rotation=True)
+        r = de.from_euler_angles(conv, ang, as_rotation=True)
         assert isinstance(r, Rotation) and len(r) == 30
         ref = Rotation.from_euler(conv, ang)
         assert (r.inv() * ref).magnitude().max() < 1e-14
         assert np.allclose(de.euler_angles(r, conv), ref.as_euler(conv), atol=1e-12)
-    single = de.from_euler_angles([10, 20, 30], "ZXZ", degrees=True, as_rotation=True)
+    single = de.from_euler_angles("ZXZ", [10, 20, 30], degrees=True, as_rotation=True)
     assert single.single
     axes = np.eye(3)[[0, 1, 2]]
-    rd = de.from_davenport_angles(ang, axes, as_rotation=True)
+    rd = de.from_davenport_angles(axes, "intrinsic", ang, as_rotation=True)
     assert (rd.inv() * Rotation.from_davenport(axes, "intrinsic", ang)).magnitude().max() < 1e-14
     with pytest.raises(ValueError, match=r"angles\[1\]: .*non-finite"):
-        de.from_euler_angles([[0, 0, 0], [0, np.nan, 0]], "ZXZ", as_rotation=True)
+        de.from_euler_angles("ZXZ", [[0, 0, 0], [0, np.nan, 0]], as_rotation=True)
 
 
 def test_scipy_is_not_imported_with_the_package():
@@ -305,7 +305,7 @@ def test_everything_returned_or_taken_pickles():
         de.Tolerances(exact=1e-9),
         de.Tolerances.scipy(),
         rb,
-        de.from_euler_angles(a, "ZXZ", as_rotation=True),
+        de.from_euler_angles("ZXZ", a, as_rotation=True),
     ]
     for obj in objects:
         back = pickle.loads(pickle.dumps(obj))

@@ -32,10 +32,10 @@ def test_three_c_with_two_tiny_twists_is_exact():
 def test_scipy_preset_lock_reports_its_residual(middle):
     # Tolerances.scipy() accepts a lock within 1e-7 of it: the answer is the lock, its residual
     # the one its representative composes back with (it was 0.0).
-    r = de.from_euler_angles([0.3, middle, 0.5], "ZXZ")
+    r = de.from_euler_angles("ZXZ", [0.3, middle, 0.5])
     res = de.euler_decomposition(r, "ZXZ", tolerances=de.Tolerances.scipy())
     assert res.status == "gimbal_lock"
-    back = de.from_euler_angles(res.angles[0], "ZXZ")
+    back = de.from_euler_angles("ZXZ", res.angles[0])
     measured = np.abs(back - r).max()
     assert measured > 0.0
     assert res.residual == pytest.approx(measured, rel=1e-6, abs=1e-15)
@@ -47,14 +47,14 @@ def test_loosened_lock_davenport_and_follow_are_never_unreachable():
     tol = de.Tolerances(gimbal_lock=1e-7)
     middle = 1e-10 * np.arange(-200, 201) ** 2 / 4
     angles = np.stack([0.3 + 0 * middle, middle, -0.2 + 0 * middle], axis=1)
-    r = de.from_davenport_angles(angles, axes)
+    r = de.from_davenport_angles(axes, "intrinsic", angles)
     res = de.davenport_angles(r, axes, tolerances=tol)
     assert "unreachable" not in set(res.status)
     assert "gimbal_lock" in set(res.status)
     locks = res.status == "gimbal_lock"
     assert (res.residual[locks & (middle > 1e-12)] > 0).all()
     for a, rot in zip(res.angles[:, 0], r):
-        assert np.abs(de.from_davenport_angles(a, axes) - rot).max() <= 4e-7 + 1e-12
+        assert np.abs(de.from_davenport_angles(axes, "intrinsic", a) - rot).max() <= 4e-7 + 1e-12
     follow = de.follow_davenport(r, axes, tolerances=tol)
     assert "unreachable" not in set(follow.status)
 

@@ -164,7 +164,7 @@ def test_float16_raises():
         de.euler_angles(m, "ZXZ")
     assert "float32 or float64" in str(e.value) and "tolerances=" in str(e.value)
     with pytest.raises(TypeError, match="float16"):
-        de.from_euler_angles(np.zeros(3, np.float16), "ZXZ")
+        de.from_euler_angles("ZXZ", np.zeros(3, np.float16))
     with pytest.raises(TypeError, match="links: dtype float16"):
         de.ThreeC(np.array(LINKS, np.float16), degrees=True)
 
@@ -209,8 +209,8 @@ def test_davenport_first_set_is_scipys():
             n3 = n1 if k % 8 == 0 else e[3 - i - j]
         ax = np.array([n1, n2, n3])
         rot = Rotation.random(random_state=k)
-        for order, extrinsic in [("intrinsic", False), ("extrinsic", True)]:
-            ours = de.davenport_angles(rot.as_matrix(), ax, extrinsic)
+        for order in ("intrinsic", "extrinsic"):
+            ours = de.davenport_angles(rot.as_matrix(), ax, order)
             assert ours.status == "regular"
             theirs = rot.as_davenport(ax, order)
             gap = np.abs(np.angle(np.exp(1j * (ours.angles[0] - theirs)))).max()

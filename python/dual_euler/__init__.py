@@ -3,7 +3,13 @@ dual Euler angles, screws about arbitrary lines and 3C robot kinematics, vectori
 arrays.
 
 Conventions are named as SciPy names them ("ZXZ" intrinsic, "zxz" extrinsic), angles are in
-radians (``degrees=True`` wherever angles go in or out) and in SciPy's ranges. Rotations are
+radians (``degrees=True`` wherever angles go in or out) and in SciPy's ranges. Arguments come in
+SciPy's order where SciPy has the function (``from_euler_angles(seq, angles, degrees)`` as
+``Rotation.from_euler``, ``euler_angles(r, seq, degrees)`` as ``Rotation.as_euler``,
+``davenport_angles(r, axes, order, degrees)`` with ``order`` ``"intrinsic"`` or ``"extrinsic"``);
+the other options are keyword-only. A value that could mean two things is an error saying so: a
+bool where an order goes, a number where ``degrees`` goes, a ``(4, 4)`` array where a rotation
+goes (a rigid motion, or four quaternions: pass ``t[..., :3, :3]`` or ``quaternions=True``). Rotations are
 ``(..., 3, 3)`` matrices, ``(..., 4)`` quaternions in SciPy's order ``[x, y, z, w]``
 (``scalar_first=True`` for ``[w, x, y, z]``) or SciPy ``Rotation`` objects (their quaternions:
 a stack read in place, else through ``as_quat()``). Every function works on a single input as well
@@ -21,7 +27,7 @@ The mathematics is the Rust library ``dual-euler``; this module checks shapes an
 it (with the GIL released) and maps its answers to numpy arrays and result objects.
 
 >>> import numpy as np, dual_euler
->>> r = dual_euler.from_euler_angles([0.1, 0.2, 0.3], "ZXZ")
+>>> r = dual_euler.from_euler_angles("ZXZ", [0.1, 0.2, 0.3])
 >>> np.round(dual_euler.euler_angles(r, "ZXZ"), 12)
 array([0.1, 0.2, 0.3])
 """
@@ -200,25 +206,57 @@ _GIMBAL_LOCK = STATUSES.index("gimbal_lock")
 _NATIVE_NAMES = 1 << 16
 _VARIABLES = ("angle", "slide")
 
+# The native records' layouts, field name -> (start, stop) columns, as python/src writes them.
+_ANGLE = _native.ANGLE_RECORD
+_RATE = _native.RATE_RECORD
+_DUAL_ZXZ = _native.DUAL_ZXZ_RECORD
+_SCREW = _native.SCREW_RECORD
+_FIT = _native.FIT_RECORD
+_TWIST = _native.TWIST_RECORD
+_JOINT_RATE = _native.JOINT_RATE_RECORD
+_FOLLOW_SCREW = _native.FOLLOW_SCREW_RECORD
+_INVERSE = _native.INVERSE_RECORD
+_FOLLOW_ROBOT = _native.FOLLOW_ROBOT_RECORD
+
+
+def _field(rec: np.ndarray, layout: dict, name: str) -> np.ndarray:
+    """A record field's columns ``(N, k)``, or its column ``(N,)`` for a one-value field."""
+    start, stop = layout[name]
+    return rec[:, start] if stop - start == 1 else rec[:, start:stop]
+
+
+def _span(rec: np.ndarray, layout: dict, first: str, last: str) -> np.ndarray:
+    """The columns of the fields ``first`` through ``last`` of a record."""
+    return rec[:, layout[first][0] : layout[last][1]]
+
+
+def _width(layout: dict) -> int:
+    """The values per item of a record."""
+    return max(stop for _, stop in layout.values())
+
 
 class EulerResult(NamedTuple):
     """Euler angles of each rotation, with the kind of the answer.
 
+    Every result type has its fields in one order: the values (angles, slides), the
+    ``status``, the residual(s), the lock's fields, the free directions, then what the kind
+    adds.
+
     ``angles`` ``(..., 2, 3)``: both sets, the first in SciPy's ranges (at a gimbal lock the
     representative, third angle zero, twice). ``status``: ``"regular"``, ``"gimbal_lock"`` or
-    ``"invalid"`` per rotation. ``lock_combination``: ``"sum"`` (``a + c`` is determined),
-    ``"difference"`` (``a - c``) or ``""`` (no lock); ``lock_value`` its value (NaN without a
-    lock). ``residual`` is 0 for a regular answer (every rotation has Euler angles), the largest
-    entry of ``R - compose(representative)`` at a gimbal lock (rounding with the default
-    tolerances; about the distance to the lock with a looser ``gimbal_lock``, such as
-    ``Tolerances.scipy()``'s), NaN for invalid items.
+    ``"invalid"`` per rotation. ``residual`` is 0 for a regular answer (every rotation has Euler
+    angles), the largest entry of ``R - compose(representative)`` at a gimbal lock (rounding
+    with the default tolerances; about the distance to the lock with a looser ``gimbal_lock``,
+    such as ``Tolerances.scipy()``'s), NaN for invalid items. ``lock_combination``: ``"sum"``
+    (``a + c`` is determined), ``"difference"`` (``a - c``) or ``""`` (no lock); ``lock_value``
+    its value (NaN without a lock).
     """
 
     angles: np.ndarray
     status: Any
+    residual: Any
     lock_combination: Any
     lock_value: Any
-    residual: Any
 
 
 class DavenportResult(NamedTuple):
@@ -262,20 +300,24 @@ class DualZxzResult(NamedTuple):
 class ScrewResult(NamedTuple):
     """Screws about three lines of each rigid motion.
 
-    ``angles`` and ``slides`` have shape ``(..., 2, 3)`` (both solutions; a single one twice);
-    ``status`` is ``"regular"``, ``"single"``, ``"double_root"``, ``"gimbal_lock"``,
-    ``"unreachable"`` or ``"invalid"`` per motion and ``residual`` the residual of the nearest
-    solution of unreachable motions, of a gimbal lock's members (about the distance to the lock
-    with a looser ``gimbal_lock``), 0 otherwise. ``lock_combination`` and ``lock_value``: the
-    rotation family at a lock; ``free_slides`` ``(..., 3)``: the unit direction the slides are
-    free along (double root, lock; zero otherwise); ``angle_free``: at a lock with joint lines 1
-    and 3 coincident, the split of the angles is free too.
+    ``angles`` and ``slides`` have shape ``(..., 2, 3)``: both solutions; a double root's, an
+    unreachable motion's nearest solution twice; for ``"single"`` the exact solution, then the
+    other root's nearest solution (not exact; as the CLI reports it). ``status`` is
+    ``"regular"``, ``"single"``, ``"double_root"``, ``"gimbal_lock"``, ``"unreachable"`` or
+    ``"invalid"`` per motion and ``residual`` the residual of the nearest solution of
+    unreachable motions, of a gimbal lock's members (about the distance to the lock with a
+    looser ``gimbal_lock``), 0 otherwise; ``other_residual`` a single answer's other root's
+    residual (NaN for the other kinds). ``lock_combination`` and ``lock_value``: the rotation
+    family at a lock; ``free_slides`` ``(..., 3)``: the unit direction the slides are free along
+    (double root, lock; zero otherwise); ``angle_free``: at a lock with joint lines 1 and 3
+    coincident, the split of the angles is free too.
     """
 
     angles: np.ndarray
     slides: np.ndarray
     status: Any
     residual: Any
+    other_residual: Any
     lock_combination: Any
     lock_value: Any
     free_slides: Any
@@ -293,6 +335,7 @@ class InverseResult(NamedTuple):
     slides: np.ndarray
     status: Any
     residual: Any
+    other_residual: Any
     lock_combination: Any
     lock_value: Any
     free_slides: Any
@@ -304,26 +347,26 @@ class InverseResult(NamedTuple):
 class RatesResult(NamedTuple):
     """Angle rates for angular velocities: ``rates`` ``(..., 3)``, ``status`` ``"regular"``,
     ``"singular"`` (gimbal lock or reachability boundary: minimum-norm least-squares rates) or
-    ``"invalid"``, the ``free`` unit direction of rates producing no rotation (zero when
-    regular) and the ``residual`` ``|W rates - omega|``."""
+    ``"invalid"``, the ``residual`` ``|W rates - omega|`` and the ``free`` unit direction of
+    rates producing no rotation (zero when regular)."""
 
     rates: np.ndarray
     status: Any
-    free: np.ndarray
     residual: Any
+    free: np.ndarray
 
 
 class JointRatesResult(NamedTuple):
     """Joint rates for twists: ``angle_rates`` and ``slide_rates`` ``(..., 3)``, ``status``
-    (``"regular"``, ``"singular"``, ``"invalid"``), the free direction ``free_angle_rates``,
-    ``free_slide_rates`` (zero when regular) and the ``residual`` of the twist."""
+    (``"regular"``, ``"singular"``, ``"invalid"``), the ``residual`` of the twist and the free
+    direction ``free_angle_rates``, ``free_slide_rates`` (zero when regular)."""
 
     angle_rates: np.ndarray
     slide_rates: np.ndarray
     status: Any
+    residual: Any
     free_angle_rates: np.ndarray
     free_slide_rates: np.ndarray
-    residual: Any
 
 
 class FollowResult(NamedTuple):
@@ -355,17 +398,16 @@ class PoseFitResult(NamedTuple):
     (the library's ``PoseFit``): ``angles`` and ``slides`` ``(..., 3)`` (for the 3C robot the
     joint values), ``status`` the kind of the orientation-first answer (:func:`screw_angles`,
     :meth:`ThreeC.inverse`; the fit runs only when it is ``"unreachable"``) or ``"invalid"``,
-    the metric ``distance`` of the solution's motion from the target and its
-    ``residual`` (largest entry of the difference of the 4x4 matrices), whether it is
-    ``exact``, whether a slide sits ``at_slide_bound`` (longer slides would come nearer), the
+    the ``residual`` of the solution's motion (largest entry of the difference of the 4x4
+    matrices) and its metric ``distance`` from the target, whether it is ``exact``, whether a slide sits ``at_slide_bound`` (longer slides would come nearer), the
     ``orientation_first_distance`` (never smaller than ``distance``) and the metric's
     ``length`` ``L``."""
 
     angles: np.ndarray
     slides: np.ndarray
     status: Any
-    distance: Any
     residual: Any
+    distance: Any
     exact: Any
     at_slide_bound: Any
     orientation_first_distance: Any
@@ -373,16 +415,19 @@ class PoseFitResult(NamedTuple):
 
 
 def _pose_fit_result(rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> PoseFitResult:
+    def f(name: str) -> np.ndarray:
+        return _field(rec, _FIT, name)
+
     return PoseFitResult(
-        rec[:, :3].reshape(lead + (3,)),
-        rec[:, 3:6].reshape(lead + (3,)),
+        f("angles").reshape(lead + (3,)),
+        f("slides").reshape(lead + (3,)),
         _status(codes, lead),
-        _scalar(rec[:, 6], lead),
-        _scalar(rec[:, 7], lead),
-        _flag(rec[:, 8], lead),
-        _flag(rec[:, 9], lead),
-        _scalar(rec[:, 10], lead),
-        _scalar(rec[:, 11], lead),
+        _scalar(f("residual"), lead),
+        _scalar(f("distance"), lead),
+        _flag(f("exact"), lead),
+        _flag(f("at_slide_bound"), lead),
+        _scalar(f("orientation_first_distance"), lead),
+        _scalar(f("length"), lead),
     )
 
 
@@ -443,17 +488,37 @@ def _items(a: np.ndarray, name: str, tail: tuple[int, ...]) -> tuple[np.ndarray,
     return a.reshape(-1, math.prod(tail)), lead
 
 
-def _rotations(x: Any, name: str, scalar_first: Any) -> tuple[np.ndarray, tuple[int, ...], bool]:
+def _rotations(
+    x: Any, name: str, scalar_first: Any, quaternions: Any = None
+) -> tuple[np.ndarray, tuple[int, ...], bool]:
     """Matrices ``(..., 3, 3)``, quaternions ``(..., 4)`` or a SciPy ``Rotation`` (its
-    quaternions): ``(flat items, leading shape, scalar_first)``."""
+    quaternions): ``(flat items, leading shape, scalar_first)``. ``quaternions`` says which of
+    the two arrays ``x`` is (``None``: by its shape); a ``(..., 4, 4)`` array could be rigid
+    motions or stacks of four quaternions, and is refused unless it says."""
+    if quaternions is not None and not isinstance(quaternions, (bool, np.bool_)):
+        raise TypeError(f"quaternions: expected None, True or False, got {quaternions!r}")
     sf = bool(scalar_first)
     if hasattr(x, "as_quat") and callable(x.as_quat) and not isinstance(x, np.ndarray):
-        x, sf = _rotation_quaternions(x), False
+        x, sf, quaternions = _rotation_quaternions(x), False, True
     a = _data(x, name)
-    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
-        flat, lead = _items(a, name, (3, 3))
-    elif a.ndim >= 1 and a.shape[-1] == 4:
+    matrices = a.ndim >= 2 and a.shape[-2:] == (3, 3)
+    quats = a.ndim >= 1 and a.shape[-1] == 4
+    if quaternions is None and a.ndim >= 2 and a.shape[-2:] == (4, 4):
+        raise ValueError(
+            f"{name}: shape {a.shape} is ambiguous: (..., 4, 4) homogeneous transforms (rigid"
+            " motions) or stacks of four quaternions (..., 4)? For the rotations of rigid motions"
+            " pass their rotation part, t[..., :3, :3]; for quaternions pass quaternions=True"
+        )
+    if quaternions is None:
+        quaternions = not matrices and quats
+    if quaternions:
+        if not quats:
+            raise ValueError(f"{name}: expected quaternions (..., 4), got shape {a.shape}")
         flat, lead = _items(a, name, (4,))
+    elif matrices:
+        flat, lead = _items(a, name, (3, 3))
+    elif quats:
+        raise ValueError(f"{name}: expected matrices (..., 3, 3) (quaternions=False), got shape {a.shape}")
     else:
         raise ValueError(
             f"{name}: expected shape (..., 3, 3) (matrices) or (..., 4) (quaternions), got {a.shape}"
@@ -509,10 +574,69 @@ def _errors(errors: Any) -> bool:
     return errors == "raise"
 
 
+#: What a single item of each per-item argument is called in an error message.
+_SINGULAR = {
+    "rotations": "the rotation",
+    "transforms": "the rigid motion",
+    "poses": "the pose",
+    "angles": "the angles",
+}
+
+
 def _raise_first(failure: Any, name: str, lead: tuple[int, ...]) -> None:
+    """Raises the first invalid item's error: ``name[i, j]: ...`` for an item of a stack,
+    ``the rotation: ...`` (and so on) for a single item."""
     index, message = failure
-    where = ", ".join(str(int(i)) for i in np.unravel_index(index, lead)) if lead else ""
+    if not lead:
+        raise ValueError(f"{_SINGULAR.get(name, name)}: {message}")
+    where = ", ".join(str(int(i)) for i in np.unravel_index(index, lead))
     raise ValueError(f"{name}[{where}]: {message}")
+
+
+def _degrees(degrees: Any) -> bool:
+    """``degrees`` as SciPy takes it, but a bool only: a number there is most likely a
+    positional argument of the old order (``workers``), not a request for degrees."""
+    if isinstance(degrees, (bool, np.bool_)):
+        return bool(degrees)
+    raise TypeError(
+        f"degrees: expected True or False, got {degrees!r} (the options after degrees, such as"
+        " both= and workers=, are keyword-only)"
+    )
+
+
+def _seq(seq: Any, function: str) -> str:
+    """A convention name (SciPy's ``seq``: ``"ZXZ"`` intrinsic, ``"zxz"`` extrinsic); a 0-d
+    string array (as ``xarray.apply_ufunc`` passes one) is its string."""
+    if isinstance(seq, np.ndarray) and seq.ndim == 0 and seq.dtype.kind == "U":
+        seq = str(seq)
+    if isinstance(seq, str):
+        return str(seq)
+    raise TypeError(
+        f"seq: expected a convention name such as 'ZXZ', got {type(seq).__name__} (SciPy's"
+        f" argument order: {function})"
+    )
+
+
+#: SciPy's names of the order of a Davenport sequence (``Rotation.from_davenport``'s).
+_ORDERS = {"intrinsic": False, "i": False, "extrinsic": True, "e": True}
+
+
+def _extrinsic(order: Any) -> bool:
+    """Whether a Davenport ``order`` (``"intrinsic"``/``"i"`` or ``"extrinsic"``/``"e"``, as in
+    SciPy) is extrinsic; a bool (the old ``extrinsic`` argument) raises."""
+    if isinstance(order, (bool, np.bool_)):
+        raise TypeError(
+            f"order: expected 'intrinsic' or 'extrinsic', got the bool {bool(order)!r} (the old"
+            " extrinsic flag): pass order='extrinsic' for extrinsic=True, order='intrinsic' for"
+            " extrinsic=False"
+        )
+    if not isinstance(order, str):
+        raise TypeError(f"order: expected 'intrinsic' or 'extrinsic', got {type(order).__name__}")
+    if order not in _ORDERS:
+        raise ValueError(
+            f"order: expected 'intrinsic' (or 'i') or 'extrinsic' (or 'e'), got {order!r}"
+        )
+    return _ORDERS[order]
 
 
 def _call(fn: Any, name: str, lead: tuple[int, ...], errors: Any, *args: Any) -> Any:
@@ -633,92 +757,98 @@ def _trajectory(lead: tuple[int, ...], name: str) -> int:
 
 def euler_angles(
     rotations: Any,
-    convention: str,
+    seq: str,
+    degrees: bool = False,
+    *,
     both: bool = False,
     workers: int = 1,
-    *,
-    degrees: bool = False,
     scalar_first: bool = False,
+    quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
 ) -> np.ndarray:
     """Euler angles of rotations in one of the 24 conventions: a drop-in for SciPy's
-    ``Rotation.as_euler``.
+    ``Rotation.as_euler(seq, degrees)`` (the same positional arguments).
 
     ``rotations`` is ``(..., 3, 3)`` matrices, ``(..., 4)`` quaternions (``[x, y, z, w]``, or
-    ``[w, x, y, z]`` with ``scalar_first=True``) or a SciPy ``Rotation``. Returns ``(..., 3)``
-    in SciPy's ranges, equal to ``Rotation.as_euler(convention)`` away from gimbal lock; at a
-    lock the third angle is zero, as in SciPy (the kind of each answer and the lock's
-    combination: :func:`euler_decomposition`). With ``both=True`` returns ``(..., 2, 3)``: the
-    set in SciPy's ranges and the other one. Invalid rotations give NaN (``errors="raise"``
-    raises). ``workers`` is the number of threads (``-1``: all cores); the answer does not
-    depend on it.
+    ``[w, x, y, z]`` with ``scalar_first=True``) or a SciPy ``Rotation``; a ``(..., 4, 4)``
+    array is refused as ambiguous (rigid motions, or four quaternions: pass ``t[..., :3, :3]``,
+    or ``quaternions=True``). Returns ``(..., 3)`` in SciPy's ranges, equal to
+    ``Rotation.as_euler(seq)`` away from gimbal lock; at a lock the third angle is zero, as in
+    SciPy (the kind of each answer and the lock's combination: :func:`euler_decomposition`).
+    With ``both=True`` returns ``(..., 2, 3)``: the set in SciPy's ranges and the other one.
+    Invalid rotations give NaN (``errors="raise"`` raises). ``workers`` is the number of
+    threads (``-1``: all cores); the answer does not depend on it.
 
     >>> import numpy as np, dual_euler
     >>> from scipy.spatial.transform import Rotation
     >>> r = Rotation.from_euler("ZXZ", [10, 20, 30], degrees=True)
-    >>> np.round(dual_euler.euler_angles(r, "ZXZ", degrees=True), 9)
+    >>> np.round(dual_euler.euler_angles(r, "ZXZ", True), 9)  # degrees, as r.as_euler("ZXZ", True)
     array([10., 20., 30.])
     >>> np.round(r.as_euler("ZXZ", degrees=True), 9)  # SciPy's own
     array([10., 20., 30.])
     >>> m = np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]])  # R_x(90 deg)
-    >>> np.round(dual_euler.euler_angles(m, "ZXZ", both=True, degrees=True), 9)
+    >>> np.round(dual_euler.euler_angles(m, "ZXZ", degrees=True, both=True), 9)
     array([[  0.,  90.,   0.],
            [180., -90., 180.]])
     >>> dual_euler.euler_angles([[1.0, 0, 0, 0], [0, 0, 0, np.nan]], "xyz")  # a gap
     array([[3.14159265, 0.        , 0.        ],
            [       nan,        nan,        nan]])
     """
-    flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
-    width = 6 if both else 3
+    flat, lead, sf = _rotations(rotations, "rotations", scalar_first, quaternions)
+    width = _ANGLE["alternate"][1] if both else _ANGLE["primary"][1]
     rec, _ = _call(
         _native.euler, "rotations", lead, errors,
-        flat, sf, str(convention), width, bool(degrees), _workers(workers), _tol(tolerances)
+        flat, sf, _seq(seq, "euler_angles(rotations, seq, degrees)"), width, _degrees(degrees),
+        _workers(workers), _tol(tolerances)
     )
     return rec.reshape(lead + ((2, 3) if both else (3,)))
 
 
 def euler_decomposition(
     rotations: Any,
-    convention: str,
-    workers: int = 1,
-    *,
+    seq: str,
     degrees: bool = False,
+    *,
+    workers: int = 1,
     scalar_first: bool = False,
+    quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
 ) -> EulerResult:
     """Euler angles with the kind of each answer: both sets, the status (``"regular"``,
-    ``"gimbal_lock"``, ``"invalid"``), the lock's combination and value (see
+    ``"gimbal_lock"``, ``"invalid"``), the residual, the lock's combination and value (see
     :class:`EulerResult`). Arguments as in :func:`euler_angles`.
 
     >>> import numpy as np, dual_euler
-    >>> r = dual_euler.from_euler_angles([[30, 0, 20], [10, 20, 30]], "ZXZ", degrees=True)
+    >>> r = dual_euler.from_euler_angles("ZXZ", [[30, 0, 20], [10, 20, 30]], degrees=True)
     >>> res = dual_euler.euler_decomposition(r, "ZXZ", degrees=True)
     >>> res.status
     array(['gimbal_lock', 'regular'], dtype='<U14')
     >>> res.lock_combination, np.round(res.lock_value, 9)
     (array(['sum', ''], dtype='<U10'), array([50., nan]))
     """
-    flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
+    flat, lead, sf = _rotations(rotations, "rotations", scalar_first, quaternions)
+    n = _workers(workers)
     rec, codes = _call(
         _native.euler, "rotations", lead, errors,
-        flat, sf, str(convention), 9, bool(degrees), _workers(workers), _tol(tolerances)
+        flat, sf, _seq(seq, "euler_decomposition(rotations, seq, degrees)"), _width(_ANGLE),
+        _degrees(degrees), n, _tol(tolerances)
     )
     return EulerResult(
-        rec[:, :6].reshape(lead + (2, 3)),
-        _status(codes, lead, workers=_workers(workers)),
-        _combination(rec[:, 6], codes, lead),
-        _scalar(rec[:, 7], lead),
-        _scalar(rec[:, 8], lead),
+        _span(rec, _ANGLE, "primary", "alternate").reshape(lead + (2, 3)),
+        _status(codes, lead, workers=n),
+        _scalar(_field(rec, _ANGLE, "residual"), lead),
+        _combination(_field(rec, _ANGLE, "lock_combination"), codes, lead),
+        _scalar(_field(rec, _ANGLE, "lock_value"), lead),
     )
 
 
 def from_euler_angles(
+    seq: str,
     angles: Any,
-    convention: str,
-    *,
     degrees: bool = False,
+    *,
     quaternion: bool = False,
     scalar_first: bool = False,
     as_rotation: bool = False,
@@ -727,29 +857,31 @@ def from_euler_angles(
 ) -> Any:
     """Rotation matrices ``(..., 3, 3)`` of Euler angles ``(..., 3)``, or quaternions
     ``(..., 4)`` with ``quaternion=True`` (SciPy's order unless ``scalar_first``): SciPy's
-    ``Rotation.from_euler(convention, angles).as_matrix()``. Non-finite angles give NaN.
+    ``Rotation.from_euler(seq, angles, degrees).as_matrix()``, with SciPy's positional
+    arguments. Non-finite angles give NaN.
 
     >>> import numpy as np, dual_euler
-    >>> np.round(dual_euler.from_euler_angles([90, 0, 0], "xyz", degrees=True), 12) + 0.0
+    >>> np.round(dual_euler.from_euler_angles("xyz", [90, 0, 0], True), 12) + 0.0  # degrees
     array([[ 1.,  0.,  0.],
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
-    >>> np.round(dual_euler.from_euler_angles([90, 0, 0], "xyz", degrees=True, quaternion=True), 12)
+    >>> np.round(dual_euler.from_euler_angles("xyz", [90, 0, 0], degrees=True, quaternion=True), 12)
     array([0.70710678, 0.        , 0.        , 0.70710678])
 
     With ``as_rotation=True`` the answer is a SciPy ``Rotation`` (made by
     ``Rotation.from_quat`` from our quaternions; SciPy is imported only then), as
-    ``Rotation.from_euler(convention, angles)`` gives; a ``Rotation`` holds no NaN frame, so a
+    ``Rotation.from_euler(seq, angles)`` gives; a ``Rotation`` holds no NaN frame, so a
     non-finite angle raises (as with ``errors="raise"``):
 
     >>> from scipy.spatial.transform import Rotation
-    >>> r = dual_euler.from_euler_angles([[10, 20, 30], [40, 50, 60]], "ZXZ", degrees=True, as_rotation=True)
+    >>> r = dual_euler.from_euler_angles("ZXZ", [[10, 20, 30], [40, 50, 60]], True, as_rotation=True)
     >>> type(r).__name__, len(r)
     ('Rotation', 2)
-    >>> s = Rotation.from_euler("ZXZ", [[10, 20, 30], [40, 50, 60]], degrees=True)  # SciPy's own
+    >>> s = Rotation.from_euler("ZXZ", [[10, 20, 30], [40, 50, 60]], True)  # SciPy's own
     >>> float(np.abs((r.inv() * s).magnitude()).max()) < 1e-15
     True
     """
+    seq = _seq(seq, "from_euler_angles(seq, angles, degrees), as Rotation.from_euler")
     a = _data(angles, "angles")
     flat, lead = _items(a, "angles", (3,))
     quaternion = bool(quaternion) or bool(as_rotation)
@@ -757,8 +889,8 @@ def from_euler_angles(
         errors = "raise"  # a Rotation holds no NaN frame: the first invalid one raises
     rec, _ = _call(
         _native.compose_euler, "angles", lead, errors,
-        flat, str(convention), quaternion, bool(scalar_first) and not as_rotation,
-        bool(degrees), _workers(workers),
+        flat, seq, quaternion, bool(scalar_first) and not as_rotation,
+        _degrees(degrees), _workers(workers),
     )
     out = rec.reshape(lead + ((4,) if quaternion else (3, 3)))
     return _as_rotation(out) if as_rotation else out
@@ -767,20 +899,23 @@ def from_euler_angles(
 def davenport_angles(
     rotations: Any,
     axes: Any,
-    extrinsic: bool = False,
-    workers: int = 1,
-    *,
+    order: str = "intrinsic",
     degrees: bool = False,
+    *,
+    workers: int = 1,
     scalar_first: bool = False,
+    quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
 ) -> DavenportResult:
     """Generalized Euler angles about three arbitrary axes, both solution sets.
 
-    Solves ``R = R_n1(a1) R_n2(a2) R_n3(a3)`` (or ``R_n3(a3) R_n2(a2) R_n1(a1)`` with
-    ``extrinsic=True``) for ``rotations`` (as in :func:`euler_angles`) and ``axes`` ``(3, 3)``
-    (one axis per row, any length; consecutive axes must not be parallel). SciPy:
-    ``Rotation.as_davenport(axes, "intrinsic")`` (one set, orthogonal axes only).
+    Solves ``R = R_n1(a1) R_n2(a2) R_n3(a3)`` (``order="intrinsic"``, or ``"i"``) or
+    ``R = R_n3(a3) R_n2(a2) R_n1(a1)`` (``order="extrinsic"``, or ``"e"``) for ``rotations``
+    (as in :func:`euler_angles`) and ``axes`` ``(3, 3)`` (one axis per row, any length;
+    consecutive axes must not be parallel). The positional arguments are SciPy's
+    ``Rotation.as_davenport(axes, order, degrees)`` (one set, orthogonal axes only); a bool
+    where the order goes (the old ``extrinsic`` flag) raises ``TypeError``.
 
     >>> import numpy as np, dual_euler
     >>> d = np.radians
@@ -789,24 +924,26 @@ def davenport_angles(
     >>> n = np.array([np.cos(d(50)) * np.cos(d(25)), np.cos(d(50)) * np.sin(d(25)), np.sin(d(50))])
     >>> k = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
     >>> r = np.eye(3) + np.sin(d(60)) * k + (1 - np.cos(d(60))) * k @ k  # R_n(60 deg)
-    >>> res = dual_euler.davenport_angles(r, [n1, n2, [1.0, 0, 0]], degrees=True)
+    >>> res = dual_euler.davenport_angles(r, [n1, n2, [1.0, 0, 0]], "intrinsic", True)
     >>> res.status
     'regular'
     >>> np.round(res.angles, 2)
     array([[  48.64,   -4.5 ,   33.73],
            [ -12.21,  179.27, -139.79]])
     """
-    flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
+    extrinsic = _extrinsic(order)
+    flat, lead, sf = _rotations(rotations, "rotations", scalar_first, quaternions)
     ax = _three_vectors(axes, "axes")
+    n = _workers(workers)
     # Written in place by the library's kernels: the sets, residuals, codes and lock values of
     # every item, and the combination of the few gimbal locks.
     sets, codes, residual, value, lock_index, lock_code = _call(
         _native.davenport, "rotations", lead, errors,
-        flat, sf, ax, bool(extrinsic), bool(degrees), _workers(workers), _tol(tolerances)
+        flat, sf, ax, extrinsic, _degrees(degrees), n, _tol(tolerances)
     )
     return DavenportResult(
         sets.reshape(lead + (2, 3)),
-        _status(codes, lead, workers=_workers(workers)),
+        _status(codes, lead, workers=n),
         _scalar(residual, lead),
         _lock_combination(lock_index, lock_code, codes.shape, lead),
         _scalar(value, lead),
@@ -814,11 +951,11 @@ def davenport_angles(
 
 
 def from_davenport_angles(
-    angles: Any,
     axes: Any,
-    extrinsic: bool = False,
-    *,
+    order: str,
+    angles: Any,
     degrees: bool = False,
+    *,
     quaternion: bool = False,
     scalar_first: bool = False,
     as_rotation: bool = False,
@@ -827,16 +964,19 @@ def from_davenport_angles(
 ) -> Any:
     """Rotations of Davenport angles about any three non-zero axes: matrices ``(..., 3, 3)``
     (quaternions ``(..., 4)`` with ``quaternion=True``, a SciPy ``Rotation`` with
-    ``as_rotation=True``). SciPy: ``Rotation.from_davenport(axes, order, angles)`` (orthogonal
-    consecutive axes only).
+    ``as_rotation=True``), in SciPy's argument order ``Rotation.from_davenport(axes, order,
+    angles, degrees)`` (SciPy: orthogonal consecutive axes only); ``order`` is
+    ``"intrinsic"``/``"i"`` or ``"extrinsic"``/``"e"``.
 
     >>> import numpy as np, dual_euler
-    >>> r = dual_euler.from_davenport_angles([90, 0, 0], [[1, 0, 0], [0, 1, 0], [0, 0, 1]], degrees=True)
+    >>> r = dual_euler.from_davenport_angles(np.eye(3), "intrinsic", [90, 0, 0], True)
     >>> np.round(r, 12) + 0.0
     array([[ 1.,  0.,  0.],
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
+    extrinsic = _extrinsic(order)
+    ax = _three_vectors(axes, "axes")
     a = _data(angles, "angles")
     flat, lead = _items(a, "angles", (3,))
     quaternion = bool(quaternion) or bool(as_rotation)
@@ -844,8 +984,8 @@ def from_davenport_angles(
         errors = "raise"  # a Rotation holds no NaN frame: the first invalid one raises
     rec, _ = _call(
         _native.compose_davenport, "angles", lead, errors,
-        flat, _three_vectors(axes, "axes"), bool(extrinsic), quaternion,
-        bool(scalar_first) and not as_rotation, bool(degrees), _workers(workers),
+        flat, ax, extrinsic, quaternion,
+        bool(scalar_first) and not as_rotation, _degrees(degrees), _workers(workers),
     )
     out = rec.reshape(lead + ((4,) if quaternion else (3, 3)))
     return _as_rotation(out) if as_rotation else out
@@ -869,16 +1009,20 @@ def dual_zxz_angles(
     a = _data(transforms, "transforms")
     flat, lead = _items(a, "transforms", (4, 4))
     rec, codes = _call(
-        _native.dual_zxz, "transforms", lead, errors, flat, bool(degrees), _workers(workers), _tol(tolerances)
+        _native.dual_zxz, "transforms", lead, errors, flat, _degrees(degrees), _workers(workers), _tol(tolerances)
     )
+
+    def f(name: str) -> np.ndarray:
+        return _field(rec, _DUAL_ZXZ, name)
+
     return DualZxzResult(
-        rec[:, :6].reshape(lead + (2, 3)),
-        rec[:, 6:12].reshape(lead + (2, 3)),
+        f("angles").reshape(lead + (2, 3)),
+        f("slides").reshape(lead + (2, 3)),
         _status(codes, lead, workers=_workers(workers)),
-        _combination(rec[:, 12], codes, lead),
-        _scalar(rec[:, 13], lead),
-        _scalar(rec[:, 14], lead),
-        _flag(rec[:, 15], lead),
+        _combination(f("lock_combination"), codes, lead),
+        _scalar(f("lock_angle"), lead),
+        _scalar(f("lock_slide"), lead),
+        _flag(f("coaxial"), lead),
     )
 
 
@@ -899,33 +1043,41 @@ def from_dual_zxz_angles(
     """
     fa, fs, lead = _pair(angles, slides, "angles", "slides")
     rec, _ = _call(
-        _native.compose_dual_zxz, "angles", lead, errors, fa, fs, bool(degrees),
+        _native.compose_dual_zxz, "angles", lead, errors, fa, fs, _degrees(degrees),
         _workers(workers),
     )
     return rec.reshape(lead + (4, 4))
 
 
 def _screw_result(
-    rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...], workers: int = 1
+    rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...], workers: int = 1,
+    layout: dict = _SCREW,
 ) -> tuple:
+    """The fields of :class:`ScrewResult` from a screw record (or an inverse-kinematics
+    record, ``layout=_INVERSE``, which has the screw record's fields)."""
+
+    def f(name: str) -> np.ndarray:
+        return _field(rec, layout, name)
+
     return (
-        rec[:, :6].reshape(lead + (2, 3)),
-        rec[:, 6:12].reshape(lead + (2, 3)),
+        f("angles").reshape(lead + (2, 3)),
+        f("slides").reshape(lead + (2, 3)),
         _status(codes, lead, workers=workers),
-        _scalar(rec[:, 14], lead),
-        _combination(rec[:, 12], codes, lead),
-        _scalar(rec[:, 13], lead),
-        rec[:, 15:18].reshape(lead + (3,)),
-        _flag(rec[:, 18], lead),
+        _scalar(f("residual"), lead),
+        _scalar(f("other_residual"), lead),
+        _combination(f("lock_combination"), codes, lead),
+        _scalar(f("lock_value"), lead),
+        f("free_slides").reshape(lead + (3,)),
+        _flag(f("angle_free"), lead),
     )
 
 
 def screw_angles(
     transforms: Any,
     lines: Any,
-    workers: int = 1,
     *,
     degrees: bool = False,
+    workers: int = 1,
     errors: str = "nan",
     tolerances: Any = None,
 ) -> ScrewResult:
@@ -934,7 +1086,8 @@ def screw_angles(
     Solves ``T = S_L1(a1, d1) S_L2(a2, d2) S_L3(a3, d3)``, where ``S_L(a, d)`` turns by ``a``
     about the line ``L`` and slides by ``d`` along it, for ``transforms`` ``(..., 4, 4)``
     (homogeneous rigid motions) and ``lines`` three ``(direction, point)`` pairs (or an array
-    ``(3, 2, 3)``).
+    ``(3, 2, 3)``). A ``"single"`` answer's second set is the other root's nearest solution,
+    with its ``other_residual`` (see :class:`ScrewResult`).
 
     >>> import numpy as np, dual_euler
     >>> lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 0], [0, 1, 0]), ([0, 1, 1], [1, 0, 0])]
@@ -950,7 +1103,7 @@ def screw_angles(
     d, p = _lines(lines)
     rec, codes = _call(
         _native.screw_angles, "transforms", lead, errors,
-        flat, d, p, bool(degrees), _workers(workers), _tol(tolerances)
+        flat, d, p, _degrees(degrees), _workers(workers), _tol(tolerances)
     )
     return ScrewResult(*_screw_result(rec, codes, lead, _workers(workers)))
 
@@ -976,7 +1129,7 @@ def from_screw_angles(
     d, p = _lines(lines)
     rec, _ = _call(
         _native.compose_screws, "angles", lead, errors,
-        fa, fs, d, p, bool(degrees), _workers(workers),
+        fa, fs, d, p, _degrees(degrees), _workers(workers),
     )
     return rec.reshape(lead + (4, 4))
 
@@ -1014,7 +1167,7 @@ def nearest_in_pose(
     rec, codes = _call(
         _native.screw_nearest_in_pose, "transforms", lead, errors,
         flat, d, p, _optional_positive(length, "length"),
-        _optional_positive(max_slide, "max_slide"), bool(degrees), _workers(workers),
+        _optional_positive(max_slide, "max_slide"), _degrees(degrees), _workers(workers),
         _tol(tolerances),
     )
     return _pose_fit_result(rec, codes, lead)
@@ -1023,37 +1176,47 @@ def nearest_in_pose(
 # --- rates ------------------------------------------------------------------------------------
 
 
-def _rate_axes(convention: Any, axes: Any) -> tuple[Any, Any]:
-    if (convention is None) == (axes is None):
-        raise ValueError("expected either a convention or axes")
-    return (None, _three_vectors(axes, "axes")) if axes is not None else (str(convention), None)
+def _rate_axes(seq: Any, axes: Any, order: Any) -> tuple[Any, Any, bool]:
+    """``(seq, axes, extrinsic)`` of a rate function: a convention (whose case names its order)
+    or axes with an ``order`` (default intrinsic)."""
+    if (seq is None) == (axes is None):
+        raise ValueError("expected either a convention (seq) or axes")
+    if axes is None:
+        if order is not None:
+            raise ValueError(
+                "order: a convention names its order by its case ('ZXZ' intrinsic, 'zxz'"
+                " extrinsic); give order= only with axes="
+            )
+        return _seq(seq, "(angles, rates, seq)"), None, False
+    return None, _three_vectors(axes, "axes"), _extrinsic("intrinsic" if order is None else order)
 
 
 def angular_velocity(
     angles: Any,
     rates: Any,
-    convention: Any = None,
+    seq: Any = None,
     *,
     axes: Any = None,
-    extrinsic: bool = False,
+    order: Any = None,
     body: bool = False,
     degrees: bool = False,
     workers: int = 1,
     errors: str = "nan",
 ) -> np.ndarray:
     """Angular velocity ``(..., 3)`` (space frame; body frame with ``body=True``) of angles and
-    angle rates ``(..., 3)`` in a convention (or about ``axes``, with ``extrinsic``). With
-    ``degrees=True`` angles, rates and the angular velocity are in degrees (per unit time).
+    angle rates ``(..., 3)`` in a convention ``seq`` (or about ``axes``, with ``order``
+    ``"intrinsic"``, the default, or ``"extrinsic"``). With ``degrees=True`` angles, rates and
+    the angular velocity are in degrees (per unit time).
 
     >>> import numpy as np, dual_euler
     >>> np.round(dual_euler.angular_velocity([0, 0, 0], [1, 0, 0], "ZXZ"), 12)
     array([0., 0., 1.])
     """
     fa, fr, lead = _pair(angles, rates, "angles", "rates")
-    conv, ax = _rate_axes(convention, axes)
+    conv, ax, extrinsic = _rate_axes(seq, axes, order)
     rec, _ = _call(
         _native.angular_velocity, "angles", lead, errors,
-        fa, fr, conv, ax, bool(extrinsic), bool(body), bool(degrees), _workers(workers),
+        fa, fr, conv, ax, extrinsic, bool(body), _degrees(degrees), _workers(workers),
     )
     return rec.reshape(lead + (3,))
 
@@ -1061,10 +1224,10 @@ def angular_velocity(
 def angle_rates(
     angles: Any,
     omega: Any,
-    convention: Any = None,
+    seq: Any = None,
     *,
     axes: Any = None,
-    extrinsic: bool = False,
+    order: Any = None,
     body: bool = False,
     degrees: bool = False,
     workers: int = 1,
@@ -1084,27 +1247,37 @@ def angle_rates(
     'singular'
     """
     fa, fw, lead = _pair(angles, omega, "angles", "omega")
-    conv, ax = _rate_axes(convention, axes)
+    conv, ax, extrinsic = _rate_axes(seq, axes, order)
     rec, codes = _call(
         _native.angle_rates, "angles", lead, errors,
-        fa, fw, conv, ax, bool(extrinsic), bool(body), bool(degrees), _workers(workers), _tol(tolerances)
+        fa, fw, conv, ax, extrinsic, bool(body), _degrees(degrees), _workers(workers), _tol(tolerances)
     )
     return RatesResult(
-        rec[:, :3].reshape(lead + (3,)),
+        _field(rec, _RATE, "rates").reshape(lead + (3,)),
         _status(codes, lead, _RATE_ARRAY, _workers(workers)),
-        rec[:, 3:6].reshape(lead + (3,)),
-        _scalar(rec[:, 6], lead),
+        _scalar(_field(rec, _RATE, "residual"), lead),
+        _field(rec, _RATE, "free").reshape(lead + (3,)),
     )
 
 
 def _joint_rates_result(rec: np.ndarray, codes: np.ndarray, lead: tuple[int, ...]) -> JointRatesResult:
+    def f(name: str) -> np.ndarray:
+        return _field(rec, _JOINT_RATE, name)
+
     return JointRatesResult(
-        rec[:, :3].reshape(lead + (3,)),
-        rec[:, 3:6].reshape(lead + (3,)),
+        f("angle_rates").reshape(lead + (3,)),
+        f("slide_rates").reshape(lead + (3,)),
         _status(codes, lead, _RATE_ARRAY),
-        rec[:, 6:9].reshape(lead + (3,)),
-        rec[:, 9:12].reshape(lead + (3,)),
-        _scalar(rec[:, 12], lead),
+        _scalar(f("residual"), lead),
+        f("free_angle_rates").reshape(lead + (3,)),
+        f("free_slide_rates").reshape(lead + (3,)),
+    )
+
+
+def _twist(rec: np.ndarray, lead: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    return (
+        _field(rec, _TWIST, "omega").reshape(lead + (3,)),
+        _field(rec, _TWIST, "velocity").reshape(lead + (3,)),
     )
 
 
@@ -1136,9 +1309,9 @@ def screw_twist(
     d, p = _lines(lines)
     rec, _ = _call(
         _native.screw_twist, "angles", lead, errors,
-        fa, fs, fra, frs, d, p, bool(degrees), _workers(workers),
+        fa, fs, fra, frs, d, p, _degrees(degrees), _workers(workers),
     )
-    return rec[:, :3].reshape(lead + (3,)), rec[:, 3:].reshape(lead + (3,))
+    return _twist(rec, lead)
 
 
 def screw_joint_rates(
@@ -1170,7 +1343,7 @@ def screw_joint_rates(
     d, p = _lines(lines)
     rec, codes = _call(
         _native.screw_joint_rates, "angles", lead, errors,
-        fa, fs, fw, fv, d, p, bool(degrees), _workers(workers), _tol(tolerances)
+        fa, fs, fw, fv, d, p, _degrees(degrees), _workers(workers), _tol(tolerances)
     )
     return _joint_rates_result(rec, codes, lead)
 
@@ -1180,11 +1353,12 @@ def screw_joint_rates(
 
 def follow_euler(
     rotations: Any,
-    convention: str,
+    seq: str,
     start: Any = None,
     *,
     degrees: bool = False,
     scalar_first: bool = False,
+    quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
     seed: Any = None,
@@ -1197,16 +1371,16 @@ def follow_euler(
 
     >>> import numpy as np, dual_euler
     >>> t = np.linspace(0, 4, 5)
-    >>> r = dual_euler.from_euler_angles(np.stack([t, 0.5 + 0 * t, 0 * t], axis=1), "ZXZ")
+    >>> r = dual_euler.from_euler_angles("ZXZ", np.stack([t, 0.5 + 0 * t, 0 * t], axis=1))
     >>> np.round(dual_euler.follow_euler(r, "ZXZ").angles[:, 0], 9)  # past pi, unwrapped
     array([0., 1., 2., 3., 4.])
     """
-    flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
+    flat, lead, sf = _rotations(rotations, "rotations", scalar_first, quaternions)
     length = _trajectory(lead, "rotations")
     rec, codes, carry = _call(
         _native.follow_euler_frames, "rotations", lead, errors,
-        flat, sf, str(convention), length, _start(start, 3), bool(degrees), _tol(tolerances),
-        _seed(seed, lead, 3),
+        flat, sf, _seq(seq, "follow_euler(rotations, seq, start)"), length, _start(start, 3),
+        _degrees(degrees), _tol(tolerances), _seed(seed, lead, 3),
     )
     return FollowResult(rec.reshape(lead + (3,)), _status(codes, lead), _carry(carry, lead))
 
@@ -1214,31 +1388,33 @@ def follow_euler(
 def follow_davenport(
     rotations: Any,
     axes: Any,
-    extrinsic: bool = False,
+    order: str = "intrinsic",
     start: Any = None,
     *,
     degrees: bool = False,
     scalar_first: bool = False,
+    quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
     seed: Any = None,
 ) -> FollowResult:
     """Davenport angles along trajectories, as :func:`follow_euler` (an unreachable frame
-    gives its nearest set).
+    gives its nearest set); ``order`` as in :func:`davenport_angles`.
 
     >>> import numpy as np, dual_euler
     >>> axes = [[0, 0, 1], [1, 0, 0], [0, 1, 0]]
     >>> t = np.linspace(0, 4, 5)
-    >>> r = dual_euler.from_davenport_angles(np.stack([t, 0.5 + 0 * t, 0.1 + 0 * t], axis=1), axes)
+    >>> r = dual_euler.from_davenport_angles(axes, "i", np.stack([t, 0.5 + 0 * t, 0.1 + 0 * t], axis=1))
     >>> np.round(dual_euler.follow_davenport(r, axes, start=[0, 0.5, 0.1]).angles[:, 0], 9)
     array([0., 1., 2., 3., 4.])
     """
-    flat, lead, sf = _rotations(rotations, "rotations", scalar_first)
+    extrinsic = _extrinsic(order)
+    flat, lead, sf = _rotations(rotations, "rotations", scalar_first, quaternions)
     length = _trajectory(lead, "rotations")
     rec, codes, carry = _call(
         _native.follow_davenport_frames, "rotations", lead, errors,
-        flat, sf, _three_vectors(axes, "axes"), bool(extrinsic), length, _start(start, 3),
-        bool(degrees), _tol(tolerances), _seed(seed, lead, 3),
+        flat, sf, _three_vectors(axes, "axes"), extrinsic, length, _start(start, 3),
+        _degrees(degrees), _tol(tolerances), _seed(seed, lead, 3),
     )
     return FollowResult(rec.reshape(lead + (3,)), _status(codes, lead), _carry(carry, lead))
 
@@ -1250,7 +1426,8 @@ def _joint_start(start: Any) -> Any:
         angles, slides = start
     except (TypeError, ValueError):
         raise ValueError("start: expected (angles, slides)") from None
-    return _start(np.concatenate([_float_array(angles, "start"), _float_array(slides, "start")]), 6)
+    joints = np.concatenate([_float_array(angles, "start"), _float_array(slides, "start")])
+    return _start(joints, _width(_FOLLOW_SCREW))
 
 
 def follow_screws(
@@ -1281,12 +1458,12 @@ def follow_screws(
     d, p = _lines(lines)
     rec, codes, carry = _call(
         _native.follow_screw_frames, "transforms", lead, errors,
-        flat, d, p, length, _joint_start(start), bool(degrees), _tol(tolerances),
-        _seed(seed, lead, 6),
+        flat, d, p, length, _joint_start(start), _degrees(degrees), _tol(tolerances),
+        _seed(seed, lead, _width(_FOLLOW_SCREW)),
     )
     return FollowScrewResult(
-        rec[:, :3].reshape(lead + (3,)),
-        rec[:, 3:6].reshape(lead + (3,)),
+        _field(rec, _FOLLOW_SCREW, "angles").reshape(lead + (3,)),
+        _field(rec, _FOLLOW_SCREW, "slides").reshape(lead + (3,)),
         _status(codes, lead),
         np.ones(lead, dtype=bool) if lead else True,
         _carry(carry, lead),
@@ -1340,8 +1517,8 @@ class ThreeC:
         tool: Any = None,
         offsets: Any = None,
         limits: Any = None,
-        degrees: bool = False,
         *,
+        degrees: bool = False,
         tolerances: Any = None,
     ) -> None:
         lk = _float_array(links, "links")
@@ -1375,9 +1552,9 @@ class ThreeC:
                         if r.shape != (2,):
                             raise ValueError(f"limits[{i}].{key}: expected (min, max)")
                         lim[i, 2 * j : 2 * j + 2] = r
-        self._parts = (lk, b, t, off, lim, bool(degrees))
+        self._parts = (lk, b, t, off, lim, _degrees(degrees))
         self._tolerances = tolerances
-        self._native = _native.NativeThreeC(lk, b, t, off, lim, bool(degrees), _tol(tolerances))
+        self._native = _native.NativeThreeC(lk, b, t, off, lim, _degrees(degrees), _tol(tolerances))
 
     # -- descriptions and pickling
 
@@ -1489,7 +1666,7 @@ class ThreeC:
         """
         fa, fs, lead = _pair(angles, slides, "angles", "slides")
         rec, _ = _call(
-            self._native.forward, "angles", lead, errors, fa, fs, bool(degrees), _workers(workers)
+            self._native.forward, "angles", lead, errors, fa, fs, _degrees(degrees), _workers(workers)
         )
         return rec.reshape(lead + (4, 4))
 
@@ -1514,15 +1691,15 @@ class ThreeC:
         x = _data(poses, "poses")
         flat, lead = _items(x, "poses", (4, 4))
         raise_ = _errors(errors)
-        (rec, codes, failure), dropped = self._native.inverse(flat, bool(degrees), _workers(workers))
+        (rec, codes, failure), dropped = self._native.inverse(flat, _degrees(degrees), _workers(workers))
         if raise_ and failure is not None:
             _raise_first(failure, "poses", lead)
         reasons = np.full((len(codes), 2), None, dtype=object)
         for index, slot, message in dropped:
             reasons[index, slot] = message
         return InverseResult(
-            *_screw_result(rec, codes, lead, _workers(workers)),
-            (rec[:, 19:21] == 1.0).reshape(lead + (2,)),
+            *_screw_result(rec, codes, lead, _workers(workers), _INVERSE),
+            (_field(rec, _INVERSE, "accepted") == 1.0).reshape(lead + (2,)),
             reasons.reshape(lead + (2,)),
         )
 
@@ -1557,7 +1734,7 @@ class ThreeC:
         rec, codes = _call(
             self._native.nearest_in_pose, "poses", lead, errors,
             flat, _optional_positive(length, "length"),
-            _optional_positive(max_slide, "max_slide"), bool(degrees), _workers(workers),
+            _optional_positive(max_slide, "max_slide"), _degrees(degrees), _workers(workers),
         )
         return _pose_fit_result(rec, codes, lead)
 
@@ -1587,9 +1764,9 @@ class ThreeC:
         fa, fs, fra, frs = _unify(fa, fs, fra, frs)
         rec, _ = _call(
             self._native.twist, "angles", lead, errors,
-            fa, fs, fra, frs, bool(degrees), _workers(workers),
+            fa, fs, fra, frs, _degrees(degrees), _workers(workers),
         )
-        return rec[:, :3].reshape(lead + (3,)), rec[:, 3:].reshape(lead + (3,))
+        return _twist(rec, lead)
 
     def joint_rates(
         self,
@@ -1618,7 +1795,7 @@ class ThreeC:
         fa, fs, fw, fv = _unify(fa, fs, fw, fv)
         rec, codes = _call(
             self._native.joint_rates, "angles", lead, errors,
-            fa, fs, fw, fv, bool(degrees), _workers(workers),
+            fa, fs, fw, fv, _degrees(degrees), _workers(workers),
         )
         return _joint_rates_result(rec, codes, lead)
 
@@ -1651,12 +1828,13 @@ class ThreeC:
         length = _trajectory(lead, "poses")
         rec, codes, carry = _call(
             self._native.follow, "poses", lead, errors,
-            flat, length, _joint_start(start), bool(degrees), _seed(seed, lead, 7),
+            flat, length, _joint_start(start), _degrees(degrees),
+            _seed(seed, lead, _width(_FOLLOW_ROBOT)),
         )
         return FollowScrewResult(
-            rec[:, :3].reshape(lead + (3,)),
-            rec[:, 3:6].reshape(lead + (3,)),
+            _field(rec, _FOLLOW_ROBOT, "angles").reshape(lead + (3,)),
+            _field(rec, _FOLLOW_ROBOT, "slides").reshape(lead + (3,)),
             _status(codes, lead),
-            (rec[:, 6] == 1.0).reshape(lead),
+            (_field(rec, _FOLLOW_ROBOT, "found") == 1.0).reshape(lead),
             _carry(carry, lead),
         )

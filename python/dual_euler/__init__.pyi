@@ -10,13 +10,14 @@ STATUSES: tuple[str, ...]
 MAX_WORKERS: int
 
 _Errors = Literal["nan", "raise"]
+_Order = Literal["intrinsic", "extrinsic", "i", "e"]
 
 class EulerResult(NamedTuple):
     angles: np.ndarray
     status: Any
+    residual: Any
     lock_combination: Any
     lock_value: Any
-    residual: Any
 
 class DavenportResult(NamedTuple):
     angles: np.ndarray
@@ -39,6 +40,7 @@ class ScrewResult(NamedTuple):
     slides: np.ndarray
     status: Any
     residual: Any
+    other_residual: Any
     lock_combination: Any
     lock_value: Any
     free_slides: Any
@@ -49,6 +51,7 @@ class InverseResult(NamedTuple):
     slides: np.ndarray
     status: Any
     residual: Any
+    other_residual: Any
     lock_combination: Any
     lock_value: Any
     free_slides: Any
@@ -59,16 +62,16 @@ class InverseResult(NamedTuple):
 class RatesResult(NamedTuple):
     rates: np.ndarray
     status: Any
-    free: np.ndarray
     residual: Any
+    free: np.ndarray
 
 class JointRatesResult(NamedTuple):
     angle_rates: np.ndarray
     slide_rates: np.ndarray
     status: Any
+    residual: Any
     free_angle_rates: np.ndarray
     free_slide_rates: np.ndarray
-    residual: Any
 
 class FollowResult(NamedTuple):
     angles: np.ndarray
@@ -86,8 +89,8 @@ class PoseFitResult(NamedTuple):
     angles: np.ndarray
     slides: np.ndarray
     status: Any
-    distance: Any
     residual: Any
+    distance: Any
     exact: Any
     at_slide_bound: Any
     orientation_first_distance: Any
@@ -124,30 +127,32 @@ class Tolerances:
 
 def euler_angles(
     rotations: Any,
-    convention: str,
+    seq: str,
+    degrees: bool = ...,
+    *,
     both: bool = ...,
     workers: int = ...,
-    *,
-    degrees: bool = ...,
     scalar_first: bool = ...,
+    quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
 ) -> np.ndarray: ...
 def euler_decomposition(
     rotations: Any,
-    convention: str,
-    workers: int = ...,
-    *,
+    seq: str,
     degrees: bool = ...,
+    *,
+    workers: int = ...,
     scalar_first: bool = ...,
+    quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
 ) -> EulerResult: ...
 def from_euler_angles(
+    seq: str,
     angles: npt.ArrayLike,
-    convention: str,
-    *,
     degrees: bool = ...,
+    *,
     quaternion: bool = ...,
     scalar_first: bool = ...,
     as_rotation: bool = ...,
@@ -157,20 +162,21 @@ def from_euler_angles(
 def davenport_angles(
     rotations: Any,
     axes: npt.ArrayLike,
-    extrinsic: bool = ...,
-    workers: int = ...,
-    *,
+    order: _Order = ...,
     degrees: bool = ...,
+    *,
+    workers: int = ...,
     scalar_first: bool = ...,
+    quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
 ) -> DavenportResult: ...
 def from_davenport_angles(
-    angles: npt.ArrayLike,
     axes: npt.ArrayLike,
-    extrinsic: bool = ...,
-    *,
+    order: _Order,
+    angles: npt.ArrayLike,
     degrees: bool = ...,
+    *,
     quaternion: bool = ...,
     scalar_first: bool = ...,
     as_rotation: bool = ...,
@@ -191,9 +197,9 @@ def from_dual_zxz_angles(
 def screw_angles(
     transforms: npt.ArrayLike,
     lines: Any,
-    workers: int = ...,
     *,
     degrees: bool = ...,
+    workers: int = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
 ) -> ScrewResult: ...
@@ -220,10 +226,10 @@ def nearest_in_pose(
 def angular_velocity(
     angles: npt.ArrayLike,
     rates: npt.ArrayLike,
-    convention: str | None = ...,
+    seq: str | None = ...,
     *,
     axes: npt.ArrayLike | None = ...,
-    extrinsic: bool = ...,
+    order: _Order | None = ...,
     body: bool = ...,
     degrees: bool = ...,
     workers: int = ...,
@@ -232,10 +238,10 @@ def angular_velocity(
 def angle_rates(
     angles: npt.ArrayLike,
     omega: npt.ArrayLike,
-    convention: str | None = ...,
+    seq: str | None = ...,
     *,
     axes: npt.ArrayLike | None = ...,
-    extrinsic: bool = ...,
+    order: _Order | None = ...,
     body: bool = ...,
     degrees: bool = ...,
     workers: int = ...,
@@ -267,11 +273,12 @@ def screw_joint_rates(
 ) -> JointRatesResult: ...
 def follow_euler(
     rotations: Any,
-    convention: str,
+    seq: str,
     start: npt.ArrayLike | None = ...,
     *,
     degrees: bool = ...,
     scalar_first: bool = ...,
+    quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
     seed: npt.ArrayLike | None = ...,
@@ -279,11 +286,12 @@ def follow_euler(
 def follow_davenport(
     rotations: Any,
     axes: npt.ArrayLike,
-    extrinsic: bool = ...,
+    order: _Order = ...,
     start: npt.ArrayLike | None = ...,
     *,
     degrees: bool = ...,
     scalar_first: bool = ...,
+    quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
     seed: npt.ArrayLike | None = ...,
@@ -307,8 +315,8 @@ class ThreeC:
         tool: npt.ArrayLike | None = ...,
         offsets: Any = ...,
         limits: Any = ...,
-        degrees: bool = ...,
         *,
+        degrees: bool = ...,
         tolerances: Tolerances | None = ...,
     ) -> None: ...
     @property

@@ -1,7 +1,8 @@
 """Every vectorized function of :mod:`dual_euler`, chunk by chunk on ``dask.array`` arrays.
 
-Each function here takes the same arguments as its namesake in :mod:`dual_euler` (for the 3C
-robot, the robot first), with dask arrays (or anything ``dask.array.asarray`` takes) in place of
+Each function here takes the same arguments as its namesake in :mod:`dual_euler` (in its
+order: ``from_euler_angles(seq, angles, degrees)``; for the 3C robot, the robot first), with
+dask arrays (or anything ``dask.array.asarray`` takes) in place of
 the per-item arrays, and returns the same answer (an array or a result of dask arrays) without
 computing it. Items are stacked along the leading axes, which may be chunked in any way; the
 trailing item axes (``3, 3``, ``4``, ``4, 4``, ``3``) are kept whole. Each chunk is answered by
@@ -16,7 +17,7 @@ order: the last frame of a chunk seeds the next (its ``carry``, see
 Dask is imported when a function is called, not with :mod:`dual_euler`.
 
 >>> import dask.array as da, numpy as np, dual_euler, dual_euler.dask
->>> m = dual_euler.from_euler_angles(np.random.default_rng(0).uniform(-3, 3, (1000, 3)), "ZXZ")
+>>> m = dual_euler.from_euler_angles("ZXZ", np.random.default_rng(0).uniform(-3, 3, (1000, 3)))
 >>> x = da.from_array(m, chunks=(250, 3, 3))
 >>> lazy = dual_euler.dask.euler_decomposition(x, "ZXZ")
 >>> lazy.angles.chunks[0], lazy.status.dtype
@@ -98,8 +99,11 @@ def apply(fn: Callable, *arrays: Any, kinds: Sequence[str], **kwargs: Any) -> An
 
     >>> import dask.array as da, numpy as np, dual_euler, dual_euler.dask
     >>> a = da.zeros((10, 3), chunks=5)
-    >>> dual_euler.dask.apply(dual_euler.from_euler_angles, a, kinds=["vector"], convention="xyz").shape
+    >>> dual_euler.dask.apply(lambda v: dual_euler.from_euler_angles("xyz", v), a, kinds=["vector"]).shape
     (10, 3, 3)
+    >>> m = da.from_array(np.tile(np.eye(3), (10, 1, 1)), chunks=5)
+    >>> dual_euler.dask.apply(dual_euler.euler_angles, m, kinds=["rotation"], seq="xyz").shape
+    (10, 3)
     """
     import dask.array as da
 
@@ -158,7 +162,7 @@ _EXAMPLE = """
 
     >>> import dask.array as da, numpy as np, dual_euler, dual_euler.dask
     >>> v = np.random.default_rng(0).uniform(-1, 1, (8, 3))
-    >>> m, t = dual_euler.from_euler_angles(v, "xyz"), dual_euler.from_dual_zxz_angles(v, v)
+    >>> m, t = dual_euler.from_euler_angles("xyz", v), dual_euler.from_dual_zxz_angles(v, v)
     >>> lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 0], [0, 1, 0]), ([0, 1, 1], [1, 0, 0])]
     >>> rb = dual_euler.ThreeC([[0.7, 3.0], [-1.2, 1.0], [2.0, -2.0]])
     >>> d = lambda x: da.from_array(x, chunks=(3,) + x.shape[1:])  # chunks of 3 items
@@ -173,11 +177,9 @@ def _example(fn: Callable, ref: str, lazy: str) -> None:
     fn.__doc__ = (fn.__doc__ or "").rstrip() + _EXAMPLE.format(ref=ref, lazy=lazy)
 
 
-euler_angles = _wrap(_de.euler_angles, ["rotation"], 1)
-euler_decomposition = _wrap(_de.euler_decomposition, ["rotation"], 1)
-from_euler_angles = _wrap(_de.from_euler_angles, ["vector"], 1)
-davenport_angles = _wrap(_de.davenport_angles, ["rotation"], 1)
-from_davenport_angles = _wrap(_de.from_davenport_angles, ["vector"], 1)
+euler_angles = _wrap(_de.euler_angles, ["rotation"], 2)
+euler_decomposition = _wrap(_de.euler_decomposition, ["rotation"], 2)
+davenport_angles = _wrap(_de.davenport_angles, ["rotation"], 3)
 dual_zxz_angles = _wrap(_de.dual_zxz_angles, ["motion"])
 from_dual_zxz_angles = _wrap(_de.from_dual_zxz_angles, ["vector"] * 2)
 screw_angles = _wrap(_de.screw_angles, ["motion"], 1)
@@ -189,12 +191,24 @@ screw_twist = _wrap(_de.screw_twist, ["vector"] * 4, 1)
 screw_joint_rates = _wrap(_de.screw_joint_rates, ["vector"] * 4, 1)
 
 
+def from_euler_angles(seq: str, angles: Any, degrees: bool = False, **kwargs: Any) -> Any:
+    """The dask version of :func:`dual_euler.from_euler_angles` (chunk by chunk)."""
+    fn = functools.partial(_de.from_euler_angles, seq)
+    return apply(fn, angles, kinds=["vector"], degrees=degrees, **kwargs)
+
+
+def from_davenport_angles(axes: Any, order: str, angles: Any, degrees: bool = False, **kwargs: Any) -> Any:
+    """The dask version of :func:`dual_euler.from_davenport_angles` (chunk by chunk)."""
+    fn = functools.partial(_de.from_davenport_angles, axes, order)
+    return apply(fn, angles, kinds=["vector"], degrees=degrees, **kwargs)
+
+
 for _name, _args in {
     "euler_angles": ("m, 'ZXZ'", "d(m), 'ZXZ'"),
     "euler_decomposition": ("m, 'ZXZ'", "d(m), 'ZXZ'"),
-    "from_euler_angles": ("v, 'ZXZ'", "d(v), 'ZXZ'"),
+    "from_euler_angles": ("'ZXZ', v", "'ZXZ', d(v)"),
     "davenport_angles": ("m, np.eye(3)", "d(m), np.eye(3)"),
-    "from_davenport_angles": ("v, np.eye(3)", "d(v), np.eye(3)"),
+    "from_davenport_angles": ("np.eye(3), 'i', v", "np.eye(3), 'i', d(v)"),
     "dual_zxz_angles": ("t", "d(t)"),
     "from_dual_zxz_angles": ("v, v", "d(v), d(v)"),
     "screw_angles": ("t, lines", "d(t), lines"),
@@ -287,26 +301,26 @@ def _follow(fn: Callable, x: Any, kind: str, kwargs: dict) -> Any:
     return type(probe)(*fields)
 
 
-def follow_euler(rotations: Any, convention: str, start: Any = None, **kwargs: Any) -> Any:
+def follow_euler(rotations: Any, seq: str, start: Any = None, **kwargs: Any) -> Any:
     """:func:`dual_euler.follow_euler` across chunks along time: bit-identical to following in
     memory.
 
     >>> import dask.array as da, numpy as np, dual_euler, dual_euler.dask
     >>> t = np.linspace(0, 8, 400)
-    >>> m = dual_euler.from_euler_angles(np.stack([t, 0.5 + 0 * t, -t], axis=1), "ZXZ")
+    >>> m = dual_euler.from_euler_angles("ZXZ", np.stack([t, 0.5 + 0 * t, -t], axis=1))
     >>> lazy = dual_euler.dask.follow_euler(da.from_array(m, chunks=(64, 3, 3)), "ZXZ")
     >>> bool(np.array_equal(lazy.angles.compute(), dual_euler.follow_euler(m, "ZXZ").angles))
     True
     """
-    fn = functools.partial(_de.follow_euler, convention=convention, start=start)
+    fn = functools.partial(_de.follow_euler, seq=seq, start=start)
     return _follow(fn, rotations, "rotation", kwargs)
 
 
 def follow_davenport(
-    rotations: Any, axes: Any, extrinsic: bool = False, start: Any = None, **kwargs: Any
+    rotations: Any, axes: Any, order: str = "intrinsic", start: Any = None, **kwargs: Any
 ) -> Any:
     """:func:`dual_euler.follow_davenport` across chunks along time."""
-    fn = functools.partial(_de.follow_davenport, axes=axes, extrinsic=extrinsic, start=start)
+    fn = functools.partial(_de.follow_davenport, axes=axes, order=order, start=start)
     return _follow(fn, rotations, "rotation", kwargs)
 
 

@@ -123,6 +123,34 @@ fn lines<T: Real>(
     Ok(lines)
 }
 
+/// A record's layout: each field's name and its columns, in order, contiguous from column 0.
+/// The writers index records through the fields' ranges and the Python half reads them by name
+/// (the module exports each layout as a dict `name -> (start, stop)`).
+pub type Layout = [(&'static str, core::ops::Range<usize>)];
+
+/// The values per item of a record of layout `fields`: the last field's end. Checks (at compile
+/// time, where it is used in a `const`) that the fields are contiguous from column 0.
+pub const fn width(fields: &Layout) -> usize {
+    let mut end = 0;
+    let mut i = 0;
+    while i < fields.len() {
+        assert!(fields[i].1.start == end, "record fields must be contiguous");
+        assert!(fields[i].1.end > fields[i].1.start, "record fields must not be empty");
+        end = fields[i].1.end;
+        i += 1;
+    }
+    end
+}
+
+/// Exports a record layout to Python as `{name: (start, stop)}`.
+fn add_layout(m: &Bound<'_, PyModule>, name: &str, fields: &Layout) -> PyResult<()> {
+    let d = pyo3::types::PyDict::new(m.py());
+    for (k, r) in fields {
+        d.set_item(*k, (r.start, r.end))?;
+    }
+    m.add(name, d)
+}
+
 /// The tolerance fields, in the order the Python half passes them.
 pub const TOLERANCE_FIELDS: [&str; 9] = [
     "orthonormality",
@@ -345,5 +373,19 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("INVALID", run::invalid())?;
     m.add("RATE_NAMES", rotations::rate_names())?;
     m.add("MAX_WORKERS", run::max_workers())?;
+    for (name, fields) in [
+        ("ANGLE_RECORD", rotations::ANGLE_RECORD),
+        ("RATE_RECORD", rotations::RATE_RECORD),
+        ("DUAL_ZXZ_RECORD", motions::DUAL_ZXZ_RECORD),
+        ("SCREW_RECORD", motions::SCREW_RECORD),
+        ("FIT_RECORD", motions::FIT_RECORD),
+        ("TWIST_RECORD", motions::TWIST_RECORD),
+        ("JOINT_RATE_RECORD", motions::JOINT_RATE_RECORD),
+        ("FOLLOW_SCREW_RECORD", motions::FOLLOW_SCREW_RECORD),
+        ("INVERSE_RECORD", robot::INVERSE_RECORD),
+        ("FOLLOW_ROBOT_RECORD", robot::FOLLOW_ROBOT_RECORD),
+    ] {
+        add_layout(m, name, fields)?;
+    }
     Ok(())
 }

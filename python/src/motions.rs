@@ -23,57 +23,181 @@ use pyo3::prelude::*;
 /// The given tolerance fields (see `crate::tolerances`).
 pub type Tol = Option<Vec<Option<f64>>>;
 
+/// The columns of the screw record ([`dual_record`]), in [`SCREW_RECORD`] order.
+pub mod screw {
+    type R = core::ops::Range<usize>;
+    /// Angles of both solutions (the second: the other root where there is one).
+    pub const ANGLES: R = 0..6;
+    /// Their slides.
+    pub const SLIDES: R = 6..12;
+    /// The residual: an unreachable answer's, a lock's; zero for the others.
+    pub const RESIDUAL: R = 12..13;
+    /// A single answer's other root's residual (NaN for the other kinds).
+    pub const OTHER_RESIDUAL: R = 13..14;
+    /// The lock's combination code (0 none, 1 sum, 2 difference).
+    pub const LOCK_COMBINATION: R = 14..15;
+    /// The lock's angle value (NaN without a lock).
+    pub const LOCK_VALUE: R = 15..16;
+    /// The free slide direction (zero when the slides are determined).
+    pub const FREE_SLIDES: R = 16..19;
+    /// Whether the lock's angles are free too (1) or not (0).
+    pub const ANGLE_FREE: R = 19..20;
+}
+
+/// The screw record's layout.
+pub const SCREW_RECORD: &crate::Layout = &[
+    ("angles", screw::ANGLES),
+    ("slides", screw::SLIDES),
+    ("residual", screw::RESIDUAL),
+    ("other_residual", screw::OTHER_RESIDUAL),
+    ("lock_combination", screw::LOCK_COMBINATION),
+    ("lock_value", screw::LOCK_VALUE),
+    ("free_slides", screw::FREE_SLIDES),
+    ("angle_free", screw::ANGLE_FREE),
+];
+
 /// Values per item of [`dual_record`].
-pub const DUAL: usize = 19;
+pub const DUAL: usize = crate::width(SCREW_RECORD);
+
+/// The columns of the pose-fit record ([`fit_record`]).
+mod fit {
+    type R = core::ops::Range<usize>;
+    pub const ANGLES: R = 0..3;
+    pub const SLIDES: R = 3..6;
+    pub const RESIDUAL: R = 6..7;
+    pub const DISTANCE: R = 7..8;
+    pub const EXACT: R = 8..9;
+    pub const AT_SLIDE_BOUND: R = 9..10;
+    pub const ORIENTATION_FIRST_DISTANCE: R = 10..11;
+    pub const LENGTH: R = 11..12;
+}
+
+/// The pose-fit record's layout: angles, slides, the residual (largest entry of the 4x4
+/// difference), the metric distance, exact and at-the-slide-bound flags, the
+/// orientation-first distance and the metric's length.
+pub const FIT_RECORD: &crate::Layout = &[
+    ("angles", fit::ANGLES),
+    ("slides", fit::SLIDES),
+    ("residual", fit::RESIDUAL),
+    ("distance", fit::DISTANCE),
+    ("exact", fit::EXACT),
+    ("at_slide_bound", fit::AT_SLIDE_BOUND),
+    ("orientation_first_distance", fit::ORIENTATION_FIRST_DISTANCE),
+    ("length", fit::LENGTH),
+];
 
 /// Values per item of [`fit_record`].
-pub const FIT: usize = 12;
+pub const FIT: usize = crate::width(FIT_RECORD);
+
+/// The columns of the dual ZXZ record.
+mod zxz {
+    type R = core::ops::Range<usize>;
+    pub const ANGLES: R = 0..6;
+    pub const SLIDES: R = 6..12;
+    pub const LOCK_COMBINATION: R = 12..13;
+    pub const LOCK_ANGLE: R = 13..14;
+    pub const LOCK_SLIDE: R = 14..15;
+    pub const COAXIAL: R = 15..16;
+}
+
+/// The dual ZXZ record's layout: angles and slides of both sets, the lock's combination code,
+/// angle and slide values (NaN without a lock) and coaxial flag.
+pub const DUAL_ZXZ_RECORD: &crate::Layout = &[
+    ("angles", zxz::ANGLES),
+    ("slides", zxz::SLIDES),
+    ("lock_combination", zxz::LOCK_COMBINATION),
+    ("lock_angle", zxz::LOCK_ANGLE),
+    ("lock_slide", zxz::LOCK_SLIDE),
+    ("coaxial", zxz::COAXIAL),
+];
+
+const OMEGA: core::ops::Range<usize> = 0..3;
+const VELOCITY: core::ops::Range<usize> = 3..6;
+
+/// The twist record's layout: `omega`, then `v` (the velocity of the body point at the origin).
+pub const TWIST_RECORD: &crate::Layout = &[("omega", OMEGA), ("velocity", VELOCITY)];
+
+/// The columns of the joint-rates record ([`joint_rates_record`]).
+mod rates {
+    type R = core::ops::Range<usize>;
+    pub const ANGLE_RATES: R = 0..3;
+    pub const SLIDE_RATES: R = 3..6;
+    pub const RESIDUAL: R = 6..7;
+    pub const FREE_ANGLE_RATES: R = 7..10;
+    pub const FREE_SLIDE_RATES: R = 10..13;
+}
+
+/// The joint-rates record's layout: angle and slide rates, the residual of the twist, the free
+/// direction's angle and slide parts (zero when regular).
+pub const JOINT_RATE_RECORD: &crate::Layout = &[
+    ("angle_rates", rates::ANGLE_RATES),
+    ("slide_rates", rates::SLIDE_RATES),
+    ("residual", rates::RESIDUAL),
+    ("free_angle_rates", rates::FREE_ANGLE_RATES),
+    ("free_slide_rates", rates::FREE_SLIDE_RATES),
+];
+
+/// Values per item of [`joint_rates_record`].
+pub const JOINT_RATES: usize = crate::width(JOINT_RATE_RECORD);
+
+/// The joint values' columns in a frame of [`follow_screw_frames`], its carry and start (and
+/// in the 3C robot's follow records).
+pub const JOINT_ANGLES: core::ops::Range<usize> = 0..3;
+pub const JOINT_SLIDES: core::ops::Range<usize> = 3..6;
+
+/// The layout of a frame of [`follow_screw_frames`] (and of its carry): angles, then slides.
+pub const FOLLOW_SCREW_RECORD: &crate::Layout =
+    &[("angles", JOINT_ANGLES), ("slides", JOINT_SLIDES)];
+
+/// Values per frame of [`follow_screw_frames`].
+pub const FOLLOW_SCREW: usize = crate::width(FOLLOW_SCREW_RECORD);
 
 fn screws<T: Real>(a: [T; 3], s: [T; 3]) -> [Screw<T>; 3] {
     core::array::from_fn(|i| Screw::new(a[i], s[i]))
 }
 
-/// The screw record: angles of both solutions `[0..6]`, their slides `[6..12]`, the lock's
-/// combination code `[12]` and angle value `[13]` (NaN without a lock), the residual `[14]`
-/// (an unreachable answer's, a lock's; zero for the others),
-/// the free slide direction `[15..18]` (zero when the slides are determined) and whether the
-/// lock's angles are free too `[18]`.
+/// The screw record ([`SCREW_RECORD`]) of an answer. A single answer's second slot is the
+/// other root's nearest solution, with its residual (as the CLI reports it).
 pub fn dual_record<T: Real>(rec: &mut [T], g: &GeneralizedDual<T>, u: Units) {
     let z = [T::zero(); 3];
     let zero = T::zero();
-    let (sets, lock, residual, free, angle_free) = match g {
-        GeneralizedDual::Regular { sets } => (*sets, None, zero, z, false),
-        GeneralizedDual::Single { set, .. } => ([*set; 2], None, zero, z, false),
+    let (sets, lock, residual, other_residual, free, angle_free) = match g {
+        GeneralizedDual::Regular { sets } => (*sets, None, zero, nan(), z, false),
+        GeneralizedDual::Single {
+            set,
+            other,
+            other_residual,
+        } => ([*set, *other], None, zero, *other_residual, z, false),
         GeneralizedDual::DoubleRoot { set, free_slides } => {
-            ([*set; 2], None, zero, *free_slides, false)
+            ([*set; 2], None, zero, nan(), *free_slides, false)
         }
         GeneralizedDual::GimbalLock(l) => (
             l.sets,
             Some((l.rotation.combination, l.rotation.value)),
             l.residual,
+            nan(),
             l.free_slides,
             l.angle_free,
         ),
         GeneralizedDual::Unreachable { nearest, residual } => {
-            ([*nearest; 2], None, *residual, z, false)
+            ([*nearest; 2], None, *residual, nan(), z, false)
         }
     };
     for s in 0..2 {
         for j in 0..3 {
-            rec[3 * s + j] = u.out(sets[s][j].angle);
-            rec[6 + 3 * s + j] = sets[s][j].slide;
+            rec[screw::ANGLES.start + 3 * s + j] = u.out(sets[s][j].angle);
+            rec[screw::SLIDES.start + 3 * s + j] = sets[s][j].slide;
         }
     }
-    rec[12] = combination_code(lock.map(|l: (Combination, T)| l.0));
-    rec[13] = lock.map_or(nan(), |l| u.out(l.1));
-    rec[14] = residual;
-    rec[15..18].copy_from_slice(&free);
-    rec[18] = flag(angle_free);
+    rec[screw::RESIDUAL.start] = residual;
+    rec[screw::OTHER_RESIDUAL.start] = other_residual;
+    rec[screw::LOCK_COMBINATION.start] = combination_code(lock.map(|l: (Combination, T)| l.0));
+    rec[screw::LOCK_VALUE.start] = lock.map_or(nan(), |l| u.out(l.1));
+    rec[screw::FREE_SLIDES].copy_from_slice(&free);
+    rec[screw::ANGLE_FREE.start] = flag(angle_free);
 }
 
-/// The pose-fit record: angles `[0..3]`, slides `[3..6]`, the distance `[6]`, the residual
-/// `[7]`, exact `[8]`, at the slide bound `[9]`, the orientation-first distance `[10]` and the
-/// metric's length `[11]`; the code is the orientation-first answer's kind.
+/// The pose-fit record ([`FIT_RECORD`]); the code is the orientation-first answer's kind.
 pub fn fit_record<T: Real>(
     rec: &mut [T],
     angles: [T; 3],
@@ -83,15 +207,15 @@ pub fn fit_record<T: Real>(
     u: Units,
 ) -> u8 {
     for k in 0..3 {
-        rec[k] = u.out(angles[k]);
-        rec[3 + k] = slides[k];
+        rec[fit::ANGLES.start + k] = u.out(angles[k]);
+        rec[fit::SLIDES.start + k] = slides[k];
     }
-    rec[6] = fit.distance;
-    rec[7] = fit.residual;
-    rec[8] = flag(fit.exact);
-    rec[9] = flag(fit.at_slide_bound);
-    rec[10] = fit.orientation_first_distance;
-    rec[11] = length;
+    rec[fit::RESIDUAL.start] = fit.residual;
+    rec[fit::DISTANCE.start] = fit.distance;
+    rec[fit::EXACT.start] = flag(fit.exact);
+    rec[fit::AT_SLIDE_BOUND.start] = flag(fit.at_slide_bound);
+    rec[fit::ORIENTATION_FIRST_DISTANCE.start] = fit.orientation_first_distance;
+    rec[fit::LENGTH.start] = length;
     fit.orientation_first as u8
 }
 
@@ -133,8 +257,7 @@ impl<T: Real> Metric<T> {
     }
 }
 
-/// Dual ZXZ angles: angles `[0..6]`, slides `[6..12]`, the lock's combination code `[12]`,
-/// angle value `[13]`, slide value `[14]` and coaxial flag `[15]`.
+/// Dual ZXZ angles: the [`DUAL_ZXZ_RECORD`].
 #[pyfunction]
 fn dual_zxz<'py>(
     py: Python<'py>,
@@ -160,7 +283,8 @@ fn dual_zxz_t<'py, T: Real>(
     let t = rows::<T, 16>(&transforms, "transforms")?;
     let tol = tolerances::<T>(tol)?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, t.len(), 16, |i, rec: &mut [T]| {
+    const WIDTH: usize = crate::width(DUAL_ZXZ_RECORD);
+    compute(py, threads(workers)?, t.len(), WIDTH, |i, rec: &mut [T]| {
         let iso = check_rigid(&matrix4(&t[i]), &tol)?;
         let d = dual_euler::screw::dual_zxz_with(&iso, &tol);
         let (sets, lock) = match &d {
@@ -169,14 +293,14 @@ fn dual_zxz_t<'py, T: Real>(
         };
         for s in 0..2 {
             for j in 0..3 {
-                rec[3 * s + j] = u.out(sets[s][j].angle);
-                rec[6 + 3 * s + j] = sets[s][j].slide;
+                rec[zxz::ANGLES.start + 3 * s + j] = u.out(sets[s][j].angle);
+                rec[zxz::SLIDES.start + 3 * s + j] = sets[s][j].slide;
             }
         }
-        rec[12] = combination_code(lock.map(|l| l.combination));
-        rec[13] = lock.map_or(nan(), |l| u.out(l.angle_value));
-        rec[14] = lock.map_or(nan(), |l| l.slide_value);
-        rec[15] = lock.map_or(T::zero(), |l| flag(l.coaxial));
+        rec[zxz::LOCK_COMBINATION.start] = combination_code(lock.map(|l| l.combination));
+        rec[zxz::LOCK_ANGLE.start] = lock.map_or(nan(), |l| u.out(l.angle_value));
+        rec[zxz::LOCK_SLIDE.start] = lock.map_or(nan(), |l| l.slide_value);
+        rec[zxz::COAXIAL.start] = lock.map_or(T::zero(), |l| flag(l.coaxial));
         Ok(d.kind() as u8)
     })
 }
@@ -393,16 +517,18 @@ fn compose_screws_t<'py, T: Real>(
     })
 }
 
-/// The twist record `[omega (3), v (3)]`.
+/// Values per item of [`twist_record`].
+pub const TWIST: usize = crate::width(TWIST_RECORD);
+
+/// The twist record ([`TWIST_RECORD`]).
 pub fn twist_record<T: Real>(rec: &mut [T], (w, v): (Vector3<T>, Vector3<T>), u: Units) {
     for k in 0..3 {
-        rec[k] = u.out(w[k]);
-        rec[3 + k] = v[k];
+        rec[OMEGA.start + k] = u.out(w[k]);
+        rec[VELOCITY.start + k] = v[k];
     }
 }
 
-/// The joint-rates record: angle rates `[0..3]`, slide rates `[3..6]`, the free direction
-/// `[6..12]` (zero when regular) and the residual `[12]`; code 0 regular, 1 singular.
+/// The joint-rates record ([`JOINT_RATE_RECORD`]); code 0 regular, 1 singular.
 pub fn joint_rates_record<T: Real>(rec: &mut [T], r: &JointRates<T>, u: Units) -> u8 {
     let zero = [Screw::new(T::zero(), T::zero()); 3];
     let (rates, free, residual, code) = match r {
@@ -414,12 +540,12 @@ pub fn joint_rates_record<T: Real>(rec: &mut [T], r: &JointRates<T>, u: Units) -
         } => (*rates, *free, *residual, 1),
     };
     for k in 0..3 {
-        rec[k] = u.out(rates[k].angle);
-        rec[3 + k] = rates[k].slide;
-        rec[6 + k] = free[k].angle;
-        rec[9 + k] = free[k].slide;
+        rec[rates::ANGLE_RATES.start + k] = u.out(rates[k].angle);
+        rec[rates::SLIDE_RATES.start + k] = rates[k].slide;
+        rec[rates::FREE_ANGLE_RATES.start + k] = free[k].angle;
+        rec[rates::FREE_SLIDE_RATES.start + k] = free[k].slide;
     }
-    rec[12] = residual;
+    rec[rates::RESIDUAL.start] = residual;
     code
 }
 
@@ -469,7 +595,7 @@ fn screw_twist_t<'py, T: Real>(
     let (ar, sr) = joint_values(&angle_rates, &slide_rates)?;
     same_len(a.len(), ar.len(), "joint values and rates")?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, a.len(), 6, |i, rec: &mut [T]| {
+    compute(py, threads(workers)?, a.len(), TWIST, |i, rec: &mut [T]| {
         check_joints(&a[i], &s[i])?;
         check_joints(&ar[i], &sr[i])?;
         let j = screws(u.inp3(&a[i]), s[i]);
@@ -529,7 +655,7 @@ fn screw_joint_rates_t<'py, T: Real>(
     same_len(a.len(), w.len(), "joint values and twists")?;
     let u = Units { degrees };
     let rank = solver.tolerances().rank;
-    compute(py, threads(workers)?, a.len(), 13, |i, rec: &mut [T]| {
+    compute(py, threads(workers)?, a.len(), JOINT_RATES, |i, rec: &mut [T]| {
         check_joints(&a[i], &s[i])?;
         finite(&w[i], "omega")?;
         finite(&v[i], "velocity")?;
@@ -545,42 +671,45 @@ fn screw_joint_rates_t<'py, T: Real>(
     })
 }
 
-/// A start `(1, 6)` in float64: three angles then three slides.
+/// A start `(1, 6)` in float64: three angles then three slides ([`FOLLOW_SCREW_RECORD`]).
 pub fn start6<T: Real>(
     start: &Option<PyReadonlyArray2<'_, f64>>,
     u: Units,
-) -> PyResult<Option<[T; 6]>> {
+) -> PyResult<Option<[T; FOLLOW_SCREW]>> {
     let Some(s) = start else { return Ok(None) };
-    let r = rows::<f64, 6>(s, "start")?;
+    let r = rows::<f64, FOLLOW_SCREW>(s, "start")?;
     if r.len() != 1 || r[0].iter().any(|x| !x.is_finite()) {
         return Err(PyValueError::new_err(
             "start: expected three finite angles and three finite slides",
         ));
     }
     let mut out = r[0].map(cv::<T>);
-    for x in out.iter_mut().take(3) {
+    for x in &mut out[JOINT_ANGLES] {
         *x = u.inp(*x);
     }
     Ok(Some(out))
 }
 
 /// `[angles, slides]` of screws, angles converted to the output unit.
-pub fn joints6_out<T: Real>(s: [T; 6], u: Units) -> [T; 6] {
+pub fn joints6_out<T: Real>(s: [T; FOLLOW_SCREW], u: Units) -> [T; FOLLOW_SCREW] {
     let mut o = s;
-    for x in o.iter_mut().take(3) {
+    for x in &mut o[JOINT_ANGLES] {
         *x = u.out(*x);
     }
     o
 }
 
-pub fn pack<T: Real>(s: &[Screw<T>; 3]) -> [T; 6] {
-    [
-        s[0].angle, s[1].angle, s[2].angle, s[0].slide, s[1].slide, s[2].slide,
-    ]
+pub fn pack<T: Real>(s: &[Screw<T>; 3]) -> [T; FOLLOW_SCREW] {
+    let mut p = [T::zero(); FOLLOW_SCREW];
+    for k in 0..3 {
+        p[JOINT_ANGLES.start + k] = s[k].angle;
+        p[JOINT_SLIDES.start + k] = s[k].slide;
+    }
+    p
 }
 
-pub fn unpack<T: Real>(p: &[T; 6]) -> [Screw<T>; 3] {
-    screws([p[0], p[1], p[2]], [p[3], p[4], p[5]])
+pub fn unpack<T: Real>(p: &[T; FOLLOW_SCREW]) -> [Screw<T>; 3] {
+    core::array::from_fn(|k| Screw::new(p[JOINT_ANGLES.start + k], p[JOINT_SLIDES.start + k]))
 }
 
 /// Screws along trajectories (`continuity::follow_dual`).
@@ -659,6 +788,5 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(screw_twist, m)?)?;
     m.add_function(wrap_pyfunction!(screw_joint_rates, m)?)?;
     m.add_function(wrap_pyfunction!(follow_screw_frames, m)?)?;
-    m.add("DUAL_RECORD", DUAL)?;
     Ok(())
 }

@@ -4,7 +4,8 @@
 //! joint values in the pose metric. The robot is built in `f64` and in `f32` (float32 calls).
 
 use crate::motions::{
-    DUAL, FIT, Metric, Tol, dual_record, fit_record, joint_rates_record, start6, twist_record,
+    DUAL, FIT, JOINT_ANGLES, JOINT_RATES, JOINT_SLIDES, Metric, SCREW_RECORD, TWIST, Tol,
+    dual_record, fit_record, joint_rates_record, start6, twist_record,
 };
 use crate::rotations::{FollowOut, follow_frames};
 use crate::run::{Out, compute, threads};
@@ -23,11 +24,52 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Mutex;
 
-/// Values per item of an inverse-kinematics record: the screw record, then per solution `k`:
-/// `[19 + k]` 1 accepted, 0 dropped, NaN no solution; for a dropped one the violated joint
-/// `[21 + k]`, the variable `[23 + k]` (0 angle, 1 slide), its value `[25 + k]` and range
-/// `[27 + 2k, 28 + 2k]`, in the robot's units.
-const INVERSE: usize = DUAL + 12;
+/// The columns an inverse-kinematics record adds to the screw record, per solution slot `k`:
+/// 1 accepted, 0 dropped, NaN no solution; for a dropped one the violated joint, the variable
+/// (0 angle, 1 slide), its value and range (`min, max` per slot), in the robot's units.
+mod ik {
+    use super::DUAL;
+    type R = core::ops::Range<usize>;
+    pub const ACCEPTED: R = DUAL..DUAL + 2;
+    pub const JOINT: R = DUAL + 2..DUAL + 4;
+    pub const VARIABLE: R = DUAL + 4..DUAL + 6;
+    pub const VALUE: R = DUAL + 6..DUAL + 8;
+    pub const RANGE: R = DUAL + 8..DUAL + 12;
+}
+
+/// The inverse-kinematics record's layout: the screw record's fields, then [`ik`]'s.
+pub const INVERSE_RECORD: &crate::Layout = &{
+    const EMPTY: (&str, core::ops::Range<usize>) = ("", 0..0);
+    let mut out = [EMPTY; SCREW_RECORD.len() + 5];
+    let mut i = 0;
+    while i < SCREW_RECORD.len() {
+        out[i] = (SCREW_RECORD[i].0, SCREW_RECORD[i].1.start..SCREW_RECORD[i].1.end);
+        i += 1;
+    }
+    out[i] = ("accepted", ik::ACCEPTED);
+    out[i + 1] = ("violated_joint", ik::JOINT);
+    out[i + 2] = ("violated_variable", ik::VARIABLE);
+    out[i + 3] = ("violated_value", ik::VALUE);
+    out[i + 4] = ("violated_range", ik::RANGE);
+    out
+};
+
+/// Values per item of an inverse-kinematics record.
+const INVERSE: usize = crate::width(INVERSE_RECORD);
+
+/// The columns of a 3C follow frame (and its carry): the joint values, then 1 where a
+/// solution within the limits was found (0 otherwise).
+const FOUND: core::ops::Range<usize> = JOINT_SLIDES.end..JOINT_SLIDES.end + 1;
+
+/// The 3C follow record's layout.
+pub const FOLLOW_ROBOT_RECORD: &crate::Layout = &[
+    ("angles", JOINT_ANGLES),
+    ("slides", JOINT_SLIDES),
+    ("found", FOUND),
+];
+
+/// Values per frame of a 3C follow record.
+const FOLLOW_ROBOT: usize = crate::width(FOLLOW_ROBOT_RECORD);
 
 /// One dropped solution: flat index, solution slot and the library's reason.
 type Reason = (usize, usize, String);
@@ -219,19 +261,19 @@ fn inverse_t<'py, T: Scalar>(
         |i, rec: &mut [T]| {
             let ik = robot.inverse_matrix(&matrix4(&p[i]))?;
             dual_record(&mut rec[..DUAL], &ik.outcome_in_range(), u);
-            let v = &mut rec[DUAL..];
-            v.fill(nan());
+            rec[DUAL..].fill(nan());
             for k in 0..2 {
                 match &ik.checked[k] {
                     None => {}
-                    Some(Checked::Accepted(_)) => v[k] = T::one(),
+                    Some(Checked::Accepted(_)) => rec[ik::ACCEPTED.start + k] = T::one(),
                     Some(Checked::Dropped { violation, .. }) => {
-                        v[k] = T::zero();
-                        v[2 + k] = cv(violation.joint as f64);
-                        v[4 + k] = flag(matches!(violation.variable, Variable::Slide));
-                        v[6 + k] = cv(violation.value);
-                        v[8 + 2 * k] = cv(violation.range[0]);
-                        v[9 + 2 * k] = cv(violation.range[1]);
+                        rec[ik::ACCEPTED.start + k] = T::zero();
+                        rec[ik::JOINT.start + k] = cv(violation.joint as f64);
+                        rec[ik::VARIABLE.start + k] =
+                            flag(matches!(violation.variable, Variable::Slide));
+                        rec[ik::VALUE.start + k] = cv(violation.value);
+                        rec[ik::RANGE.start + 2 * k] = cv(violation.range[0]);
+                        rec[ik::RANGE.start + 2 * k + 1] = cv(violation.range[1]);
                         reasons.lock().unwrap_or_else(|e| e.into_inner()).push((
                             i,
                             k,
@@ -262,7 +304,7 @@ fn twist_t<'py, T: Scalar>(
     let arrays = typed4::<T>(arrays, names)?;
     let [a, s, ar, sr] = four(&arrays, names)?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, a.len(), 6, |i, rec: &mut [T]| {
+    compute(py, threads(workers)?, a.len(), TWIST, |i, rec: &mut [T]| {
         check_joint_values(&a[i], &s[i])?;
         check_joint_values(&ar[i], &sr[i])?;
         let j = joints(u.inp3(&a[i]), s[i]);
@@ -284,7 +326,7 @@ fn joint_rates_t<'py, T: Scalar>(
     let arrays = typed4::<T>(arrays, names)?;
     let [a, s, w, v] = four(&arrays, names)?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, a.len(), 13, |i, rec: &mut [T]| {
+    compute(py, threads(workers)?, a.len(), JOINT_RATES, |i, rec: &mut [T]| {
         check_joint_values(&a[i], &s[i])?;
         crate::finite(&w[i], "omega")?;
         crate::finite(&v[i], "velocity")?;
@@ -308,37 +350,42 @@ fn follow_t<'py, T: Scalar>(
     let p = rows::<T, 16>(&poses, "poses")?;
     let u = Units { degrees };
     let one = T::one();
-    let start = start6::<T>(start, u)?.map(|s| [s[0], s[1], s[2], s[3], s[4], s[5], one]);
+    let frame = |a: [T; 3], s: [T; 3], found: T| {
+        let mut f = [T::zero(); FOLLOW_ROBOT];
+        f[JOINT_ANGLES].copy_from_slice(&a);
+        f[JOINT_SLIDES].copy_from_slice(&s);
+        f[FOUND.start] = found;
+        f
+    };
+    let start = start6::<T>(start, u)?.map(|s| {
+        let (a, sl) = (&s[JOINT_ANGLES], &s[JOINT_SLIDES]);
+        frame([a[0], a[1], a[2]], [sl[0], sl[1], sl[2]], one)
+    });
+    let joints_of = |q: &[T; FOLLOW_ROBOT]| {
+        let (a, s) = (&q[JOINT_ANGLES], &q[JOINT_SLIDES]);
+        joints([a[0], a[1], a[2]], [s[0], s[1], s[2]])
+    };
     follow_frames(
         py,
         p.len(),
         length,
         start,
         seed,
-        |i, prev: Option<[T; 7]>| {
+        |i, prev: Option<[T; FOLLOW_ROBOT]>| {
             let ik = robot.inverse_matrix(&matrix4(&p[i]))?;
             let next = match prev {
-                Some(q) => {
-                    follow_three_c(robot, &joints([q[0], q[1], q[2]], [q[3], q[4], q[5]]), &ik)
-                }
+                Some(q) => follow_three_c(robot, &joints_of(&q), &ik),
                 None => first_three_c(robot, &ik),
             };
             let kind = ik.kind() as u8;
             Ok(match next {
-                Some(j) => {
-                    let (a, s) = (j.angles, j.slides);
-                    ([a[0], a[1], a[2], s[0], s[1], s[2], one], kind, true)
-                }
-                None => {
-                    let mut none = [nan(); 7];
-                    none[6] = T::zero();
-                    (none, kind, false)
-                }
+                Some(j) => (frame(j.angles, j.slides, one), kind, true),
+                None => (frame([nan(); 3], [nan(); 3], T::zero()), kind, false),
             })
         },
         |q| {
             let mut o = q;
-            for x in o.iter_mut().take(3) {
+            for x in &mut o[JOINT_ANGLES] {
                 *x = u.out(*x);
             }
             o

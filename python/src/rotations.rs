@@ -33,8 +33,9 @@ fn convention(name: &str) -> PyResult<Convention> {
     Convention::parse(name).map_err(|e| value_error("convention", e))
 }
 
-/// The angle record: both sets `[0..6]`, the lock's combination code `[6]` and value `[7]`
-/// (NaN without a lock), the residual `[8]`; the first `rec.len()` values are written.
+/// The angle record ([`ANGLE_RECORD`]): both sets (the primary, then the other), the lock's
+/// combination code and value (NaN without a lock), the residual; the first `rec.len()` values
+/// are written (the primary set alone, both sets, or the whole record).
 fn angle_record<T: Real>(
     rec: &mut [T],
     sets: [[T; 3]; 2],
@@ -42,20 +43,40 @@ fn angle_record<T: Real>(
     residual: T,
     u: Units,
 ) {
+    const SETS_END: usize = ALTERNATE.end;
+    const COMBINATION: usize = LOCK_COMBINATION.start;
+    const VALUE: usize = LOCK_VALUE.start;
     // Each value stored on its own: a record built whole and copied was a call to `memcpy` per
     // item (8% of `davenport_angles` on 1e6 rotations, twice that with the width unknown).
     for (k, r) in rec.iter_mut().enumerate() {
         *r = match k {
-            0..6 => u.out(sets[k / 3][k % 3]),
-            6 => combination_code(lock.map(|l| l.0)),
-            7 => lock.map_or(nan(), |l| u.out(l.1)),
+            0..SETS_END => u.out(sets[k / 3][k % 3]),
+            COMBINATION => combination_code(lock.map(|l| l.0)),
+            VALUE => lock.map_or(nan(), |l| u.out(l.1)),
             _ => residual,
         };
     }
 }
 
+const PRIMARY: core::ops::Range<usize> = 0..3;
+const ALTERNATE: core::ops::Range<usize> = 3..6;
+const LOCK_COMBINATION: core::ops::Range<usize> = 6..7;
+const LOCK_VALUE: core::ops::Range<usize> = 7..8;
+const RESIDUAL: core::ops::Range<usize> = 8..9;
+
+/// The Euler angle record: the primary set (SciPy's), the other, the lock's combination code
+/// (0 none, 1 sum, 2 difference) and value, the residual. `euler` writes its first 3, 6 or all
+/// values.
+pub const ANGLE_RECORD: &crate::Layout = &[
+    ("primary", PRIMARY),
+    ("alternate", ALTERNATE),
+    ("lock_combination", LOCK_COMBINATION),
+    ("lock_value", LOCK_VALUE),
+    ("residual", RESIDUAL),
+];
+
 /// The values of a full angle record ([`angle_record`]).
-const FULL_RECORD: usize = 9;
+const FULL_RECORD: usize = crate::width(ANGLE_RECORD);
 
 type Parts<T> = ([[T; 3]; 2], Option<(Combination, T)>);
 
@@ -80,8 +101,8 @@ fn decompose_euler<T: Real>(
     }
 }
 
-/// Euler angles: the angle record's first `width` values (3: the primary set, 6: both sets,
-/// 9: everything).
+/// Euler angles: the angle record's first `width` values (the primary set, both sets or
+/// everything: the ends of [`ANGLE_RECORD`]'s `primary`, `alternate` and `residual`).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn euler<'py>(
@@ -123,7 +144,7 @@ fn euler_t<'py, T: Real>(
     let conv = convention(convention_name)?;
     let rotations = typed::<T>(rotations, "rotations")?;
     let rots = Rotations::new(&rotations, scalar_first)?;
-    if !matches!(width, 3 | 6 | FULL_RECORD) {
+    if ![PRIMARY.end, ALTERNATE.end, FULL_RECORD].contains(&width) {
         return Err(PyValueError::new_err("internal: width"));
     }
     let tol = tolerances::<T>(tol)?;
@@ -142,8 +163,8 @@ fn euler_t<'py, T: Real>(
             let single = |j: usize| decompose_euler(conv, &rots, start + j, &tol);
             let (primary, _) = recs.as_chunks_mut::<3>();
             let done = match width {
-                3 => euler_kernels(conv, &rots, start, &tol, primary, &mut kinds),
-                6 => {
+                w if w == PRIMARY.end => euler_kernels(conv, &rots, start, &tol, primary, &mut kinds),
+                w if w == ALTERNATE.end => {
                     let (both, _) = primary.as_chunks_mut::<2>();
                     euler_kernels(conv, &rots, start, &tol, both, &mut kinds)
                 }
@@ -572,8 +593,14 @@ fn angular_velocity_t<'py, T: Real>(
     })
 }
 
-/// Angle rates of an angular velocity: rates `[0..3]`, the free direction `[3..6]` (zero when
-/// regular) and the residual `[6]`; code 0 regular, 1 singular.
+/// The angle-rates record: the rates, the free direction (zero when regular) and the residual.
+pub const RATE_RECORD: &crate::Layout =
+    &[("rates", RATES), ("free", FREE), ("residual", RATE_RESIDUAL)];
+const RATES: core::ops::Range<usize> = 0..3;
+const FREE: core::ops::Range<usize> = 3..6;
+const RATE_RESIDUAL: core::ops::Range<usize> = 6..7;
+
+/// Angle rates of an angular velocity: the [`RATE_RECORD`]; code 0 regular, 1 singular.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 #[pyo3(signature = (angles, omega, convention_name, axes, extrinsic, body, degrees, workers, tol))]
@@ -627,7 +654,8 @@ fn angle_rates_t<'py, T: Real>(
     same_len(a.len(), w.len(), "angles and omega")?;
     let u = Units { degrees };
     let rank = tolerances::<T>(tol)?.rank;
-    compute(py, threads(workers)?, a.len(), 7, |i, rec: &mut [T]| {
+    const WIDTH: usize = crate::width(RATE_RECORD);
+    compute(py, threads(workers)?, a.len(), WIDTH, |i, rec: &mut [T]| {
         finite(&a[i], "angles")?;
         finite(&w[i], "omega")?;
         let omega = Vector3::from(u.inp3(&w[i]));
@@ -641,10 +669,10 @@ fn angle_rates_t<'py, T: Real>(
                 } => (rates, free, residual, 1),
             };
         for k in 0..3 {
-            rec[k] = u.out(rates[k]);
-            rec[3 + k] = free[k];
+            rec[RATES.start + k] = u.out(rates[k]);
+            rec[FREE.start + k] = free[k];
         }
-        rec[6] = u.out(residual);
+        rec[RATE_RESIDUAL.start] = u.out(residual);
         Ok(code)
     })
 }
