@@ -294,3 +294,53 @@ def test_errors_name_the_index_or_the_single_item():
         robot.inverse(t, errors="raise")
     with pytest.raises(ValueError, match=r"^the angles: .*non-finite"):
         de.from_euler_angles("ZXZ", [0.0, np.nan, 0.0], errors="raise")
+
+
+# --- record layouts named once (issue 27, item 3) ---------------------------------------------
+
+RECORDS = ["ANGLE_RECORD", "RATE_RECORD", "DUAL_ZXZ_RECORD", "SCREW_RECORD", "FIT_RECORD",
+           "TWIST_RECORD", "JOINT_RATE_RECORD", "FOLLOW_SCREW_RECORD", "INVERSE_RECORD",
+           "FOLLOW_ROBOT_RECORD", "LIMIT_RECORD"]
+
+
+@pytest.mark.parametrize("name", RECORDS)
+def test_native_record_layouts_are_contiguous_named_columns(name):
+    from dual_euler import _native
+
+    layout = getattr(_native, name)
+    assert isinstance(layout, dict) and layout
+    end = 0
+    for field, (start, stop) in layout.items():
+        assert isinstance(field, str) and field
+        assert start == end and stop > start, (name, field)
+        end = stop
+
+
+def test_result_fields_are_read_from_record_fields_of_the_same_name():
+    from dual_euler import _native
+
+    for cls, layout, extra in (
+        (de.ScrewResult, _native.SCREW_RECORD, set()),
+        (de.InverseResult, _native.INVERSE_RECORD, {"reasons"}),
+        (de.DualZxzResult, _native.DUAL_ZXZ_RECORD, set()),
+        (de.PoseFitResult, _native.FIT_RECORD, set()),
+        (de.JointRatesResult, _native.JOINT_RATE_RECORD, set()),
+        (de.RatesResult, _native.RATE_RECORD, set()),
+    ):
+        assert set(cls._fields) - {"status"} - extra <= set(layout), cls.__name__
+    # The inverse record starts with the screw record.
+    screw = _native.SCREW_RECORD
+    assert {k: _native.INVERSE_RECORD[k] for k in screw} == screw
+
+
+def test_no_column_index_literal_in_the_python_layer():
+    import pathlib
+    import re
+
+    pkg = pathlib.Path(de.__file__).parent
+    slices = re.compile(r"\[\s*:\s*,\s*-?\d|\[\s*:\s*,\s*:\s*-?\d|rec\[[^\]]*\d")
+    hits = [(p.name, i + 1, line.strip())
+            for p in sorted(pkg.glob("*.py"))
+            for i, line in enumerate(p.read_text().splitlines())
+            if slices.search(line) and not line.lstrip().startswith(">>>")]
+    assert hits == []

@@ -204,7 +204,6 @@ _GIMBAL_LOCK = STATUSES.index("gimbal_lock")
 # From this many items on, the status strings are built natively (in `workers` threads);
 # below, by numpy.
 _NATIVE_NAMES = 1 << 16
-_VARIABLES = ("angle", "slide")
 
 # The native records' layouts, field name -> (start, stop) columns, as python/src writes them.
 _ANGLE = _native.ANGLE_RECORD
@@ -217,6 +216,7 @@ _JOINT_RATE = _native.JOINT_RATE_RECORD
 _FOLLOW_SCREW = _native.FOLLOW_SCREW_RECORD
 _INVERSE = _native.INVERSE_RECORD
 _FOLLOW_ROBOT = _native.FOLLOW_ROBOT_RECORD
+_LIMIT = _native.LIMIT_RECORD  # a joint's row of the limits ThreeC passes in
 
 
 def _field(rec: np.ndarray, layout: dict, name: str) -> np.ndarray:
@@ -703,13 +703,16 @@ def _three_vectors(x: Any, name: str) -> np.ndarray:
 
 
 def _lines(lines: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Three ``(direction, point)`` pairs (or an array ``(3, 2, 3)``): their directions and
+    points, ``(3, 3)`` each."""
     try:
-        directions = [l[0] for l in lines] if not isinstance(lines, np.ndarray) else lines[:, 0]
-        points = [l[1] for l in lines] if not isinstance(lines, np.ndarray) else lines[:, 1]
-    except (TypeError, IndexError, KeyError):
+        pairs = [(d, p) for d, p in lines]
+    except (TypeError, ValueError):
         raise ValueError("lines: expected three (direction, point) pairs") from None
-    if len(directions) != 3:
-        raise ValueError(f"lines: expected three (direction, point) pairs, got {len(directions)}")
+    if len(pairs) != 3:
+        raise ValueError(f"lines: expected three (direction, point) pairs, got {len(pairs)}")
+    directions = [d for d, _ in pairs]
+    points = [p for _, p in pairs]
     return _three_vectors(directions, "lines (directions)"), _three_vectors(points, "lines (points)")
 
 
@@ -1540,18 +1543,18 @@ class ThreeC:
         if limits is not None:
             if len(limits) != 3:
                 raise ValueError(f"limits: expected one limit per joint (3), got {len(limits)}")
-            lim = np.full((3, 4), np.nan)
+            lim = np.full((3, _width(_LIMIT)), np.nan)
             for i, l in enumerate(limits):
                 l = {} if l is None else l
-                unknown = set(l) - {"angle", "slide"}
+                unknown = set(l) - set(_LIMIT)
                 if unknown:
                     raise ValueError(f"limits[{i}]: unknown keys {sorted(unknown)}")
-                for j, key in enumerate(("angle", "slide")):
+                for key, (start, stop) in _LIMIT.items():
                     if l.get(key) is not None:
                         r = _float_array(l[key], f"limits[{i}].{key}")
-                        if r.shape != (2,):
+                        if r.shape != (stop - start,):
                             raise ValueError(f"limits[{i}].{key}: expected (min, max)")
-                        lim[i, 2 * j : 2 * j + 2] = r
+                        lim[i, start:stop] = r
         self._parts = (lk, b, t, off, lim, _degrees(degrees))
         self._tolerances = tolerances
         self._native = _native.NativeThreeC(lk, b, t, off, lim, _degrees(degrees), _tol(tolerances))
@@ -1576,9 +1579,9 @@ class ThreeC:
         if lim is not None:
             d["limits"] = [
                 {
-                    k: row[2 * j : 2 * j + 2].tolist()
-                    for j, k in enumerate(("angle", "slide"))
-                    if not np.all(np.isnan(row[2 * j : 2 * j + 2]))
+                    k: row[start:stop].tolist()
+                    for k, (start, stop) in _LIMIT.items()
+                    if not np.all(np.isnan(row[start:stop]))
                 }
                 for row in lim
             ]

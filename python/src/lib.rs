@@ -384,6 +384,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         ("FOLLOW_SCREW_RECORD", motions::FOLLOW_SCREW_RECORD),
         ("INVERSE_RECORD", robot::INVERSE_RECORD),
         ("FOLLOW_ROBOT_RECORD", robot::FOLLOW_ROBOT_RECORD),
+        ("LIMIT_RECORD", robot::LIMIT_RECORD),
     ] {
         add_layout(m, name, fields)?;
     }

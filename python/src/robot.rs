@@ -74,13 +74,23 @@ const FOLLOW_ROBOT: usize = crate::width(FOLLOW_ROBOT_RECORD);
 /// One dropped solution: flat index, solution slot and the library's reason.
 type Reason = (usize, usize, String);
 
+const ANGLE_LIMIT: core::ops::Range<usize> = 0..2;
+const SLIDE_LIMIT: core::ops::Range<usize> = 2..4;
+
+/// The layout of a joint's row of the `limits` argument: the angle's `(min, max)`, then the
+/// slide's (a NaN pair is no limit).
+pub const LIMIT_RECORD: &crate::Layout = &[("angle", ANGLE_LIMIT), ("slide", SLIDE_LIMIT)];
+
+/// Values per joint of the `limits` argument.
+const LIMIT: usize = crate::width(LIMIT_RECORD);
+
 /// The parts of a robot's description, in float64 (`limits` NaN pairs are no limit).
 struct Parts {
     links: [[f64; 2]; 3],
     base: Option<[[f64; 4]; 4]>,
     tool: Option<[[f64; 4]; 4]>,
     offsets: Option<[[f64; 3]; 2]>,
-    limits: Option<[[f64; 4]; 3]>,
+    limits: Option<[[f64; LIMIT]; 3]>,
     degrees: bool,
 }
 
@@ -165,8 +175,8 @@ fn build<T: Real>(p: &Parts, tol: &Tolerances<T>) -> PyResult<Robot<T>> {
         };
         robot = robot
             .with_limits(lim.map(|l| JointLimit {
-                angle: pair(l[0], l[1], k),
-                slide: pair(l[2], l[3], 1.0),
+                angle: pair(l[ANGLE_LIMIT.start], l[ANGLE_LIMIT.start + 1], k),
+                slide: pair(l[SLIDE_LIMIT.start], l[SLIDE_LIMIT.start + 1], 1.0),
             }))
             .map_err(|e| value_error("limits", e))?;
     }
@@ -458,7 +468,7 @@ impl NativeThreeC {
         let limits = match limits {
             None => None,
             Some(lim) => {
-                let lim = rows::<f64, 4>(&lim, "limits")?;
+                let lim = rows::<f64, LIMIT>(&lim, "limits")?;
                 if lim.len() != 3 {
                     return Err(PyValueError::new_err(
                         "limits: expected one (angle min, max, slide min, max) per joint, shape (3, 4)",
@@ -558,8 +568,8 @@ impl NativeThreeC {
     }
 
     /// Joint values along trajectories of `length` poses (`continuity::follow_three_c`):
-    /// angles `[0..3]`, slides `[3..6]` and whether a solution within the limits was found
-    /// `[6]` (NaN joint values when not). Without a start, a trajectory starts from the first
+    /// the [`FOLLOW_ROBOT_RECORD`] (NaN joint values where no solution within the limits was
+    /// found). Without a start, a trajectory starts from the first
     /// pose's first accepted solution (from the zero joint values when it has none).
     #[pyo3(signature = (poses, length, start, degrees, seed))]
     fn follow<'py>(
