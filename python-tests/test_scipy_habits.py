@@ -344,3 +344,50 @@ def test_no_column_index_literal_in_the_python_layer():
             for i, line in enumerate(p.read_text().splitlines())
             if slices.search(line) and not line.lstrip().startswith(">>>")]
     assert hits == []
+
+
+# --- one module per subject (issue 27, item 3) ------------------------------------------------
+
+PUBLIC = [
+    "euler_angles", "euler_decomposition", "from_euler_angles", "davenport_angles",
+    "from_davenport_angles", "dual_zxz_angles", "from_dual_zxz_angles", "screw_angles",
+    "from_screw_angles", "angular_velocity", "angle_rates", "screw_twist", "screw_joint_rates",
+    "follow_euler", "follow_davenport", "follow_screws", "ThreeC", "EulerResult",
+    "DavenportResult", "DualZxzResult", "ScrewResult", "InverseResult", "RatesResult",
+    "JointRatesResult", "FollowResult", "FollowScrewResult", "PoseFitResult", "Tolerances",
+    "nearest_in_pose", "KINDS", "STATUSES", "MAX_WORKERS",
+]
+SUBJECTS = {
+    "rotations": ["euler_angles", "euler_decomposition", "from_euler_angles", "davenport_angles",
+                  "from_davenport_angles"],
+    "motions": ["dual_zxz_angles", "from_dual_zxz_angles", "screw_angles", "from_screw_angles",
+                "nearest_in_pose"],
+    "rates": ["angular_velocity", "angle_rates", "screw_twist", "screw_joint_rates"],
+    "follow": ["follow_euler", "follow_davenport", "follow_screws"],
+    "robot": ["ThreeC"],
+}
+
+
+def test_the_package_reexports_the_same_api_from_its_subject_modules():
+    import importlib
+    import pickle
+
+    assert de.__all__ == PUBLIC
+    for module, names in SUBJECTS.items():
+        m = importlib.import_module(f"dual_euler.{module}")
+        for name in names:
+            assert getattr(m, name) is getattr(de, name), (module, name)
+    for name in PUBLIC:
+        obj = getattr(de, name)
+        if callable(obj):
+            assert obj.__module__ == "dual_euler", name  # reprs and pickles say dual_euler.name
+            assert pickle.loads(pickle.dumps(obj)) is obj
+    assert de.ThreeC.inverse.__module__ == "dual_euler"
+    res = de.euler_decomposition(np.eye(3), "ZXZ")
+    again = pickle.loads(pickle.dumps(res))
+    assert type(again) is de.EulerResult and again.status == res.status
+    robot = de.ThreeC([[0.5, 1], [-0.5, 1], [0, 1]], limits=[{"angle": (0, 1)}, None, None])
+    assert pickle.loads(pickle.dumps(robot)).description() == robot.description()
+    # Pickles of earlier versions name these helpers in dual_euler itself.
+    assert de._tolerances_from({"rank": 1e-6}) == de.Tolerances(rank=1e-6)
+    assert de._three_c_from_description(robot.description()).description() == robot.description()

@@ -6,6 +6,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import dual_euler as de
+from dual_euler._args import _workers
 
 # The robot of the ThreeC docstring with every joint limited: angles in [0, 90] deg, slides in
 # [0, 5].
@@ -97,10 +98,10 @@ def test_workers_negative_is_scipy_convention():
         assert np.array_equal(got.angles, one.angles, equal_nan=True), w
         assert np.array_equal(got.status, one.status), w
     # The counts: -k is all cores but k - 1, at least 1 (as scipy.fft), larger counts capped.
-    assert de._workers(-1) == de.MAX_WORKERS
-    assert de._workers(-2) == max(1, de.MAX_WORKERS - 1)
-    assert de._workers(-de.MAX_WORKERS - 5) == 1
-    assert de._workers(3) == min(3, de.MAX_WORKERS)
+    assert _workers(-1) == de.MAX_WORKERS
+    assert _workers(-2) == max(1, de.MAX_WORKERS - 1)
+    assert _workers(-de.MAX_WORKERS - 5) == 1
+    assert _workers(3) == min(3, de.MAX_WORKERS)
 
 
 def test_workers_zero_raises():
@@ -117,7 +118,7 @@ def test_workers_huge_is_capped():
     one = de.euler_angles(m, "ZXZ", workers=1)
     for w in (2**70, 2**63, 10**6):
         assert np.array_equal(de.euler_angles(m, "ZXZ", workers=w), one, equal_nan=True), w
-    assert de._workers(2**70) == de.MAX_WORKERS
+    assert _workers(2**70) == de.MAX_WORKERS
 
 
 def test_workers_not_an_integer_raises():

@@ -1,8 +1,8 @@
 //! The native half of the Python package `dual_euler`: flat, contiguous float64 or float32
 //! arrays in (the library's `f64` or `f32` instantiation), numpy
 //! arrays out, through the core library's entry points with the GIL released. Shapes, dtypes,
-//! SciPy objects and the result objects are handled by the Python half
-//! (`dual_euler/__init__.py`).
+//! SciPy objects and the result objects are handled by the Python half (`dual_euler/_args.py`,
+//! `_records.py`, `_results.py`); the records' layouts are defined here, once, and exported.
 //!
 //! Every vectorized function returns `(records (N, K), codes (N,), failure)` (see the `run` module):
 //! each item answered on its own, a failing item as NaN with the code `invalid`.
