@@ -135,7 +135,10 @@ pub const fn width(fields: &Layout) -> usize {
     let mut i = 0;
     while i < fields.len() {
         assert!(fields[i].1.start == end, "record fields must be contiguous");
-        assert!(fields[i].1.end > fields[i].1.start, "record fields must not be empty");
+        assert!(
+            fields[i].1.end > fields[i].1.start,
+            "record fields must not be empty"
+        );
         end = fields[i].1.end;
         i += 1;
     }

@@ -82,7 +82,10 @@ pub const FIT_RECORD: &crate::Layout = &[
     ("distance", fit::DISTANCE),
     ("exact", fit::EXACT),
     ("at_slide_bound", fit::AT_SLIDE_BOUND),
-    ("orientation_first_distance", fit::ORIENTATION_FIRST_DISTANCE),
+    (
+        "orientation_first_distance",
+        fit::ORIENTATION_FIRST_DISTANCE,
+    ),
     ("length", fit::LENGTH),
 ];
 
@@ -655,20 +658,26 @@ fn screw_joint_rates_t<'py, T: Real>(
     same_len(a.len(), w.len(), "joint values and twists")?;
     let u = Units { degrees };
     let rank = solver.tolerances().rank;
-    compute(py, threads(workers)?, a.len(), JOINT_RATES, |i, rec: &mut [T]| {
-        check_joints(&a[i], &s[i])?;
-        finite(&w[i], "omega")?;
-        finite(&v[i], "velocity")?;
-        let j = screws(u.inp3(&a[i]), s[i]);
-        let r = dual_euler::rates::joint_rates(
-            &solver,
-            &j,
-            &Vector3::from(u.inp3(&w[i])),
-            &Vector3::from(v[i]),
-            rank,
-        );
-        Ok(joint_rates_record(rec, &r, u))
-    })
+    compute(
+        py,
+        threads(workers)?,
+        a.len(),
+        JOINT_RATES,
+        |i, rec: &mut [T]| {
+            check_joints(&a[i], &s[i])?;
+            finite(&w[i], "omega")?;
+            finite(&v[i], "velocity")?;
+            let j = screws(u.inp3(&a[i]), s[i]);
+            let r = dual_euler::rates::joint_rates(
+                &solver,
+                &j,
+                &Vector3::from(u.inp3(&w[i])),
+                &Vector3::from(v[i]),
+                rank,
+            );
+            Ok(joint_rates_record(rec, &r, u))
+        },
+    )
 }
 
 /// A start `(1, 6)` in float64: three angles then three slides ([`FOLLOW_SCREW_RECORD`]).

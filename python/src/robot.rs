@@ -43,7 +43,10 @@ pub const INVERSE_RECORD: &crate::Layout = &{
     let mut out = [EMPTY; SCREW_RECORD.len() + 5];
     let mut i = 0;
     while i < SCREW_RECORD.len() {
-        out[i] = (SCREW_RECORD[i].0, SCREW_RECORD[i].1.start..SCREW_RECORD[i].1.end);
+        out[i] = (
+            SCREW_RECORD[i].0,
+            SCREW_RECORD[i].1.start..SCREW_RECORD[i].1.end,
+        );
         i += 1;
     }
     out[i] = ("accepted", ik::ACCEPTED);
@@ -336,14 +339,20 @@ fn joint_rates_t<'py, T: Scalar>(
     let arrays = typed4::<T>(arrays, names)?;
     let [a, s, w, v] = four(&arrays, names)?;
     let u = Units { degrees };
-    compute(py, threads(workers)?, a.len(), JOINT_RATES, |i, rec: &mut [T]| {
-        check_joint_values(&a[i], &s[i])?;
-        crate::finite(&w[i], "omega")?;
-        crate::finite(&v[i], "velocity")?;
-        let j = joints(u.inp3(&a[i]), s[i]);
-        let r = robot.joint_rates(&j, &Vector3::from(u.inp3(&w[i])), &Vector3::from(v[i]));
-        Ok(joint_rates_record(rec, &r, u))
-    })
+    compute(
+        py,
+        threads(workers)?,
+        a.len(),
+        JOINT_RATES,
+        |i, rec: &mut [T]| {
+            check_joint_values(&a[i], &s[i])?;
+            crate::finite(&w[i], "omega")?;
+            crate::finite(&v[i], "velocity")?;
+            let j = joints(u.inp3(&a[i]), s[i]);
+            let r = robot.joint_rates(&j, &Vector3::from(u.inp3(&w[i])), &Vector3::from(v[i]));
+            Ok(joint_rates_record(rec, &r, u))
+        },
+    )
 }
 
 fn follow_t<'py, T: Scalar>(

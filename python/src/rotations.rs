@@ -163,7 +163,9 @@ fn euler_t<'py, T: Real>(
             let single = |j: usize| decompose_euler(conv, &rots, start + j, &tol);
             let (primary, _) = recs.as_chunks_mut::<3>();
             let done = match width {
-                w if w == PRIMARY.end => euler_kernels(conv, &rots, start, &tol, primary, &mut kinds),
+                w if w == PRIMARY.end => {
+                    euler_kernels(conv, &rots, start, &tol, primary, &mut kinds)
+                }
                 w if w == ALTERNATE.end => {
                     let (both, _) = primary.as_chunks_mut::<2>();
                     euler_kernels(conv, &rots, start, &tol, both, &mut kinds)
@@ -594,8 +596,11 @@ fn angular_velocity_t<'py, T: Real>(
 }
 
 /// The angle-rates record: the rates, the free direction (zero when regular) and the residual.
-pub const RATE_RECORD: &crate::Layout =
-    &[("rates", RATES), ("free", FREE), ("residual", RATE_RESIDUAL)];
+pub const RATE_RECORD: &crate::Layout = &[
+    ("rates", RATES),
+    ("free", FREE),
+    ("residual", RATE_RESIDUAL),
+];
 const RATES: core::ops::Range<usize> = 0..3;
 const FREE: core::ops::Range<usize> = 3..6;
 const RATE_RESIDUAL: core::ops::Range<usize> = 6..7;
