@@ -72,10 +72,10 @@ def gap_cases():
         ("euler_angles", lambda x, **kw: de.euler_angles(x, "ZXZ", both=True, **kw), (m,)),
         ("euler_quaternion", lambda x, **kw: de.euler_angles(x, "xyz", **kw), (q,)),
         ("euler_decomposition", lambda x, **kw: de.euler_decomposition(x, "ZYX", **kw), (m,)),
-        ("from_euler_angles", lambda x, **kw: de.from_euler_angles(x, "ZXZ", **kw), (a,)),
+        ("from_euler_angles", lambda x, **kw: de.from_euler_angles("ZXZ", x, **kw), (a,)),
         ("davenport", lambda x, **kw: de.davenport_angles(x, axes, **kw), (m,)),
-        ("davenport_extrinsic", lambda x, **kw: de.davenport_angles(x, axes, True, **kw), (q,)),
-        ("from_davenport", lambda x, **kw: de.from_davenport_angles(x, axes, **kw), (a,)),
+        ("davenport_extrinsic", lambda x, **kw: de.davenport_angles(x, axes, "extrinsic", **kw), (q,)),
+        ("from_davenport", lambda x, **kw: de.from_davenport_angles(axes, "intrinsic", x, **kw), (a,)),
         ("dual_zxz", lambda x, **kw: de.dual_zxz_angles(x, **kw), (t,)),
         ("from_dual_zxz", lambda x, y, **kw: de.from_dual_zxz_angles(x, y, **kw), (a, s)),
         ("screws", lambda x, **kw: de.screw_angles(x, LINES, **kw), (t,)),
@@ -139,14 +139,14 @@ def test_status_strings_built_in_threads_are_the_same():
     # From 2**16 items on, workers > 1 builds the status strings in the native threads.
     n = 70000
     m = Rotation.random(n, random_state=9).as_matrix()
-    m[5] = de.from_euler_angles([0.3, 0.0, 0.2], "ZXZ")  # a gimbal lock
+    m[5] = de.from_euler_angles("ZXZ", [0.3, 0.0, 0.2])  # a gimbal lock
     m[n - 1, 0, 0] = np.nan  # invalid
     m[n // 2] *= 1.5  # not a rotation
     axes = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]]
     # Davenport locks (R n3 = n1: a2 = atan2(0.6, 0.8)) in the first and the last range, which
     # the native side reports apart from the sets.
-    m[6] = de.from_davenport_angles([0.4, np.arctan2(0.6, 0.8), 0.3], axes)
-    m[n - 10] = de.from_davenport_angles([-0.2, np.arctan2(0.6, 0.8), 0.9], axes)
+    m[6] = de.from_davenport_angles(axes, "intrinsic", [0.4, np.arctan2(0.6, 0.8), 0.3])
+    m[n - 10] = de.from_davenport_angles(axes, "intrinsic", [-0.2, np.arctan2(0.6, 0.8), 0.9])
     for f, kinds in ((lambda **kw: de.euler_decomposition(m, "ZXZ", **kw), {"gimbal_lock"}),
                      (lambda **kw: de.davenport_angles(m, axes, **kw), {"gimbal_lock"})):
         one, two = f(workers=1), f(workers=2)
@@ -182,7 +182,7 @@ def test_not_a_rotation_is_invalid_and_a_single_item_too():
     assert list(de.davenport_angles(q, np.eye(3)).status)[2] == "invalid"
     one = de.euler_decomposition(np.diag([1.0, 1.0, -1.0]), "ZXZ")
     assert one.status == "invalid" and np.isnan(one.angles).all()
-    with pytest.raises(ValueError, match=r"rotations\[\]: .*not a rotation"):
+    with pytest.raises(ValueError, match=r"^the rotation: .*not a rotation"):
         de.euler_angles(np.diag([1.0, 1.0, -1.0]), "ZXZ", errors="raise")
     with pytest.raises(ValueError, match="errors"):
         de.euler_angles(r, "ZXZ", errors="ignore")
@@ -208,7 +208,7 @@ def test_euler_decomposition_kinds_and_locks(conv):
         a[100:, 1] = rng.uniform(0.1, 3.0, n - 100)
     else:
         a[100:, 1] = rng.uniform(-1.4, 1.4, n - 100)
-    m = de.from_euler_angles(a, conv)
+    m = de.from_euler_angles(conv, a)
     res = de.euler_decomposition(m, conv)
     assert np.all(res.status[:100] == "gimbal_lock")
     assert np.all(res.status[100:] == "regular")
@@ -234,7 +234,7 @@ def test_euler_decomposition_kinds_and_locks(conv):
 
 def test_davenport_result_has_lock_fields():
     axes = [[0, 0, 1], [1, 0.3, 0], [0, 0, 1]]
-    r = de.from_davenport_angles([[0.4, 0.0, 0.3], [0.1, 0.7, 0.2]], axes)
+    r = de.from_davenport_angles(axes, "intrinsic", [[0.4, 0.0, 0.3], [0.1, 0.7, 0.2]])
     res = de.davenport_angles(r, axes)
     assert list(res.status) == ["gimbal_lock", "regular"]
     assert res.lock_combination[0] == "sum" and abs(res.lock_value[0] - 0.7) < 1e-12
@@ -257,12 +257,12 @@ def test_quaternions_rotations_and_degrees():
         deg = de.euler_angles(r, conv, degrees=True)
         assert np.max(np.abs(deg - r.as_euler(conv, degrees=True))) < 1e-9
         assert np.array_equal(deg, np.degrees(from_q))
-        back = de.from_euler_angles(deg, conv, degrees=True)
+        back = de.from_euler_angles(conv, deg, degrees=True)
         assert np.max(np.abs(back - m)) < 1e-14
-        qq = de.from_euler_angles(deg, conv, degrees=True, quaternion=True)
+        qq = de.from_euler_angles(conv, deg, degrees=True, quaternion=True)
         ref = Rotation.from_euler(conv, deg, degrees=True).as_quat()
         assert np.max(np.minimum(np.abs(qq - ref), np.abs(qq + ref))) < 1e-14
-        qs = de.from_euler_angles(deg, conv, degrees=True, quaternion=True, scalar_first=True)
+        qs = de.from_euler_angles(conv, deg, degrees=True, quaternion=True, scalar_first=True)
         assert np.array_equal(qs, np.roll(qq, 1, axis=1))
     # A single Rotation, and the Rotation read through as_quat (never as_matrix).
     assert de.euler_angles(r[0], "ZXZ").shape == (3,)
@@ -416,11 +416,11 @@ def test_davenport_composition_and_extrinsic_against_scipy(order):
     axes = np.array([n1, n2, n3 / np.linalg.norm(n3)])
     a = rng.uniform(-3, 3, (400, 3))
     ext = order == "extrinsic"
-    m = de.from_davenport_angles(a, axes, ext)
+    m = de.from_davenport_angles(axes, order, a)
     assert np.max(np.abs(m - Rotation.from_davenport(axes, order, a).as_matrix())) < 1e-14
-    deg = de.from_davenport_angles(np.degrees(a), axes, ext, degrees=True)
+    deg = de.from_davenport_angles(axes, order, np.degrees(a), degrees=True)
     assert np.max(np.abs(deg - m)) < 1e-14
-    res = de.davenport_angles(m, axes, ext)
+    res = de.davenport_angles(m, axes, order)
     assert np.all(np.isin(res.status, ["regular", "double_root"]))
     hit = np.minimum(angle_diff(res.angles[:, 0], a).max(axis=1), angle_diff(res.angles[:, 1], a).max(axis=1))
     assert np.max(hit) < 1e-8
@@ -533,12 +533,12 @@ def test_following_trajectories_through_locks_and_gaps():
     # ZXZ crossing b = 0 (a lock at the middle frame) and a + t past pi: continuous.
     t = np.linspace(-0.2, 0.2, 41)
     gen = np.stack([2.9 + 3 * t, t, 1.0 - t], axis=1)
-    m = de.from_euler_angles(gen, "ZXZ")
+    m = de.from_euler_angles("ZXZ", gen)
     res = de.follow_euler(m, "ZXZ", start=gen[0])
     assert res.status[20] == "gimbal_lock" and np.all(np.delete(res.status, 20) == "regular")
     assert np.max(np.abs(np.diff(res.angles, axis=0))) < 0.1
     for k in range(41):
-        assert np.max(np.abs(de.from_euler_angles(res.angles[k], "ZXZ") - m[k])) < 1e-14
+        assert np.max(np.abs(de.from_euler_angles("ZXZ", res.angles[k]) - m[k])) < 1e-14
     # A gap: that frame is NaN and invalid, the others as without it.
     bad = m.copy()
     bad[10, 0, 0] = np.nan
@@ -555,7 +555,7 @@ def test_following_trajectories_through_locks_and_gaps():
     axes = [[0, 0, 1], [1, 0.2, 0], [0.1, 1, 0.3]]
     tt = np.linspace(0, 1, 50)[:, None]
     a = np.hstack([4 * tt, 0.5 + 0 * tt, 2.5 + 2 * tt])
-    fd = de.follow_davenport(de.from_davenport_angles(a, axes), axes, start=a[0])
+    fd = de.follow_davenport(de.from_davenport_angles(axes, "intrinsic", a), axes, start=a[0])
     assert np.max(np.abs(fd.angles - a)) < 1e-9
     s = np.hstack([tt, 0.5 + 0 * tt, -tt])
     fs = de.follow_screws(de.from_screw_angles(a, s, LINES), LINES, start=(a[0], s[0]))

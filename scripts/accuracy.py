@@ -248,7 +248,7 @@ def screw_case(rng, family):
     t = to_f64(exact)
     out = dual_euler.screw_angles(t, list(zip(n, p)))
     res, errs, serrs = 0.0, [], []
-    for s, sl in zip(out.angles, out.slides):
+    for s, sl in list(zip(out.angles, out.slides))[: 1 if out.status == "single" else 2]:
         comp = m_mul(m_mul(m_screw(n[0], p[0], s[0], sl[0]), m_screw(n[1], p[1], s[1], sl[1])),
                      m_screw(n[2], p[2], s[2], sl[2]))
         res = max(res, float(residual(comp, t)))
@@ -291,7 +291,7 @@ def screw_lock_case(rng):
     t = to_f64(exact)
     out = dual_euler.screw_angles(t, list(zip(n, p)))
     res, errs, serrs, near = 0.0, [], [], []
-    for sa, sl in zip(out.angles, out.slides):
+    for sa, sl in list(zip(out.angles, out.slides))[: 1 if out.status == "single" else 2]:
         comp = m_mul(m_mul(m_screw(n[0], p[0], sa[0], sl[0]), m_screw(n[1], p[1], sa[1], sl[1])),
                      m_screw(n[2], p[2], sa[2], sl[2]))
         res = max(res, float(residual(comp, t)))
@@ -348,7 +348,7 @@ def three_c_case(rng, family):
     robot = dual_euler.ThreeC(links)
     out = robot.inverse(pose)
     res, errs, serrs = 0.0, [], []
-    for s, sl in zip(out.angles, out.slides):
+    for s, sl in list(zip(out.angles, out.slides))[: 1 if out.status == "single" else 2]:
         res = max(res, float(residual(chain(list(s), list(sl)), pose)))
         errs.append(max(angle_err(s[k], th[k]) for k in range(3)))
         serrs.append(max(abs(sl[k] - dd[k]) / (1 + abs(dd[k])) for k in range(3)))
@@ -389,7 +389,7 @@ def three_c_lock_case(rng):
     pose = to_f64(three_c_chain(links, th, dd))
     out = dual_euler.ThreeC(links).inverse(pose)
     res, errs, serrs, near = 0.0, [], [], []
-    for sa, sl in zip(out.angles, out.slides):
+    for sa, sl in list(zip(out.angles, out.slides))[: 1 if out.status == "single" else 2]:
         res = max(res, float(residual(three_c_chain(links, list(sa), list(sl)), pose)))
         near.append(max(angle_err(sa[k], th[k]) for k in range(3)))
         errs.append(max(angle_err(sa[1], th[1]), angle_err(sa[0] + s * sa[2], th[0] + s * th[2])))

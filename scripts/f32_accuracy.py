@@ -114,9 +114,9 @@ def euler_measure(x32, conv, q, s32, s64, d=None):
     m = x32 if x32.ndim == 3 else Rotation.from_quat(x32.astype(np.float64)).as_matrix()
     worst = np.zeros(len(x32))
     for k, key in ((0, "back s1"), (1, "back s2")):
-        b32 = de.from_euler_angles(d32.angles[:, k], conv)
+        b32 = de.from_euler_angles(conv, d32.angles[:, k])
         assert b32.dtype == np.float32
-        b64 = de.from_euler_angles(d64.angles[:, k], conv)
+        b64 = de.from_euler_angles(conv, d64.angles[:, k])
         q[key].add(entry_max(b32, b64))
         worst = np.maximum(worst, entry_max(b32, m))
     q["vs input"].add(worst)
@@ -153,7 +153,7 @@ def euler_lock(per):
             else:
                 mid = np.where(far, -1.0, 1.0) * (np.pi / 2 - d)
             ang = np.column_stack([rng.uniform(-np.pi, np.pi, per), mid, rng.uniform(-np.pi, np.pi, per)])
-            x = de.from_euler_angles(ang, conv, quaternion=kind == "quaternion").astype(np.float32)
+            x = de.from_euler_angles(conv, ang, quaternion=kind == "quaternion").astype(np.float32)
             q = {k2: Acc() for k2 in ("angles", "back s1", "back s2", "vs input", "back/d")}
             s32, s64 = {}, {}
             euler_measure(x, conv, q, s32, s64, d)
@@ -178,7 +178,7 @@ def davenport_measure(rr, q, s32, s64):
     counts(s32, d.status)
     counts(s64, d64.status)
     for k, key in ((0, "back s1"), (1, "back s2")):
-        b = de.from_davenport_angles(d.angles[:, k], AXES)
+        b = de.from_davenport_angles(AXES, "intrinsic", d.angles[:, k])
         assert b.dtype == np.float32
         q[key].add(entry_max(b, rr))
     ok = (d.status != "unreachable") & (d64.status != "unreachable")
@@ -192,7 +192,7 @@ def davenport_random(n):
     done = 0
     while done < n:
         a = rng.uniform(-3, 3, (min(CHUNK, n - done), 3))
-        davenport_measure(de.from_davenport_angles(a, AXES).astype(np.float32), q, s32, s64)
+        davenport_measure(de.from_davenport_angles(AXES, "intrinsic", a).astype(np.float32), q, s32, s64)
         done += len(a)
     row("Davenport AXES, random", n, s32, s64, q)
 
@@ -213,7 +213,7 @@ def davenport_boundary(per):
         a[:, 1] = a2 + np.where(rng.random(per) < 0.5, -1.0, 1.0) * d
         q = {k2: Acc() for k2 in ("angles", "back s1", "back s2")}
         s32, s64 = {}, {}
-        davenport_measure(de.from_davenport_angles(a, AXES).astype(np.float32), q, s32, s64)
+        davenport_measure(de.from_davenport_angles(AXES, "intrinsic", a).astype(np.float32), q, s32, s64)
         row(f"Davenport AXES, boundary 1e{k}", per, s32, s64, q)
 
 
@@ -224,11 +224,16 @@ def screw_measure(t, lines, q, s32, s64, angles=True):
     counts(s64, g64.status)
     reg = g.status == "regular"
     worst = np.zeros(len(t))
+    # A single answer's second slot is its other root, not exact: only the exact slots count.
+    exact2 = g.status != "single"
     for k, key in ((0, "back s1"), (1, "back s2")):
         b = de.from_screw_angles(g.angles[:, k], g.slides[:, k], lines)
         assert b.dtype == np.float32
-        q[key].add(entry_max(b, t))
-        worst = np.maximum(worst, entry_max(b, t))
+        e = entry_max(b, t)
+        if k == 1:
+            e = np.where(exact2, e, 0.0)
+        q[key].add(e)
+        worst = np.maximum(worst, e)
     q["back reg"].add(worst[reg])
     # f64's first set on the same inputs where f32 is not regular (double roots, locks, single).
     q["f64 back"].add(entry_max(de.from_screw_angles(g64.angles[~reg, 0], g64.slides[~reg, 0], lines), t[~reg]))
@@ -285,9 +290,9 @@ def lock_threshold():
     print("| b | f32 status | f32 angles | f32 back vs input | f64 status | f64 angles |")
     print("|---|---|---|---|---|---|")
     for b in (1e-7, 1e-6, 1.5e-6, 1.8e-6, 1.95e-6, 2.5e-6):
-        m = de.from_euler_angles([0.3, b, 0.5], "ZXZ").astype(np.float32)
+        m = de.from_euler_angles("ZXZ", [0.3, b, 0.5]).astype(np.float32)
         r32, r64 = de.euler_decomposition(m, "ZXZ"), de.euler_decomposition(m.astype(float), "ZXZ")
-        back = np.abs(de.from_euler_angles(r32.angles[0], "ZXZ").astype(float) - m).max()
+        back = np.abs(de.from_euler_angles("ZXZ", r32.angles[0]).astype(float) - m).max()
         f = lambda a: "(" + ", ".join(f"{v:.7g}" for v in a) + ")"
         print(f"| {b:g} | {r32.status} | {f(r32.angles[0])} | {back:.2e} | {r64.status} | {f(r64.angles[0])} |")
 
