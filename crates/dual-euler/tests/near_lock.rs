@@ -122,20 +122,41 @@ fn issue_three_c_robot() {
                 "e = {e}: residual {res:e} of {s:?}"
             );
         }
-        // Next to the lock the split of d1 + d3 moves the pose only to second order in the
-        // distance: d1, d3 and d2 are determined to about eps * scale / distance^2.
-        let delta = d(e).max(1e-300);
-        let slide_tol = 1e-6 + 1e-13 / (delta * delta);
+        // Every answer composes back in the test's own measure, at a fixed bound.
+        let compose = |s: &[Screw<f64>; 3]| {
+            robot
+                .forward(&Joints {
+                    angles: s.map(|x| x.angle),
+                    slides: s.map(|x| x.slide),
+                })
+                .to_homogeneous()
+        };
+        let target = pose.to_homogeneous();
+        for s in out.sets() {
+            let gap = near_lock::pose_gap(&compose(s), &target);
+            assert!(
+                gap < near_lock::COMPOSE_BACK,
+                "e = {e}: {s:?} composes back to {gap:e}"
+            );
+        }
+        let known = core::array::from_fn(|i| Screw::new(j.angles[i], j.slides[i]));
+        // At the lock only a2, theta1 + theta3 (axes 1 and 3 point the same way), d2 and
+        // d1 + d3 are determined: compared with the generating values at fixed bounds. Next to
+        // it the split of d1 + d3 (and of theta1 + theta3) is ill-conditioned: the set must be
+        // the generating family's member with its own split (`near_lock::matches`, a second
+        // solve by the test), every variable within a fixed bound.
+        let at_lock = |s: &[Screw<f64>; 3]| {
+            near_lock::matches(s, &known, 1.0, &compose, &target)
+                && (s[1].slide - j.slides[1]).abs() < near_lock::LOCK_SLIDE_TOL
+                && (s[0].slide + s[2].slide - j.slides[0] - j.slides[2]).abs()
+                    < near_lock::LOCK_SLIDE_TOL
+        };
         let close = |s: &[Screw<f64>; 3]| {
-            let da = |a: f64, b: f64| {
-                (a - b + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                    - std::f64::consts::PI
-            };
-            da(s[1].angle, j.angles[1]).abs() < 1e-9
-                && (s[1].slide - j.slides[1]).abs() < slide_tol
-                // Axes 1 and 3 point the same way: theta1 + theta3 and d1 + d3 are determined.
-                && da(s[0].angle + s[2].angle, j.angles[0] + j.angles[2]).abs() < 1e-9
-                && (s[0].slide + s[2].slide - j.slides[0] - j.slides[2]).abs() < 1e-6 + 1e-12 / delta
+            if e == 0.0 {
+                at_lock(s)
+            } else {
+                near_lock::matches(s, &known, 1.0, &compose, &target)
+            }
         };
         let found = out.sets().iter().any(close)
             || matches!(out, GeneralizedDual::GimbalLock(l) if l.sets.iter().any(close));

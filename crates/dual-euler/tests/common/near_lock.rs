@@ -8,7 +8,7 @@ use dual_euler::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
 use dual_euler::screw::{Line, Screw, motion_residual};
 use dual_euler::three_c::{Joints, Link, ThreeC};
 use dual_euler::{DavenportSolver, rotation::residual};
-use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix4, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand::rngs::StdRng;
 use rand_distr::StandardNormal;
@@ -78,37 +78,149 @@ impl Tally {
     }
 }
 
-/// Whether `set` is the generating solution up to the conditioning next to a lock.
+/// What every returned solution composes back to, at most, in [`pose_gap`]: the families'
+/// lengths are up to 10 (3C: links, base, tool and slides, a pose within about 60), where
+/// composing back rounds to about `1e-13`, and the far root's slides next to a lock (up to about
+/// `1e7`) to about `1e-9`. Fixed: it does not grow with the answer's own slides.
+pub const COMPOSE_BACK: f64 = 1e-8;
+
+/// What every returned Davenport set composes back to, at most, in the largest entry of the
+/// rotation matrices' difference (rounding about `1e-15`; the library's bound, `4096 eps` over
+/// the axes' smallest sine, at most about `1e-11` here).
+pub const ROTATION_BACK: f64 = 1e-11;
+
+/// The determined angles, `a2` and `a1 + s a3`, of the generating solution: what the
+/// orientation fixes at every distance from the lock (rounding next to it about `1e-15`).
+pub const ANGLE_TOL: f64 = 1e-9;
+
+/// At the lock the determined slides, `d2` and `d1 + s d3`, of a family's member against the
+/// generating solution's (rounding about `1e-13` at lengths up to 10).
+pub const LOCK_SLIDE_TOL: f64 = 1e-9;
+
+/// A returned set against the generating family's member with the set's own split (see
+/// [`pinned_solve`]): every angle and slide (rounding about `1e-12`).
+pub const MEMBER_TOL: f64 = 1e-8;
+
+/// The largest entry of the difference of two homogeneous matrices.
+pub fn pose_gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
+    (a - b).amax()
+}
+
+/// The six variables `(a1, a2, a3, d1, d2, d3)` of a set.
+fn vars(x: &[Screw<f64>; 3]) -> [f64; 6] {
+    [
+        x[0].angle, x[1].angle, x[2].angle, x[0].slide, x[1].slide, x[2].slide,
+    ]
+}
+
+fn screws(v: &[f64; 6]) -> [Screw<f64>; 3] {
+    [0, 1, 2].map(|i| Screw::new(v[i], v[i + 3]))
+}
+
+/// The twist error `(omega, v)` from `m` to `target` ([`crate::common::twist_error`] written
+/// again here, as this file is shared with the example, which has no `common`).
+fn twist_error(target: &Matrix4<f64>, m: &Matrix4<f64>) -> nalgebra::Vector6<f64> {
+    let rt = m.fixed_view::<3, 3>(0, 0).transpose();
+    let e = target.fixed_view::<3, 3>(0, 0) * rt;
+    let w = Vector3::new(
+        e[(2, 1)] - e[(1, 2)],
+        e[(0, 2)] - e[(2, 0)],
+        e[(1, 0)] - e[(0, 1)],
+    ) * 0.5;
+    let v = target.fixed_view::<3, 1>(0, 3) - e * m.fixed_view::<3, 1>(0, 3);
+    nalgebra::Vector6::new(w.x, w.y, w.z, v.x, v.y, v.z)
+}
+
+/// The second method: Gauss-Newton on the whole pose (the test's own, with a central-difference
+/// Jacobian and an SVD least-squares step) from `start`, moving only the variables in `free`
+/// (indices into `(a1, a2, a3, d1, d2, d3)`; the others held at `start`'s). Next to a lock the
+/// split of `a1 +- a3` (singular value about the distance) and of `d1 +- d3` (about its square)
+/// are what the pose leaves ill-determined; with `a1` and `d1` held the other four are
+/// well-determined, so the solve from the generating solution with a returned set's `a1` and
+/// `d1` is the generating family's member with that set's split, to rounding. `None` if it does
+/// not compose back within [`COMPOSE_BACK`].
+pub fn pinned_solve(
+    compose: &dyn Fn(&[Screw<f64>; 3]) -> Matrix4<f64>,
+    target: &Matrix4<f64>,
+    start: [f64; 6],
+    free: &[usize],
+) -> Option<[f64; 6]> {
+    let mut x = start;
+    let h = 1e-6;
+    for _ in 0..40 {
+        let e = twist_error(target, &compose(&screws(&x)));
+        let mut j = nalgebra::DMatrix::<f64>::zeros(6, free.len());
+        for (c, &k) in free.iter().enumerate() {
+            let (mut p, mut m) = (x, x);
+            p[k] += h;
+            m[k] -= h;
+            // d twist_error / dx = -(d pose / dx): the step solves J dx = e.
+            let col = (twist_error(target, &compose(&screws(&m)))
+                - twist_error(target, &compose(&screws(&p))))
+                / (2.0 * h);
+            j.set_column(c, &col);
+        }
+        if !j.iter().chain(e.iter()).all(|v| v.is_finite()) {
+            return None;
+        }
+        let step = j
+            .svd(true, true)
+            .solve(&nalgebra::DVector::from_column_slice(e.as_slice()), 1e-12)
+            .ok()?;
+        for (c, &k) in free.iter().enumerate() {
+            x[k] += step[c];
+        }
+        if step.amax() < 1e-16 * (1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()))) {
+            break;
+        }
+    }
+    (pose_gap(&compose(&screws(&x)), target) < COMPOSE_BACK).then_some(x)
+}
+
+/// Whether `set` is the generating solution, by what the pose determines: `a2` and
+/// `a1 + s a3` within [`ANGLE_TOL`] (the orientation's root), and every variable within
+/// [`MEMBER_TOL`] of the generating family's member with `set`'s own `a1` and `d1`
+/// ([`pinned_solve`] from `known`; at the distances where the split is well-conditioned that
+/// member is `known` itself, so this is the generating solution; next to the lock the split is
+/// not compared, as the pose does not determine it).
 pub fn matches(
     set: &[Screw<f64>; 3],
     known: &[Screw<f64>; 3],
     s: f64,
-    delta: f64,
-    scale: f64,
+    compose: &dyn Fn(&[Screw<f64>; 3]) -> Matrix4<f64>,
+    target: &Matrix4<f64>,
 ) -> bool {
-    let loose = (1e-13 / delta.max(1e-300)).clamp(1e-7, 1.0);
     let comb = |x: &[Screw<f64>; 3]| x[0].angle + s * x[2].angle;
-    let slide_comb = |x: &[Screw<f64>; 3]| x[0].slide + s * x[2].slide;
-    dist(set[1].angle, known[1].angle) < 1e-7
-        && dist(comb(set), comb(known)) < 1e-7
-        && dist(set[0].angle, known[0].angle) < loose
-        // d1 +- d3 is determined, but (1, 0, +-1) leans by the distance towards the near-null
-        // direction: eps * scale / distance.
-        && (slide_comb(set) - slide_comb(known)).abs() < 1e-6 * scale + 1e-13 * scale / delta.max(1e-300)
-        // The split of d1 +- d3 (with a1, a3 moving by about the split times the distance) is
-        // a near-null direction of the pose whose singular value is about distance^2: it is
-        // determined only to about eps * scale / distance^2.
-        && [0, 1].iter().all(|&i| {
-            (set[i].slide - known[i].slide).abs()
-                < 1e-6 * scale + 1e-12 * scale / (delta * delta).max(1e-300)
-        })
+    if !(dist(set[1].angle, known[1].angle) < ANGLE_TOL && dist(comb(set), comb(known)) < ANGLE_TOL)
+    {
+        return false;
+    }
+    let (x, mut start) = (vars(set), vars(known));
+    // The angles of the set's branch (a1 as the set's, a3 from the combination).
+    start[0] = known[0].angle + wrap(set[0].angle - known[0].angle);
+    start[3] = x[3];
+    let Some(member) = pinned_solve(compose, target, start, &[1, 2, 4, 5]) else {
+        return false;
+    };
+    (0..6).all(|k| {
+        let d = if k < 3 {
+            dist(member[k], x[k])
+        } else {
+            (member[k] - x[k]).abs()
+        };
+        d < MEMBER_TOL
+    })
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
 /// Whether a lock family holds the generating solution.
 fn lock_holds(
     lock: &dual_euler::generalized_dual::DualGimbalLock<f64>,
     known: &[Screw<f64>; 3],
-    scale: f64,
+    slide_tol: f64,
 ) -> bool {
     let s: f64 = lock.rotation.combination.sign();
     lock.sets.iter().any(|m| {
@@ -124,9 +236,8 @@ fn lock_holds(
                 && dist(m[2].angle, known[2].angle) < 1e-6
         };
         angles
-            && (m[1].slide - known[1].slide).abs() < 1e-6 * scale
-            && (m[0].slide + s * m[2].slide - known[0].slide - s * known[2].slide).abs()
-                < 1e-6 * scale
+            && (m[1].slide - known[1].slide).abs() < slide_tol
+            && (m[0].slide + s * m[2].slide - known[0].slide - s * known[2].slide).abs() < slide_tol
     })
 }
 
@@ -136,9 +247,11 @@ fn judge_dual(
     known: &[Screw<f64>; 3],
     s: f64,
     delta: f64,
-    residual_of: &dyn Fn(&[Screw<f64>; 3]) -> f64,
-    exact: &dyn Fn(f64) -> bool,
+    compose: &dyn Fn(&[Screw<f64>; 3]) -> Matrix4<f64>,
+    target: &Matrix4<f64>,
+    exact: &dyn Fn(&[Screw<f64>; 3]) -> bool,
 ) {
+    let residual_of = |x: &[Screw<f64>; 3]| pose_gap(&compose(x), target);
     t.cases += 1;
     *t.kinds.entry(out.kind().name()).or_default() += 1;
     if !out.is_reachable() {
@@ -148,19 +261,23 @@ fn judge_dual(
         }
         return;
     }
-    // The lengths of every family are up to 10.
-    let scale = 10.0;
     let mut found = false;
     for set in out.sets() {
+        // Composed back by the test (its own measure, a fixed bound) and by the library's
+        // promise (`is_exact`): both must hold.
         let r = residual_of(set);
         t.worst = t.worst.max(r);
-        if !exact(r) {
+        if !(r < COMPOSE_BACK && exact(set)) {
             t.not_exact += 1;
         }
-        found |= matches(set, known, s, delta, scale);
+        found |= matches(set, known, s, compose, target);
     }
     if let GeneralizedDual::GimbalLock(lock) = out {
-        found |= lock_holds(lock, known, scale);
+        // At the lock the family is exact: the determined slides to rounding. Next to it (a
+        // lock reported within the lock threshold) the family holds to first order: 1e-5 at
+        // the lengths here (10).
+        let slide_tol = if delta == 0.0 { LOCK_SLIDE_TOL } else { 1e-5 };
+        found |= lock_holds(lock, known, slide_tol);
     }
     if let GeneralizedDual::Regular { sets } = out
         && (0..3).all(|i| dist(sets[0][i].angle, sets[1][i].angle) < 1e-6)
@@ -175,6 +292,13 @@ fn judge_dual(
                 "missing: delta {delta:e} known {known:?} (residual {:e})\n  answer {out:?}\n  residuals {rs:?}",
                 residual_of(known)
             );
+            for set in out.sets() {
+                let mut start = vars(known);
+                start[0] = known[0].angle + wrap(set[0].angle - known[0].angle);
+                start[3] = set[0].slide;
+                let m = pinned_solve(compose, target, start, &[1, 2, 4, 5]);
+                eprintln!("  set {:?}\n  member {m:?}", vars(set));
+            }
         }
     }
 }
@@ -196,20 +320,22 @@ pub fn davenport(n: usize, g: &mut StdRng) -> Tally {
             continue;
         }
         let mut found = false;
+        let rotation = |x: &[Screw<f64>; 3]| solver.compose(x.map(|s| s.angle)).to_homogeneous();
+        let target = r.to_homogeneous();
+        let as_screws = |x: &[f64; 3]| x.map(|a| Screw::new(a, 0.0));
         for set in out.sets() {
             let res = residual(solver.compose(*set).matrix(), r.matrix());
             t.worst = t.worst.max(res);
-            if !solver.is_exact(res) {
+            if !(res < ROTATION_BACK && solver.is_exact(res)) {
                 t.not_exact += 1;
             }
-            let loose = (1e-13 / delta.abs().max(1e-300)).clamp(1e-7, 1.0);
-            found |= dist(set[1], known[1]) < 1e-7
-                && dist(set[0] + s * set[2], known[0] + s * known[2]) < 1e-7
-                && dist(set[0], known[0]) < loose;
+            // The orientation's root (a2, a1 + s a3), and a2, a3 those of the generating
+            // family's member with the set's a1 (the slides are zero and held).
+            found |= matches(&as_screws(set), &as_screws(&known), s, &rotation, &target);
         }
         if let Davenport::GimbalLock(l) = &out {
-            found |= dist(l.representative[1], known[1]) < 1e-7
-                && dist(l.value, known[0] + s * known[2]) < 1e-7;
+            found |= dist(l.representative[1], known[1]) < ANGLE_TOL
+                && dist(l.value, known[0] + s * known[2]) < ANGLE_TOL;
         } else if delta != 0.0 && out.sets().len() < 2 {
             found = false;
         }
@@ -250,8 +376,9 @@ pub fn screw(n: usize, parallel: bool, g: &mut StdRng) -> Tally {
                 &known,
                 s,
                 delta.abs(),
-                &|set| motion_residual(&solver.compose(*set), &pose),
-                &|r| solver.is_exact(r, &pose),
+                &|set| solver.compose(*set).to_homogeneous(),
+                &pose.to_homogeneous(),
+                &|set| solver.is_exact(motion_residual(&solver.compose(*set), &pose), &pose),
             );
         }
         t
@@ -313,8 +440,14 @@ pub fn three_c(n: usize, g: &mut StdRng) -> Tally {
             &known,
             s,
             delta.abs(),
-            &|set| motion_residual(&robot.forward(&as_joints(set)), &pose),
-            &|r| robot.is_exact(r, &pose),
+            &|set| robot.forward(&as_joints(set)).to_homogeneous(),
+            &pose.to_homogeneous(),
+            &|set| {
+                robot.is_exact(
+                    motion_residual(&robot.forward(&as_joints(set)), &pose),
+                    &pose,
+                )
+            },
         );
     }
     t
