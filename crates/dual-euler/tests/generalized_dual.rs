@@ -273,7 +273,7 @@ fn coplanar_a2(n: &[Vector3<f64>; 3]) -> f64 {
 #[test]
 fn double_root_has_free_slides_and_composes_back() {
     let mut rng = rng(33);
-    let mut seen = 0;
+    let (mut seen, mut off_unreachable, mut off_inside) = (0, 0, 0);
     for case in 0..2_000 {
         let lines = random_lines(&mut rng);
         let n = lines.map(|l| l.direction().into_inner());
@@ -299,21 +299,33 @@ fn double_root_has_free_slides_and_composes_back() {
                 for k in 0..3 {
                     off[(k, 3)] += 1e-3 * normal[k];
                 }
-                match solver.decompose(&iso(&off)) {
+                let off_t = iso(&off);
+                let off_out = solver.decompose(&off_t);
+                match &off_out {
                     // The nearest trades a little rotation for the translation: at most the
                     // offset.
                     GeneralizedDual::Unreachable { residual, .. } => {
-                        assert!(residual > 0.0 && residual < 1e-3 * 1.01, "{residual:e}")
+                        off_unreachable += 1;
+                        assert!(*residual > 0.0 && *residual < 1e-3 * 1.01, "{residual:e}")
                     }
                     // Rounding may put the orientation a hair inside, where every translation
-                    // is reached with very long slides.
-                    other => {
-                        for set in other.sets() {
-                            let size = set.iter().fold(1.0f64, |a, s| a.max(s.slide.abs()));
+                    // is reached with very long slides: two sets (or one double root), each
+                    // composing back within the problem's bound, `exact` (4096 eps) times
+                    // `GeneralizedDualSolver::scale`, which does not grow with the answer.
+                    GeneralizedDual::Regular { .. }
+                    | GeneralizedDual::Single { .. }
+                    | GeneralizedDual::DoubleRoot { .. } => {
+                        off_inside += 1;
+                        let bound = solver.tolerances().exact * solver.scale(&off_t);
+                        for set in off_out.sets() {
                             let res = residual4(&product(&lines, *set), &off);
-                            assert!(res < 1e-13 * size.max(1e3), "case {case}: {res:e}");
+                            assert!(
+                                res < bound,
+                                "case {case}: {res:e} (bound {bound:e}) {set:?}"
+                            );
                         }
                     }
+                    other => panic!("case {case}: off the plane: {other:?}"),
                 }
             }
             // Rounding may leave the orientation a hair inside: two sets that compose back.
@@ -326,7 +338,11 @@ fn double_root_has_free_slides_and_composes_back() {
             other => panic!("case {case}: {other:?}"),
         }
     }
+    println!(
+        "{seen} double roots; off the plane: {off_unreachable} unreachable, {off_inside} inside"
+    );
     assert!(seen > 1_000, "{seen}");
+    assert_eq!(off_unreachable + off_inside, seen);
 }
 
 #[test]
@@ -346,7 +362,17 @@ fn b_stepped_toward_zero() {
             known[1].angle = coplanar_a2(&n) + 10f64.powi(-k);
             let m = product(&lines, known);
             let out = solver.decompose(&iso(&m));
-            assert!(out.is_reachable(), "case {case}, step {k}: {out:?}");
+            // Built from known screws next to the fold, away from a lock: two roots, one, or
+            // the double root; never unreachable, never a lock.
+            assert!(
+                matches!(
+                    out,
+                    GeneralizedDual::Regular { .. }
+                        | GeneralizedDual::Single { .. }
+                        | GeneralizedDual::DoubleRoot { .. }
+                ),
+                "case {case}, step {k}: {out:?}"
+            );
             // Every set composes back within the solver's promised bound (which does not grow
             // with the answer's own slides, up to about 6e3 here next to the double root) and
             // within 1e-11 in the test's own product (largest seen: 1.9e-12).
@@ -421,7 +447,15 @@ fn both_roots_next_to_the_fold_are_kept_apart() {
         let m = product(&lines, known);
         let t = iso(&m);
         let out = solver.decompose(&t);
-        assert!(out.is_reachable(), "case {case}: {out:?}");
+        assert!(
+            matches!(
+                out,
+                GeneralizedDual::Regular { .. }
+                    | GeneralizedDual::Single { .. }
+                    | GeneralizedDual::DoubleRoot { .. }
+            ),
+            "case {case}: {out:?}"
+        );
         for set in out.sets() {
             let res = motion_residual(&solver.compose(*set), &t);
             assert!(solver.is_exact(res, &t), "case {case}: {res:e} {set:?}");
