@@ -29,6 +29,23 @@ fn metric_distance(a: &Isometry3<f64>, b: &Isometry3<f64>, length: f64) -> f64 {
     sum.sqrt()
 }
 
+/// The largest entry of the difference of two poses' homogeneous matrices: the test's own
+/// measure of composing back, independent of `motion_residual` and `is_exact`.
+fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+    (a.to_homogeneous() - b.to_homogeneous()).amax()
+}
+
+/// A fit reported exact composes back to its target within this, in [`pose_gap`]: the
+/// families' lengths are below 20 (links, base and tool up to 2, slides up to 3 and the
+/// perturbation), and composing back rounds to about `1e-14` there; the library's own bound
+/// (`4096 eps` times the problem's scale) is about `1e-11`. Fixed: it does not grow with the
+/// answer.
+const EXACT_GAP: f64 = 1e-10;
+
+/// A fit composing back within this is exact whatever the problem's scale (the library's bound
+/// is `4096 eps` times a scale of at least 1: about `9e-13`).
+const INEXACT_GAP: f64 = 1e-12;
+
 /// A lower bound of the distance from a rotation `r` to every rotation
 /// `R_n1(a1) R_n2(a2) R_n3(a3)`: those have `n1 . R' n3` within `s` of `c`
 /// (`c = (n1.n2)(n2.n3)`, `s = |n1 x n2||n2 x n3|`), and `|n1^T (R - R') n3| <= |R - R'|_F`.
@@ -254,6 +271,9 @@ struct Stats {
     /// With the default bound: within 0.1% of the rotation-only distance of the orientation-first
     /// answer (the translation met at almost no cost, as the module docs say it can be).
     rotation_only: usize,
+    /// Poses farther from every reachable rotation than the test's own lower bound
+    /// (`rotation_gap`) allows an exact fit.
+    beyond_reach: usize,
     /// `distance / orientation_first_distance`, sorted at the end.
     ratios: Vec<f64>,
 }
@@ -294,6 +314,19 @@ impl Stats {
             q(1.0)
         );
         assert!(self.improved > n / 2);
+        // Every case counted once, a quarter of them with `max_slide = 10`.
+        assert_eq!(self.default_bound + self.short_bound, n);
+        assert_eq!(self.short_bound, n / 4);
+        assert_eq!(self.ratios.len(), n);
+        println!(
+            "{what}: {} beyond reach by the test's own bound",
+            self.beyond_reach
+        );
+        assert!(self.beyond_reach > 0);
+        assert!(
+            q(1.0) <= 1.0,
+            "a fit farther than the orientation-first answer"
+        );
     }
 }
 
@@ -359,7 +392,30 @@ fn unreachable_3c_poses() {
             "fit {} below the gap {gap}",
             fit.distance
         );
-        assert!(!fit.exact || robot.is_exact(fit.residual, &pose));
+        // The test's own oracle for `exact`: composed back, the solution is the target
+        // (within `EXACT_GAP`) when reported exact, and is not (above `INEXACT_GAP`) when not;
+        // and a pose whose rotation is farther from every reachable one than the test's own
+        // lower bound allows (`rotation_gap`, in the Frobenius norm: at most 3 times the
+        // largest entry) is never reported exact.
+        let back_gap = pose_gap(&back, &pose);
+        if fit.exact {
+            assert!(
+                back_gap < EXACT_GAP,
+                "reported exact, composes back to {back_gap:e}: {fit:?}"
+            );
+        } else {
+            assert!(
+                back_gap > INEXACT_GAP,
+                "reported inexact, composes back to {back_gap:e}: {fit:?}"
+            );
+        }
+        if gap > 3.0 * EXACT_GAP {
+            assert!(
+                !fit.exact,
+                "exact although {gap:e} from every reachable rotation"
+            );
+            stats.beyond_reach += 1;
+        }
         let first_rotation = metric_distance(&robot.forward(&first), &pose, f64::INFINITY);
         stats.add(&fit, first_rotation, metric.max_slide() == 10.0);
     }
@@ -440,7 +496,30 @@ fn unreachable_screw_motions() {
             "fit {} below the gap {gap}",
             fit.distance
         );
-        assert!(!fit.exact || solver.is_exact(fit.residual, &t));
+        // The test's own oracle for `exact`: composed back, the solution is the target
+        // (within `EXACT_GAP`) when reported exact, and is not (above `INEXACT_GAP`) when not;
+        // and a pose whose rotation is farther from every reachable one than the test's own
+        // lower bound allows (`rotation_gap`, in the Frobenius norm: at most 3 times the
+        // largest entry) is never reported exact.
+        let back_gap = pose_gap(&back, &t);
+        if fit.exact {
+            assert!(
+                back_gap < EXACT_GAP,
+                "reported exact, composes back to {back_gap:e}: {fit:?}"
+            );
+        } else {
+            assert!(
+                back_gap > INEXACT_GAP,
+                "reported inexact, composes back to {back_gap:e}: {fit:?}"
+            );
+        }
+        if gap > 3.0 * EXACT_GAP {
+            assert!(
+                !fit.exact,
+                "exact although {gap:e} from every reachable rotation"
+            );
+            stats.beyond_reach += 1;
+        }
         let first_rotation = metric_distance(&solver.compose(nearest), &t, f64::INFINITY);
         stats.add(&fit, first_rotation, metric.max_slide() == 10.0);
     }
@@ -459,12 +538,13 @@ fn exact_inputs_are_returned_exactly() {
         let fit = robot.nearest_in_pose(&pose, &metric);
         assert_eq!(fit.orientation_first, ik.outcome.kind());
         assert!(fit.orientation_first.is_exact(), "{:?}", ik.outcome);
-        assert!(fit.exact && robot.is_exact(fit.residual, &pose), "{fit:?}");
+        assert!(fit.exact, "{fit:?}");
         assert!(ik.accepted().any(|j| *j == fit.solution));
         assert_eq!(fit.distance, fit.orientation_first_distance);
         assert!(fit.distance < 1e-12, "{fit:?}");
         let back = robot.forward(&fit.solution);
-        assert!(motion_residual(&back, &pose) < 1e-11);
+        let gap = pose_gap(&back, &pose);
+        assert!(gap < 1e-11, "composes back to {gap:e}: {fit:?}");
         check_fit(
             &fit,
             &back,
@@ -487,11 +567,12 @@ fn exact_inputs_are_returned_exactly() {
         let fit = solver.nearest_in_pose(&t, &metric);
         assert_eq!(fit.orientation_first, d.kind());
         assert!(fit.orientation_first.is_exact(), "{d:?}");
-        assert!(fit.exact && solver.is_exact(fit.residual, &t), "{fit:?}");
+        assert!(fit.exact, "{fit:?}");
         assert!(d.sets().contains(&fit.solution));
         assert!(fit.distance < 1e-12, "{fit:?}");
         let back = solver.compose(fit.solution);
-        assert!(motion_residual(&back, &t) < 1e-11);
+        let gap = pose_gap(&back, &t);
+        assert!(gap < 1e-11, "composes back to {gap:e}: {fit:?}");
         check_fit(
             &fit,
             &back,
@@ -672,6 +753,9 @@ fn exact_answer_within_the_limits_first() {
     let fit = robot.nearest_in_pose(&pose, &PoseMetric::of_robot(&robot, &pose));
     assert_eq!(fit.orientation_first, Kind::Regular);
     assert!(fit.exact);
+    // Composed back, the pose (lengths up to about 140 here, rounding about 1e-13).
+    let gap = pose_gap(&robot.forward(&fit.solution), &pose);
+    assert!(gap < 1e-9, "composes back to {gap:e}: {fit:?}");
     assert!(
         (fit.solution.angles[0].to_degrees() - 136.84).abs() < 0.01,
         "{fit:?}"
