@@ -746,6 +746,61 @@ fn limits_next_to_lock_coincident_lines_and_fold() {
         eprintln!("{}", failures[k]);
     }
     assert_eq!(n, 0, "{n} failures");
+    // The counts. Every case judged once, with its kind; both checks exercised (solutions
+    // accepted and dropped); the generating solution found wherever it was built inside the
+    // limits, but for the known gaps,
+    // bounded by what was measured with this seed (bounds, not targets):
+    // - `ambiguous` (the generating solution inside by less than the reported set's distance to
+    //   it): only 1e-12..1e-8 from the lock, where the split of d1 + s d3 is determined only to
+    //   about eps * scale / distance^2 (16, 15, 15 of 40 measured); nowhere else;
+    // - `family_not_exact` (next to, not at, the fold the double root's family holds to first
+    //   order only, and no member within the limits composes back): only 1e-12..1e-8 from the
+    //   fold (1, 12, 18 of 40 measured); never at a configuration, nor for a lock;
+    // - `ambiguous_rescuable` (a member along the lock's slide direction inside and exact that
+    //   the library did not return): none (0 measured).
+    let gaps = |g: Geometry, d: f64| -> (usize, usize) {
+        match (g, d) {
+            (Geometry::Lock, 1e-12) => (16, 0),
+            (Geometry::Lock, 1e-10 | 1e-8) => (15, 0),
+            (Geometry::Fold, 1e-12) => (0, 1),
+            (Geometry::Fold, 1e-10) => (0, 12),
+            (Geometry::Fold, 1e-8) => (0, 18),
+            _ => (0, 0),
+        }
+    };
+    assert_eq!(tallies.len(), 3 * DISTANCES.len());
+    let built_inside = (0..per).filter(|n| n % 3 != 2).count();
+    let (mut accepted, mut dropped) = (0, 0);
+    for ((geometry, delta), t) in &tallies {
+        let d = f64::from_bits(*delta);
+        let what = format!("{geometry:?} {d:e}: {t:?}");
+        assert_eq!(t.cases, per, "{what}");
+        assert_eq!(t.kinds.values().sum::<usize>(), per, "{what}");
+        assert!(t.accepted > 0, "{what}: nothing accepted");
+        // Every case built with the generating solution inside the limits (`n % 3 != 2`) has
+        // it accepted, or is one of the known gaps below.
+        assert_eq!(
+            t.generating_found + t.ambiguous + t.family_not_exact,
+            built_inside,
+            "{what}: generating solutions inside the limits not accounted for"
+        );
+        let (ambiguous, not_exact) = gaps(*geometry, d);
+        assert!(
+            t.ambiguous <= ambiguous,
+            "{what}: ambiguous above {ambiguous}"
+        );
+        assert!(
+            t.family_not_exact <= not_exact,
+            "{what}: family_not_exact above {not_exact}"
+        );
+        assert_eq!(t.ambiguous_rescuable, 0, "{what}");
+        accepted += t.accepted;
+        dropped += t.dropped;
+    }
+    assert!(
+        accepted > 0 && dropped > 0,
+        "accepted {accepted}, dropped {dropped}"
+    );
 }
 
 /// A trajectory through the gimbal lock (`theta2` from `lock - 1e-4` to `lock + 1e-4`, through
