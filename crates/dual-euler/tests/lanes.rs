@@ -23,10 +23,64 @@ fn per_family() -> usize {
         .unwrap_or(4000)
 }
 
+/// Whether the machine has `isa`, detected here (`is_x86_feature_detected!`), independently of
+/// the library's `Isa::is_available`: the instruction sets the kernels need (AVX2 with FMA;
+/// AVX-512 F, VL and DQ), nothing beyond the baseline off x86-64.
+fn machine_has(isa: Isa) -> bool {
+    match isa {
+        Isa::Baseline => true,
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma"),
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => {
+            std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512vl")
+                && std::is_x86_feature_detected!("avx512dq")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => false,
+    }
+}
+
+/// The kernels of every instruction set the machine has. Fails when the machine has one that is
+/// not run (the library's detection, or this list, dropping it); the ones the machine lacks are
+/// skipped, and named.
 fn kernels() -> Vec<Kernels> {
     let k: Vec<Kernels> = Isa::ALL.into_iter().filter_map(Kernels::new).collect();
-    assert!(k.iter().any(|k| k.isa() == Isa::Baseline));
+    let run: Vec<Isa> = k.iter().map(Kernels::isa).collect();
+    for isa in Isa::ALL {
+        if machine_has(isa) {
+            assert!(
+                run.contains(&isa),
+                "the machine has {} but its kernels are not run (run: {run:?})",
+                isa.name()
+            );
+        } else {
+            assert!(
+                !run.contains(&isa),
+                "{} run without the machine having it",
+                isa.name()
+            );
+            eprintln!("lanes: skipped {}: the machine lacks it", isa.name());
+        }
+    }
+    assert_eq!(run[0], Isa::Baseline);
     k
+}
+
+#[test]
+fn every_instruction_set_of_the_machine_is_run() {
+    let run: Vec<&str> = kernels().iter().map(|k| k.isa().name()).collect();
+    let skipped: Vec<&str> = Isa::ALL
+        .into_iter()
+        .filter(|i| !machine_has(*i))
+        .map(Isa::name)
+        .collect();
+    println!("lanes: instruction sets run: {run:?}; skipped (the machine lacks them): {skipped:?}");
+    assert_eq!(
+        run.len(),
+        Isa::ALL.iter().filter(|i| machine_has(**i)).count()
+    );
 }
 
 fn row_major<T: RealField + Copy>(m: &Matrix3<T>) -> [T; 9] {
