@@ -95,10 +95,21 @@ def fields(out):
     return list(out) if isinstance(out, tuple) else [out]
 
 
-@pytest.mark.parametrize("case", range(19))
+# The cases are built once, at collection, so that every case of the list is a test of its own
+# (a case added to `gap_cases` runs without touching the parametrization).
+GAP_CASES, NAN_AT = gap_cases()
+
+
+def test_the_gap_cases_are_all_parametrized():
+    names = [c[0] for c in GAP_CASES]
+    assert len(set(names)) == len(names), names
+    assert len(names) >= 19, names
+
+
+@pytest.mark.parametrize("case", GAP_CASES, ids=[c[0] for c in GAP_CASES])
 def test_a_gap_is_one_invalid_item(case):
-    cases, nan_at = gap_cases()
-    name, f, args = cases[case]
+    nan_at = NAN_AT
+    name, f, args = case
     k = 4321
     bad = (nan_at(args[0], k),) + args[1:]
     keep = np.ones(len(args[0]), bool)
@@ -109,7 +120,10 @@ def test_a_gap_is_one_invalid_item(case):
     if has_status:
         assert got.status[k] == "invalid"
         assert np.array_equal(got.status[keep], ref.status)
-    for g, r in zip(fields(got), fields(ref)):
+    # Every output field is compared: the spoilt call and the reference return as many.
+    got_fields, ref_fields = fields(got), fields(ref)
+    assert len(got_fields) == len(ref_fields), (name, len(got_fields), len(ref_fields))
+    for g, r in zip(got_fields, ref_fields):
         g = np.asarray(g)
         if g.dtype.kind == "f":
             assert np.all(np.isnan(g[k])), name
