@@ -10,7 +10,6 @@ import pytest
 
 import dual_euler
 
-dask_module = pytest.importorskip("dual_euler.dask")
 PKG = pathlib.Path(dual_euler.__file__).parent
 
 
@@ -69,12 +68,23 @@ def test_the_stub_covers_everything_public_with_the_same_parameters():
             assert got == list(dual_euler.Tolerances.FIELDS)
         else:
             assert got == want, key
-    functions, names = stub("dask.pyi")
-    assert set(dask_module.__all__) == set(functions)
 
 
-@pytest.mark.parametrize("module", [dual_euler, dask_module], ids=["dual_euler", "dual_euler.dask"])
-def test_every_public_function_has_an_example(module):
+def dask_module():
+    """`dual_euler.dask`, or the test skipped when dask is absent (only the dask-specific
+    checks are skipped: the main package's run regardless)."""
+    return pytest.importorskip("dual_euler.dask")
+
+
+def test_the_dask_stub_covers_everything_public():
+    module = dask_module()
+    functions, _ = stub("dask.pyi")
+    assert set(module.__all__) == set(functions)
+
+
+@pytest.mark.parametrize("name", ["dual_euler", "dual_euler.dask"])
+def test_every_public_function_has_an_example(name):
+    module = dual_euler if name == "dual_euler" else dask_module()
     missing = [k for k, f in public(module).items()
                if not k.endswith("__init__") and ">>>" not in (inspect.getdoc(f) or "")]
     assert missing == []
