@@ -79,6 +79,12 @@ fn issue_screw_example() {
             solver.is_exact(motion_residual(&solver.compose(*s), &t), &t),
             "{s:?}"
         );
+        // And in the test's own measure, at a fixed bound.
+        let gap = near_lock::pose_gap(&solver.compose(*s).to_homogeneous(), &t.to_homogeneous());
+        assert!(
+            gap < near_lock::COMPOSE_BACK,
+            "{s:?} composes back to {gap:e}"
+        );
     }
     // The generating solution: the well-determined combinations match.
     assert!(
