@@ -101,6 +101,9 @@ pub const LOCK_SLIDE_TOL: f64 = 1e-9;
 /// [`pinned_solve`]): every angle and slide (rounding about `1e-12`).
 pub const MEMBER_TOL: f64 = 1e-8;
 
+/// A set composed into its homogeneous matrix.
+type Compose<'a> = &'a dyn Fn(&[Screw<f64>; 3]) -> Matrix4<f64>;
+
 /// The largest entry of the difference of two homogeneous matrices.
 pub fn pose_gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
     (a - b).amax()
@@ -247,8 +250,7 @@ fn judge_dual(
     known: &[Screw<f64>; 3],
     s: f64,
     delta: f64,
-    compose: &dyn Fn(&[Screw<f64>; 3]) -> Matrix4<f64>,
-    target: &Matrix4<f64>,
+    (compose, target): (Compose, &Matrix4<f64>),
     exact: &dyn Fn(&[Screw<f64>; 3]) -> bool,
 ) {
     let residual_of = |x: &[Screw<f64>; 3]| pose_gap(&compose(x), target);
@@ -376,8 +378,10 @@ pub fn screw(n: usize, parallel: bool, g: &mut StdRng) -> Tally {
                 &known,
                 s,
                 delta.abs(),
-                &|set| solver.compose(*set).to_homogeneous(),
-                &pose.to_homogeneous(),
+                (
+                    &|set| solver.compose(*set).to_homogeneous(),
+                    &pose.to_homogeneous(),
+                ),
                 &|set| solver.is_exact(motion_residual(&solver.compose(*set), &pose), &pose),
             );
         }
@@ -440,8 +444,10 @@ pub fn three_c(n: usize, g: &mut StdRng) -> Tally {
             &known,
             s,
             delta.abs(),
-            &|set| robot.forward(&as_joints(set)).to_homogeneous(),
-            &pose.to_homogeneous(),
+            (
+                &|set| robot.forward(&as_joints(set)).to_homogeneous(),
+                &pose.to_homogeneous(),
+            ),
             &|set| {
                 robot.is_exact(
                     motion_residual(&robot.forward(&as_joints(set)), &pose),
