@@ -155,17 +155,7 @@ fn add_layout(m: &Bound<'_, PyModule>, name: &str, fields: &Layout) -> PyResult<
 }
 
 /// The tolerance fields, in the order the Python half passes them.
-pub const TOLERANCE_FIELDS: [&str; 9] = [
-    "orthonormality",
-    "determinant",
-    "unit_norm",
-    "parallel",
-    "rank",
-    "dual_gimbal_lock",
-    "gimbal_lock",
-    "boundary",
-    "exact",
-];
+pub const TOLERANCE_FIELDS: [&str; 9] = Tolerances::<f64>::FIELDS;
 
 /// The library's `Tolerances<T>`: its defaults for `T`, with the fields given (in
 /// [`TOLERANCE_FIELDS`] order, `None` for the default) replaced, validated by the library.
@@ -175,19 +165,8 @@ fn tolerances<T: Real>(given: &Option<Vec<Option<f64>>>) -> PyResult<Tolerances<
     if g.len() != TOLERANCE_FIELDS.len() {
         return Err(PyValueError::new_err("internal: tolerance fields"));
     }
-    let fields = [
-        &mut t.orthonormality,
-        &mut t.determinant,
-        &mut t.unit_norm,
-        &mut t.parallel,
-        &mut t.rank,
-        &mut t.dual_gimbal_lock,
-        &mut t.gimbal_lock,
-        &mut t.boundary,
-        &mut t.exact,
-    ];
-    for (f, v) in fields.into_iter().zip(g) {
-        if let Some(v) = v {
+    for (name, v) in TOLERANCE_FIELDS.iter().zip(g) {
+        if let (Some(v), Some(f)) = (v, t.field_mut(name)) {
             *f = cv(*v);
         }
     }
@@ -195,20 +174,7 @@ fn tolerances<T: Real>(given: &Option<Vec<Option<f64>>>) -> PyResult<Tolerances<
 }
 
 fn tolerance_values<T: Real>(t: &Tolerances<T>) -> Vec<f64> {
-    [
-        t.orthonormality,
-        t.determinant,
-        t.unit_norm,
-        t.parallel,
-        t.rank,
-        t.dual_gimbal_lock,
-        t.gimbal_lock,
-        t.boundary,
-        t.exact,
-    ]
-    .iter()
-    .map(|x| x.f64())
-    .collect()
+    t.fields().iter().map(|x| x.f64()).collect()
 }
 
 /// The tolerances in effect for `given` (defaults of `dtype` "float32" or "float64" for the
