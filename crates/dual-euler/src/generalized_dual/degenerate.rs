@@ -82,7 +82,7 @@ impl<T: RealField + Copy> GeneralizedDualSolver<T> {
         } else {
             T::zero()
         };
-        let half_decade: T = nalgebra::convert(10f64.sqrt());
+        let half_decade = nalgebra::convert::<f64, T>(10.0).sqrt();
         let last: T = nalgebra::convert(FOLD_STARTS[FOLD_STARTS.len() - 1]);
         let further = core::iter::successors(Some(last * half_decade), |h| Some(*h * half_decade))
             .take_while(|h| *h <= reach);
