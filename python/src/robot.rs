@@ -396,7 +396,7 @@ fn follow_t<'py, T: Scalar>(
                 Some(q) => follow_three_c(robot, &joints_of(&q), &ik),
                 None => first_three_c(robot, &ik),
             };
-            let kind = ik.kind() as u8;
+            let kind = ik.followed_kind(next.is_some()) as u8;
             Ok(match next {
                 Some(j) => (frame(j.angles, j.slides, one), kind, true),
                 None => (frame([nan(); 3], [nan(); 3], T::zero()), kind, false),

@@ -83,8 +83,6 @@ pub enum RowKind {
     Outcome(Kind),
     /// A bad row (its message went to standard error).
     Invalid,
-    /// A robot pose with no solution within the joint limits.
-    OutsideLimits,
 }
 
 impl RowKind {
@@ -93,7 +91,6 @@ impl RowKind {
         match self {
             RowKind::Outcome(k) => k.name(),
             RowKind::Invalid => Kind::Invalid.name(),
-            RowKind::OutsideLimits => Kind::OutsideLimits.name(),
         }
     }
 
@@ -376,7 +373,10 @@ impl Follower {
                     Some(p) => follow_three_c(robot, p, &ik),
                     None => first_three_c(robot, &ik),
                 };
-                let (kind, residual) = kind_of_dual(&ik.outcome);
+                let (kind, residual) = (
+                    RowKind::Outcome(ik.followed_kind(next.is_some())),
+                    ik.outcome.residual(),
+                );
                 match next {
                     Some(j) => {
                         self.prev = Some(Previous::Screws(core::array::from_fn(|i| {
@@ -390,12 +390,14 @@ impl Follower {
                             residual,
                         }
                     }
+                    // The library's rule for a followed frame: outside_limits when the pose
+                    // has exact solutions, unreachable when it has none.
                     None => Row {
                         t,
                         angles: [f64::NAN; 3],
                         slides: Some([f64::NAN; 3]),
-                        kind: RowKind::OutsideLimits,
-                        residual: None,
+                        kind: RowKind::Outcome(ik.followed_kind(false)),
+                        residual,
                     },
                 }
             }

@@ -321,3 +321,42 @@ fn the_first_frame_of_a_trajectory_is_within_the_limits() {
     let limited = twisted.with_limits(outside).unwrap();
     assert_eq!(first_three_c(&limited, &limited.inverse(&pose)), None);
 }
+
+/// A followed frame's kind (`Inverse::followed_kind`, the rule of `series --robot` and Python's
+/// `ThreeC.follow`): `outside_limits` for a reachable pose with nothing within the limits,
+/// `unreachable` for an unreachable pose whatever the limits, the outcome's kind when a solution
+/// was found.
+#[test]
+fn followed_kind_says_outside_limits_only_for_reachable_poses() {
+    // theta1 within +-1 degree of 90: neither of the paper pose's solutions (43.16, 136.84).
+    let robot = paper_robot()
+        .with_limits(theta1_limit([89.0, 91.0]))
+        .unwrap();
+    let j = Joints {
+        angles: [deg(43.16), deg(-129.08), deg(67.16)],
+        slides: [52.49, 2.90, 89.54],
+    };
+    let pose = robot.forward(&Joints {
+        angles: j.angles,
+        slides: j.slides,
+    });
+    let ik = robot.inverse(&pose);
+    assert_eq!(ik.outcome.kind(), Kind::Regular);
+    assert!(ik.accepted().next().is_none());
+    assert_eq!(ik.followed_kind(false), Kind::OutsideLimits);
+    assert_eq!(ik.followed_kind(true), Kind::Regular);
+    assert_eq!(ik.kind(), Kind::OutsideLimits);
+    // Twists 0.1, 0.2, 0.3 and unit lengths cannot reach the identity (orientation first).
+    let small = ThreeC::new([
+        Link::new(0.1, 1.0),
+        Link::new(0.2, 1.0),
+        Link::new(0.3, 1.0),
+    ])
+    .unwrap()
+    .with_limits(theta1_limit([89.0, 91.0]))
+    .unwrap();
+    let ik = small.inverse(&Isometry3::identity());
+    assert_eq!(ik.outcome.kind(), Kind::Unreachable);
+    assert_eq!(ik.followed_kind(false), Kind::Unreachable);
+    assert_eq!(ik.kind(), Kind::Unreachable);
+}

@@ -262,6 +262,22 @@ impl<T: RealField + Copy> Inverse<T> {
         }
     }
 
+    /// The kind of a followed frame ([`crate::continuity::follow_three_c`],
+    /// [`crate::continuity::first_three_c`]) that `found` a solution within the limits or not:
+    /// the outcome's kind when one was found (a follower can find a family's member within the
+    /// limits where the reported solutions are not); [`crate::Kind::OutsideLimits`] when the
+    /// pose has exact solutions and none is within the limits; the outcome's kind
+    /// (`unreachable`) when it has none. The one rule of the CLI's `series --robot` and
+    /// Python's `ThreeC.follow`.
+    pub fn followed_kind(&self, found: bool) -> crate::outcome::Kind {
+        let kind = self.outcome.kind();
+        if !found && kind.is_exact() {
+            crate::outcome::Kind::OutsideLimits
+        } else {
+            kind
+        }
+    }
+
     /// The solutions within the limits.
     pub fn accepted(&self) -> impl Iterator<Item = &Joints<T>> {
         self.checked.iter().filter_map(|c| match c {
