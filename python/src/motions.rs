@@ -10,8 +10,8 @@ use crate::{
 };
 use dual_euler::continuity::{first_dual, follow_dual};
 use dual_euler::euler::Combination;
-use dual_euler::generalized_dual::GeneralizedDual;
 use dual_euler::nearest::{PoseFit, PoseMetric};
+use dual_euler::outcome::Outcome;
 use dual_euler::rates::JointRates;
 use dual_euler::screw::{DualZxz, Screw, check_rigid, compose_dual_zxz as lib_compose_dual_zxz};
 use dual_euler::{Error, GeneralizedDualSolver, Tolerances};
@@ -161,31 +161,21 @@ fn screws<T: Real>(a: [T; 3], s: [T; 3]) -> [Screw<T>; 3] {
 
 /// The screw record ([`SCREW_RECORD`]) of an answer. A single answer's second slot is the
 /// other root's nearest solution, with its residual (as the CLI reports it).
-pub fn dual_record<T: Real>(rec: &mut [T], g: &GeneralizedDual<T>, u: Units) {
-    let z = [T::zero(); 3];
-    let zero = T::zero();
-    let (sets, lock, residual, other_residual, free, angle_free) = match g {
-        GeneralizedDual::Regular { sets } => (*sets, None, zero, nan(), z, false),
-        GeneralizedDual::Single {
-            set,
-            other,
-            other_residual,
-        } => ([*set, *other], None, zero, *other_residual, z, false),
-        GeneralizedDual::DoubleRoot { set, free_slides } => {
-            ([*set; 2], None, zero, nan(), *free_slides, false)
-        }
-        GeneralizedDual::GimbalLock(l) => (
-            l.sets,
-            Some((l.rotation.combination, l.rotation.value)),
-            l.residual,
-            nan(),
-            l.free_slides,
-            l.angle_free,
-        ),
-        GeneralizedDual::Unreachable { nearest, residual } => {
-            ([*nearest; 2], None, *residual, nan(), z, false)
-        }
+pub fn dual_record<T: Real, O: Outcome<Scalar = T, Set = [Screw<T>; 3]>>(
+    rec: &mut [T],
+    g: &O,
+    u: Units,
+) {
+    // Read through the library's `Outcome`: a single answer's other root in the second slot.
+    let sets = match g.other() {
+        Some((other, _)) => [g.slots()[0], other],
+        None => g.slots(),
     };
+    let (_, _, residual) = g.stored();
+    let other_residual = g.other().map_or(nan(), |o| o.1);
+    let lock = g.lock();
+    let free = g.free_slides().unwrap_or([T::zero(); 3]);
+    let angle_free = g.angle_free();
     for s in 0..2 {
         for j in 0..3 {
             rec[screw::ANGLES.start + 3 * s + j] = u.out(sets[s][j].angle);

@@ -10,6 +10,7 @@ use crate::{
 use dual_euler::batch::{self, Kind};
 use dual_euler::continuity::{first_davenport, first_euler, follow_davenport, follow_euler};
 use dual_euler::euler::{Combination, EulerAngles, Frame};
+use dual_euler::outcome::Outcome;
 use dual_euler::rates::{AngleRates, angle_rates as lib_angle_rates, angular_velocity as lib_av};
 use dual_euler::{Convention, Davenport, DavenportSolver, Error, RateKind, Tolerances};
 use nalgebra::{Unit, Vector3};
@@ -79,13 +80,6 @@ pub const ANGLE_RECORD: &crate::Layout = &[
 const FULL_RECORD: usize = crate::width(ANGLE_RECORD);
 
 type Parts<T> = ([[T; 3]; 2], Option<(Combination, T)>);
-
-fn euler_parts<T: Real>(e: &EulerAngles<T>) -> Parts<T> {
-    match e {
-        EulerAngles::Regular { primary, alternate } => ([*primary, *alternate], None),
-        EulerAngles::GimbalLock(l) => ([l.representative; 2], Some((l.combination, l.value))),
-    }
-}
 
 fn decompose_euler<T: Real>(
     conv: Convention,
@@ -177,11 +171,8 @@ fn euler_t<'py, T: Real>(
                     }
                     let parts = |j: usize| {
                         single(j).map(|e| {
-                            let residual = match &e {
-                                EulerAngles::GimbalLock(l) => l.residual,
-                                EulerAngles::Regular { .. } => T::zero(),
-                            };
-                            (euler_parts(&e), residual)
+                            let (slots, _, residual) = e.stored();
+                            ((slots, e.lock()), residual)
                         })
                     };
                     return full_records(start, recs, codes, (&sets, &kinds), u, parts);

@@ -229,6 +229,10 @@ pub trait Outcome {
     fn other(&self) -> Option<(Self::Set, Self::Scalar)> {
         None
     }
+    /// Whether a screw lock's angles are free too (joint lines 1 and 3 coincide).
+    fn angle_free(&self) -> bool {
+        false
+    }
     /// The slots, the kind and the residual (zero for an exact answer without one): the batch
     /// outputs' record.
     fn stored(&self) -> ([Self::Set; 2], Kind, Self::Scalar) {

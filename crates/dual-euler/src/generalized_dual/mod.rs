@@ -349,6 +349,9 @@ impl<T: RealField + Copy> crate::outcome::Outcome for GeneralizedDual<T> {
             _ => None,
         }
     }
+    fn angle_free(&self) -> bool {
+        matches!(self, GeneralizedDual::GimbalLock(l) if l.angle_free)
+    }
 }
 
 /// How the solutions of one decomposition are judged: the residual of a set and whether a

@@ -313,6 +313,9 @@ impl<T: RealField + Copy> crate::outcome::Outcome for Inverse<T> {
     fn other(&self) -> Option<([Screw<T>; 3], T)> {
         self.outcome.other()
     }
+    fn angle_free(&self) -> bool {
+        self.outcome.angle_free()
+    }
 }
 
 /// A 3C manipulator; see the module docs for the chain.
