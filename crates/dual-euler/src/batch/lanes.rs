@@ -1,8 +1,8 @@
 //! The lane kernels of the per-item batch entry points.
 //!
 //! Inputs are taken [`BLOCK`] at a time and transposed so that each matrix entry has its own
-//! array. The branch-free closed form ([`crate::euler::matrix_lane`],
-//! [`crate::euler::quaternion_lane`], [`DavenportSolver::regular_lane`]) and a branch-free
+//! array. The branch-free closed form (`euler::matrix::matrix_lane`,
+//! `euler::quaternion::quaternion_lane`, [`DavenportSolver::regular_lane`]) and a branch-free
 //! acceptance test then run over the whole block as one loop without calls, which the compiler
 //! turns into vector code for the instruction set [`super::dispatch`] compiled it for. The lanes
 //! the closed form does not answer (gimbal locks, double roots, inputs that need checking,
