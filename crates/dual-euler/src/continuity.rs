@@ -149,7 +149,7 @@ fn slide_along<T: RealField + Copy>(prev: [T; 3], d: [T; 3], v: [T; 3]) -> [T; 3
 /// the rotation family when `angle_free`), with `d1 + s d3` split as the previous frame did.
 /// Unreachable: the nearest set, unwrapped. Next to a lock (joint axes 1 and 3 within
 /// `1e-4` of parallel) a regular or single set's split of `d1 + s d3` is fixed by the pose only
-/// to about `eps scale / distance^2` (0.26 at `1e-8`): there the slides are moved towards the
+/// to about `eps length / distance^2` (0.26 at `1e-8`): there the slides are moved towards the
 /// previous frame's split within that, the other five variables following, and the member is
 /// taken when it composes back as well as the solver's own set (within the rounding of
 /// composition), as a lock's member is.
@@ -184,39 +184,49 @@ pub fn follow_dual<T: RealField + Copy>(
     next: &GeneralizedDual<T>,
 ) -> [Screw<T>; 3] {
     let chosen = select_dual(prev, next);
+    let ps = prev.map(|x| x.slide);
+    let scale = solver.scale(t);
+    let length = scale / solver.rotation_solver().scale();
+    let nearer = nearer_member(
+        next,
+        &chosen,
+        &ps,
+        scale,
+        || solver.member_toward(t, &chosen, &ps, length),
+        |s| crate::screw::motion_residual(&solver.compose(*s), t),
+        |s| s.map(|x| x.slide),
+    );
+    match nearer {
+        Some(m) => with_angles(&m, unwrap(angles_of(&prev), angles_of(&m))),
+        None => chosen,
+    }
+}
+
+/// Next to a lock, the member `moved` towards the previous frame's slides `prev` (a solver's
+/// `member_toward`), when `next` is regular or single, the member composes back as well as
+/// `chosen` (within the rounding of composing a set back, `ROUNDING_ULPS eps scale`, or
+/// `chosen`'s own residual) and its slides are nearer `prev`. The exactness bound alone would
+/// admit moves that shift what the pose determines (`d1 + s d3`, the angles) by up to the bound
+/// over the distance to the lock. The one rule of [`follow_dual`] and [`follow_three_c`].
+fn nearer_member<T: RealField + Copy, S>(
+    next: &GeneralizedDual<T>,
+    chosen: &S,
+    prev: &[T; 3],
+    scale: T,
+    moved: impl FnOnce() -> Option<S>,
+    residual: impl Fn(&S) -> T,
+    slides: impl Fn(&S) -> [T; 3],
+) -> Option<S> {
     if !matches!(
         next,
         GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
     ) {
-        return chosen;
+        return None;
     }
-    let ps = prev.map(|x| x.slide);
-    let scale = solver.scale(t);
-    let residual = |s: &[Screw<T>; 3]| crate::screw::motion_residual(&solver.compose(*s), t);
-    let length = scale / solver.rotation_solver().scale();
-    match solver.member_toward(t, &chosen, &ps, length) {
-        Some(m)
-            if no_worse(residual(&m), residual(&chosen), scale)
-                && slide_gap(&m, &ps) < slide_gap(&chosen, &ps) =>
-        {
-            with_angles(&m, unwrap(angles_of(&prev), angles_of(&m)))
-        }
-        _ => chosen,
-    }
-}
-
-/// Whether a member moved towards the previous frame is as good an answer as the solver's
-/// own: its residual within the rounding of composing a set back (`ROUNDING_ULPS eps scale`)
-/// or the solver's set's. The exactness bound alone would admit moves that shift what the
-/// pose determines (`d1 + s d3`, the angles) by up to the bound over the distance to the lock.
-fn no_worse<T: RealField + Copy>(moved: T, own: T, scale: T) -> bool {
+    let m = moved()?;
     let ulps: T = nalgebra::convert(crate::generalized_dual::ROUNDING_ULPS);
-    moved <= own.max(ulps * T::default_epsilon() * scale)
-}
-
-/// The largest slide difference of `s` from `prev`'s slides.
-fn slide_gap<T: RealField + Copy>(s: &[Screw<T>; 3], prev: &[T; 3]) -> T {
-    distance(&s.map(|x| x.slide), prev)
+    let no_worse = residual(&m) <= residual(chosen).max(ulps * T::default_epsilon() * scale);
+    (no_worse && distance(&slides(&m), prev) < distance(&slides(chosen), prev)).then_some(m)
 }
 
 /// The selection of [`follow_dual`] without the pose: the set, family member and slides nearest
@@ -279,19 +289,17 @@ pub fn follow_three_c<T: RealField + Copy>(
         angles: f.map(|s| s.angle),
         slides: f.map(|s| s.slide),
     };
-    // Next to a lock, the member whose split of d1 + s d3 is the previous frame's (as
-    // `follow_dual`), when it composes back to the pose.
-    if matches!(
-        ik.outcome,
-        GeneralizedDual::Regular { .. } | GeneralizedDual::Single { .. }
-    ) && let Some(m) = robot.member_toward(&ik.pose, &joints, prev)
-        && no_worse(
-            crate::screw::motion_residual(&robot.forward(&m), &ik.pose),
-            crate::screw::motion_residual(&robot.forward(&joints), &ik.pose),
-            robot.scale(&ik.pose),
-        )
-        && distance(&m.slides, &prev.slides) < distance(&joints.slides, &prev.slides)
-    {
+    // Next to a lock, the member whose split of d1 + s d3 is nearer the previous frame's (the
+    // rule of `follow_dual`, judged against the pose).
+    if let Some(m) = nearer_member(
+        &ik.outcome,
+        &joints,
+        &prev.slides,
+        robot.scale(&ik.pose),
+        || robot.member_toward(&ik.pose, &joints, prev),
+        |j| crate::screw::motion_residual(&robot.forward(j), &ik.pose),
+        |j| j.slides,
+    ) {
         joints = Joints {
             angles: unwrap(prev.angles, m.angles),
             slides: m.slides,

@@ -24,6 +24,27 @@ fn paper_robot() -> ThreeC<f64> {
     .unwrap()
 }
 
+/// The paper's robot as a file describes it: degrees, the tool `T_z(50)`, no limits.
+fn paper_description() -> RobotDescription {
+    RobotDescription {
+        degrees: true,
+        links: [
+            Link::new(-30.0, 35.0),
+            Link::new(70.0, 0.0),
+            Link::new(0.0, 30.0),
+        ],
+        base: None,
+        tool: Some([
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 50.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ]),
+        offsets: None,
+        limits: None,
+    }
+}
+
 fn theta1_limit(r: [f64; 2]) -> [JointLimit<f64>; 3] {
     [
         JointLimit {
@@ -204,20 +225,6 @@ fn following_a_trajectory_stays_within_the_limits() {
 fn drop_reasons_are_in_the_robots_units() {
     // A robot description with `degrees = true`, as a file would give it.
     let desc = RobotDescription {
-        degrees: true,
-        links: [
-            Link::new(-30.0, 35.0),
-            Link::new(70.0, 0.0),
-            Link::new(0.0, 30.0),
-        ],
-        base: None,
-        tool: Some([
-            [1.0, 0.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0, 0.0],
-            [0.0, 0.0, 1.0, 50.0],
-            [0.0, 0.0, 0.0, 1.0],
-        ]),
-        offsets: None,
         limits: Some([
             JointLimit {
                 angle: Some([300.0, 310.0]),
@@ -226,6 +233,7 @@ fn drop_reasons_are_in_the_robots_units() {
             JointLimit::default(),
             JointLimit::default(),
         ]),
+        ..paper_description()
     };
     let robot = desc.build().unwrap();
     assert!(robot.degrees());
@@ -359,4 +367,38 @@ fn followed_kind_says_outside_limits_only_for_reachable_poses() {
     assert_eq!(ik.outcome.kind(), Kind::Unreachable);
     assert_eq!(ik.followed_kind(false), Kind::Unreachable);
     assert_eq!(ik.kind(), Kind::Unreachable);
+}
+
+/// `RobotDescription::build_with` builds the described robot in `f32` and with the given
+/// tolerances: the `f64` robot rounded once (forward kinematics within `f32` rounding of it),
+/// the tolerances carried, and the description's degrees converted as `build` does.
+#[test]
+fn description_builds_in_f32_with_tolerances() {
+    let description = paper_description();
+    let r64 = description.build().unwrap();
+    let tol = dual_euler::Tolerances::<f32> {
+        gimbal_lock: 1e-4,
+        ..Default::default()
+    };
+    let r32 = description.build_with(&tol).unwrap();
+    assert_eq!(r32.tolerances().gimbal_lock, 1e-4);
+    assert!(r32.degrees() && r64.degrees());
+    assert!((r32.links()[1].alpha - 70f32.to_radians()).abs() < 1e-6);
+    let j = |a: [f64; 3]| Joints {
+        angles: a,
+        slides: [52.49, 2.90, 89.54],
+    };
+    let a = [0.75, -2.25, 1.17];
+    let p64 = r64.forward(&j(a)).to_homogeneous();
+    let j32 = Joints {
+        angles: a.map(|x| x as f32),
+        slides: [52.49f32, 2.90, 89.54],
+    };
+    let p32 = r32.forward(&j32).to_homogeneous();
+    for (x, y) in p64.iter().zip(p32.iter()) {
+        assert!(
+            (x - f64::from(*y)).abs() < 1e-4 * (1.0 + x.abs()),
+            "{p64} {p32}"
+        );
+    }
 }

@@ -523,7 +523,9 @@ pub(crate) fn weak_slides<T: RealField + Copy>(w: &[Vector3<T>; 3]) -> Option<[T
 /// Past `FOLD_STARTS` the starts go on, in half decades, to this many times the orientation's
 /// uncertainty at the fold ([`DavenportSolver::fold_uncertainty`]); for well-separated axes
 /// that is below `FOLD_STARTS` and adds none. On the 3C robots with two tiny twists of
-/// `tests/singular_families.rs` the roots lay up to `2.3` uncertainties out; 8 leaves room.
+/// `tests/singular_families.rs` (10,000 cases) a reach of 0.1 uncertainties left 82 unreachable,
+/// 0.3 left 2, 1, 2, 4 and 8 none; 8 leaves room (the starts run only when the double root's own
+/// polish is not exact).
 const FOLD_REACH: f64 = 8.0;
 
 /// ... but not past this distance in the angles, where the double root's neighbourhood ends.
