@@ -270,6 +270,47 @@ fn select_dual<T: RealField + Copy>(
     }
 }
 
+/// The dual ZXZ angles of the next frame nearest `prev`, by the rule of [`follow_dual`]'s
+/// selection: the regular set whose angles are nearest, unwrapped; at a lock the
+/// representative's angles (any split of `b +- d` when the axes coincide, taken as
+/// [`lock_member`] takes it) with `sb +- sd` split as the previous frame did.
+pub fn follow_dual_zxz<T: RealField + Copy>(
+    prev: [Screw<T>; 3],
+    next: &crate::screw::DualZxz<T>,
+) -> [Screw<T>; 3] {
+    use crate::screw::DualZxz;
+    let pa = angles_of(&prev);
+    match next {
+        DualZxz::Regular { sets } => {
+            let [a, b] = sets.map(|s| with_angles(&s, unwrap(pa, angles_of(&s))));
+            if distance(&angles_of(&b), &pa) < distance(&angles_of(&a), &pa) {
+                b
+            } else {
+                a
+            }
+        }
+        DualZxz::GimbalLock(lock) => {
+            let rep = lock.representative;
+            let angles = if lock.coaxial {
+                lock_member(
+                    pa,
+                    &GimbalLock {
+                        representative: angles_of(&rep),
+                        combination: lock.combination,
+                        value: lock.angle_value,
+                        residual: T::zero(),
+                    },
+                )
+            } else {
+                unwrap(pa, angles_of(&rep))
+            };
+            let free = crate::outcome::Outcome::free_slides(next).unwrap_or([T::zero(); 3]);
+            let d = slide_along(prev.map(|x| x.slide), rep.map(|x| x.slide), free);
+            core::array::from_fn(|i| Screw::new(angles[i], d[i]))
+        }
+    }
+}
+
 /// The joint values of the next frame of a 3C trajectory nearest `prev`, within the robot's
 /// joint limits. The member [`follow_dual`] takes (in joint variables) when it is within every
 /// limit as unwrapped and composes back to `ik.pose` ([`ThreeC::is_exact`]); otherwise that

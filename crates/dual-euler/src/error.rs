@@ -132,6 +132,16 @@ pub enum Error {
         /// The upper bound.
         max: f64,
     },
+    /// A problem of the registry ([`crate::problem`]) was given the other kind of input.
+    #[error("{problem} decomposes {expected}, not {got}")]
+    WrongInput {
+        /// The problem's name.
+        problem: &'static str,
+        /// What it decomposes.
+        expected: &'static str,
+        /// What it was given.
+        got: &'static str,
+    },
     /// A tolerance is negative or not finite.
     #[error("tolerance {what} = {value} must be finite and non-negative")]
     BadTolerance {

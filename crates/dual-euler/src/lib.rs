@@ -15,6 +15,7 @@ pub mod generalized_dual;
 mod least_squares;
 pub mod nearest;
 pub mod outcome;
+pub mod problem;
 pub mod rates;
 pub mod rotation;
 pub mod screw;

@@ -223,6 +223,50 @@ impl<T> DualZxz<T> {
     }
 }
 
+/// Dual ZXZ angles read as any answer: a lock's determined combination is `b +- d` (its slide
+/// combination `sb +- sd` is the free direction's complement), the slides are free along
+/// `(1, 0, -+1) / sqrt 2`, the angles too when the axes coincide.
+impl<T: RealField + Copy> crate::outcome::Outcome for DualZxz<T> {
+    type Scalar = T;
+    type Set = [Screw<T>; 3];
+    fn kind(&self) -> Kind {
+        DualZxz::kind(self)
+    }
+    fn slots(&self) -> [[Screw<T>; 3]; 2] {
+        match self {
+            DualZxz::Regular { sets } => *sets,
+            DualZxz::GimbalLock(l) => [l.representative; 2],
+        }
+    }
+    fn exact_count(&self) -> usize {
+        match self {
+            DualZxz::Regular { .. } => 2,
+            DualZxz::GimbalLock(_) => 1,
+        }
+    }
+    fn residual(&self) -> Option<T> {
+        None
+    }
+    fn lock(&self) -> Option<(Combination, T)> {
+        match self {
+            DualZxz::Regular { .. } => None,
+            DualZxz::GimbalLock(l) => Some((l.combination, l.angle_value)),
+        }
+    }
+    fn free_slides(&self) -> Option<[T; 3]> {
+        match self {
+            DualZxz::Regular { .. } => None,
+            DualZxz::GimbalLock(l) => {
+                let h = T::one() / (T::one() + T::one()).sqrt();
+                Some([h, T::zero(), -l.combination.sign::<T>() * h])
+            }
+        }
+    }
+    fn angle_free(&self) -> bool {
+        matches!(self, DualZxz::GimbalLock(l) if l.coaxial)
+    }
+}
+
 /// Dual ZXZ Euler angles of `t` (see the module docs), with the default tolerances.
 pub fn dual_zxz<T: RealField + Copy>(t: &Isometry3<T>) -> DualZxz<T> {
     dual_zxz_with(t, &Tolerances::default())
