@@ -142,6 +142,18 @@ pub enum Error {
         /// What it was given.
         got: &'static str,
     },
+    /// A parameter outside its admitted range (or not finite).
+    #[error("{what} = {value} is outside ({min}, {max})")]
+    OutOfRange {
+        /// Which parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// The open range's lower end.
+        min: f64,
+        /// Its upper end.
+        max: f64,
+    },
     /// A tolerance is negative or not finite.
     #[error("tolerance {what} = {value} must be finite and non-negative")]
     BadTolerance {

@@ -12,6 +12,7 @@ pub mod elementary;
 pub mod error;
 pub mod euler;
 pub mod generalized_dual;
+pub mod kappa;
 mod least_squares;
 pub mod nearest;
 pub mod outcome;

@@ -33,6 +33,7 @@ use crate::continuity;
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::euler::{Convention, EulerAngles};
 use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use crate::kappa::{KappaDescription, KappaGoniometer};
 use crate::outcome::{Combination, Frame, Kind, Outcome};
 use crate::screw::{DualZxz, Line, Screw};
 use crate::three_c::{Inverse, Joints, RobotDescription, ThreeC};
@@ -517,6 +518,8 @@ registry! {
     Screw => GeneralizedDualSolver, ScrewDescription, GeneralizedDual;
     /// A 3C robot's inverse kinematics.
     Ik3c => ThreeC, ThreeCDescription, Inverse;
+    /// Kappa goniometer settings.
+    Kappa => KappaGoniometer, KappaDescription, Davenport;
 }
 
 impl<T: RealField + Copy> Answer<T> {

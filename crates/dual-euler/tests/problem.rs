@@ -25,6 +25,7 @@ fn descriptions() -> Vec<(Description, &'static str)> {
             {"direction": [0.1, 0.3, 1], "point": [0.4, 0, 1]}]}"#,
         r#"{"problem": "ik3c", "robot": {"degrees": true,
             "links": [{"alpha": -30, "a": 35}, {"alpha": 70, "a": 0}, {"alpha": 0, "a": 30}]}}"#,
+        r#"{"problem": "kappa", "alpha": 1.5}"#,
     ];
     json.iter()
         .map(|j| (serde_json::from_str(j).expect(j), *j))
@@ -62,7 +63,7 @@ fn every_entry_is_listed_and_named() {
     }
     assert_eq!(
         Description::NAMES,
-        &["euler", "davenport", "dual_zxz", "screw", "ik3c"]
+        &["euler", "davenport", "dual_zxz", "screw", "ik3c", "kappa"]
     );
 }
 
