@@ -12,15 +12,17 @@
 //!
 //! The fast lanes run the same code the scalar path runs, and every threshold they test is
 //! either the scalar path's own (the lock and fold tests, on the same bits) or stricter than it
-//! by [`ACCEPT_MARGIN_ULPS`] (the rotation check, whose sums are formed in another order here):
+//! by [`accept::ACCEPT_MARGIN_ULPS`] (the rotation check, whose sums are formed in another order here):
 //! kinds and angles are those of the scalar path, bit for bit.
 
 // The lane index runs over several arrays at once (one per matrix entry): an index loop is the
 // clearest form, and the one the vectorizer reads best.
 #![allow(clippy::needless_range_loop)]
 
+mod accept;
+mod prefetch;
+
 use super::EulerOutput;
-use super::dispatch::prefetch_at;
 use crate::angle::{Arctan, Lanes};
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::euler::{
@@ -28,9 +30,11 @@ use crate::euler::{
     quaternion_lock, regular_sets,
 };
 use crate::outcome::{Frame, Kind};
-use crate::rotation::{check_rotation_named, check_unit_quaternion_named, orthonormal_to_rounding};
+use crate::rotation::{check_rotation_named, check_unit_quaternion_named};
 use crate::tolerance::Tolerances;
+use accept::{Accept, rotation_lane};
 use nalgebra::{Matrix3, Quaternion, RealField};
+use prefetch::Ahead;
 
 /// Inputs per block: enough lanes for every vector width, small enough for the transposed block
 /// (9 arrays in, 6 out) to stay in the L1 cache.
@@ -41,57 +45,6 @@ pub(super) const BLOCK: usize = 64;
 /// costs about 0.1 us per item. A single `(3, 3)` matrix from Python took 3.5 us in the native
 /// call, most of it that block.
 const VECTOR_FROM: usize = 12;
-
-/// How much stricter than the scalar check the fast lanes' acceptance is, in `eps`: the
-/// orthonormality deviation and the determinant are summed in another order here, which moves
-/// them by a few `eps` at most; inputs within this margin of a threshold go to the scalar path.
-const ACCEPT_MARGIN_ULPS: f64 = 16.0;
-
-/// The thresholds of the fast lanes' rotation check.
-#[derive(Clone, Copy)]
-struct Accept<T> {
-    deviation: T,
-    determinant: T,
-}
-
-impl<T: RealField + Copy> Accept<T> {
-    /// Stricter than [`check_rotation_named`] by the margin, and only for matrices it returns
-    /// unchanged (orthonormal to rounding).
-    fn rotation(tol: &Tolerances<T>) -> Self {
-        let margin = T::default_epsilon() * nalgebra::convert(ACCEPT_MARGIN_ULPS);
-        Accept {
-            deviation: orthonormal_to_rounding::<T>().min(tol.orthonormality) - margin,
-            determinant: tol.determinant - margin,
-        }
-    }
-
-    /// Stricter than [`check_unit_quaternion_named`] by the margin.
-    fn quaternion(tol: &Tolerances<T>) -> Self {
-        let margin = T::default_epsilon() * nalgebra::convert(ACCEPT_MARGIN_ULPS);
-        Accept {
-            deviation: tol.unit_norm - margin,
-            determinant: T::zero(),
-        }
-    }
-}
-
-/// Whether the row-major `m` passes the rotation check unchanged, with the margin. Every
-/// comparison is false for NaN, and an infinite entry makes a deviation infinite or NaN.
-#[inline(always)]
-fn rotation_lane<T: RealField + Copy>(m: &[T; 9], accept: Accept<T>) -> bool {
-    let one = T::one();
-    let dot = |a: usize, b: usize| m[a] * m[b] + m[3 + a] * m[3 + b] + m[6 + a] * m[6 + b];
-    let small = |x: T| x.abs() <= accept.deviation;
-    let det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6])
-        + m[2] * (m[3] * m[7] - m[4] * m[6]);
-    small(dot(0, 0) - one)
-        & small(dot(1, 1) - one)
-        & small(dot(2, 2) - one)
-        & small(dot(0, 1))
-        & small(dot(0, 2))
-        & small(dot(1, 2))
-        & ((det - one).abs() <= accept.determinant)
-}
 
 /// Transposes up to [`BLOCK`] inputs into one array per entry, reused across blocks: the lanes
 /// past `items` keep what they held (an earlier block's inputs, or zeros), computed and ignored.
@@ -104,87 +57,6 @@ fn transpose_into<T: RealField + Copy, const N: usize>(
         for (e, x) in item.iter().enumerate() {
             soa[e][k] = *x;
         }
-    }
-}
-
-/// The memory of the next block (its inputs and outputs), fetched into the cache in parts while
-/// this block computes. The hardware prefetcher sees no access to these arrays while a block
-/// computes, so without this the next block's transposition and stores wait for memory: 1e6 ZXZ
-/// matrices (AVX-512) took 31 ms against 18 ns per matrix in the cache. Fetching the whole next
-/// block at the start of each block saved only 5% (the requests queue behind the core's few
-/// line-fill buffers); spread over the `atan2` loops, as here, the kernel took 22 ms (18 ms since
-/// its block arrays are allocated once per call; BENCHMARKS.md, "The bulk path").
-struct Ahead {
-    /// Per span (input, outputs): the start of its first cache line, how many lines it
-    /// touches, and the lines per part (rounded up: the last parts may have fewer or none).
-    spans: [Span; 2],
-}
-
-#[derive(Clone, Copy)]
-struct Span {
-    first_line: *const u8,
-    lines: usize,
-    per_part: usize,
-}
-
-impl Ahead {
-    const LINE: usize = 64;
-
-    /// Nothing to fetch.
-    const NONE: Ahead = Ahead {
-        spans: [Span {
-            first_line: core::ptr::null(),
-            lines: 0,
-            per_part: 0,
-        }; 2],
-    };
-
-    /// Block `b + 1` of `input` and `out`, in `parts` parts: every line those items touch,
-    /// none past them.
-    fn new<A, B>(input: &[A], out: &[B], b: usize, parts: usize) -> Self {
-        let span = |start: *const u8, bytes: usize| {
-            let skew = start.addr() % Self::LINE;
-            let lines = if bytes == 0 {
-                0
-            } else {
-                (skew + bytes).div_ceil(Self::LINE)
-            };
-            Span {
-                first_line: start.wrapping_sub(skew),
-                lines,
-                per_part: lines.div_ceil(parts.max(1)),
-            }
-        };
-        let next = |len: usize| {
-            let start = ((b + 1) * BLOCK).min(len);
-            start..(start + BLOCK).min(len)
-        };
-        let (i, o) = (next(input.len()), next(out.len()));
-        Ahead {
-            spans: [
-                span(input[i.start..].as_ptr().cast(), size_of_val(&input[i])),
-                span(out[o.start..].as_ptr().cast(), size_of_val(&out[o])),
-            ],
-        }
-    }
-
-    /// Fetches part `c` of every span.
-    #[inline(always)]
-    fn part(&self, c: usize) {
-        for span in &self.spans {
-            for line in span.part(c) {
-                prefetch_at(span.first_line.wrapping_add(line * Self::LINE));
-            }
-        }
-    }
-}
-
-impl Span {
-    /// The lines of part `c`.
-    #[inline(always)]
-    fn part(&self, c: usize) -> core::ops::Range<usize> {
-        let from = c * self.per_part;
-        from..(from + self.per_part).min(self.lines).max(from)
     }
 }
 
@@ -732,56 +604,6 @@ pub(super) fn davenport<T: RealField + Copy>(
         for (k, m) in ms.iter().enumerate() {
             if !sets.fast[k] {
                 (out[k], kinds[k], residuals[k]) = davenport_scalar(solver, m);
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The parts of every span cover exactly the lines of the next block's items, in order.
-    fn covers<A>(items: &[A], b: usize, parts: usize) {
-        let ahead = Ahead::new(items, items, b, parts);
-        let span = ahead.spans[0];
-        let mut next = 0;
-        for c in 0..parts {
-            let r = span.part(c);
-            if !r.is_empty() {
-                assert_eq!(r.start, next, "{b} {parts} {c}");
-                next = r.end;
-            }
-        }
-        assert_eq!(next, span.lines);
-        let start = ((b + 1) * BLOCK).min(items.len());
-        let end = (start + BLOCK).min(items.len());
-        if start < end {
-            let first = items[start..].as_ptr().addr();
-            let last = items[..end].as_ptr_range().end.addr() - 1;
-            assert_eq!(span.first_line.addr(), first - first % Ahead::LINE);
-            assert_eq!(span.lines, last / Ahead::LINE - first / Ahead::LINE + 1);
-        } else {
-            assert_eq!(span.lines, 0);
-        }
-    }
-
-    #[test]
-    fn the_parts_cover_the_next_block() {
-        for len in [0, 1, 11, 63, 64, 65, 100, 128, 200, 1000] {
-            let m64 = vec![[0.0f64; 9]; len];
-            let m32 = vec![[0.0f32; 9]; len];
-            let q64 = vec![[0.0f64; 4]; len];
-            let o64 = vec![[[0.0f64; 3]; 2]; len];
-            for b in 0..len.div_ceil(BLOCK) + 1 {
-                for parts in [24, 48, 12, 7] {
-                    covers(&m64, b, parts);
-                    covers(&m32, b, parts);
-                    covers(&q64, b, parts);
-                    covers(&o64, b, parts);
-                    // An odd offset: spans that do not start on a line.
-                    covers(&m64[len.min(1)..], b, parts);
-                }
             }
         }
     }
