@@ -6,6 +6,23 @@
 
 use super::*;
 
+/// What one rotation gives the closed form and the decision tree
+/// ([`DavenportSolver::primitives`]): evaluated once per rotation.
+#[derive(Clone, Copy)]
+pub(crate) struct Primitives<T> {
+    /// `A_1[0][2]`, `A_1[1][2]`, `A_1[2][0]`, `A_1[2][1]`.
+    pub a02: T,
+    pub a12: T,
+    pub a20: T,
+    pub a21: T,
+    /// `cos g1 = n1 . R n3`.
+    pub c1: T,
+    /// `sin^2 g1 = a02^2 + a12^2`.
+    pub s1_sq: T,
+    /// `W = cos g1 - (n1.n2)(n2.n3)`.
+    pub w: T,
+}
+
 impl<T: RealField + Copy> DavenportSolver<T> {
     /// The closed form's two sets (output order) for the rotation with entries `at(row, col)`,
     /// and whether they are the answer: the regular case not so near a lock that the sets need
@@ -20,14 +37,18 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     /// Next to a lock (`lane.near_lock`) the answer needs `a3` refitted, which only `REFIT`
     /// computes: the kernels run the cheaper `REFIT = false` on every lane and `REFIT = true` on
     /// the few that need it.
+    ///
+    /// `p` are the rotation's [`Primitives`], evaluated once by the caller ([`Self::decompose`]
+    /// reads them again for the degenerate cases).
     #[inline(always)]
     pub(crate) fn regular_lane<A: Arctan, const REFIT: bool>(
         &self,
+        p: &Primitives<T>,
         at: impl Fn(usize, usize) -> T,
     ) -> ([[T; 3]; 2], Lane) {
         // `HALF_TURNS = false` for every axis triple: with half turns it forms the second set's
         // refit too, which `second_set` then ignores (the same bits, and one copy of the code).
-        let (z, lane) = self.regular_args::<REFIT, false>(at);
+        let (z, lane) = self.regular_args_from::<REFIT, false>(p, at);
         let arg = |z: (T, T)| A::atan2(z.1, z.0);
         let first = [arg(z[0][0]), arg(z[0][1]), arg(z[0][2])];
         let own = if self.half_turns {
@@ -87,6 +108,14 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         &self,
         at: impl Fn(usize, usize) -> T,
     ) -> ([[(T, T); 3]; 2], Lane) {
+        self.regular_args_from::<REFIT, HALF_TURNS>(&self.primitives(&at), at)
+    }
+
+    /// What the closed form and the decision tree read off the rotation with entries
+    /// `at(row, col)`: four entries of `A_1 = C_3^T R^T C_1`, `cos g1 = n1 . R n3`,
+    /// `sin^2 g1` and `W = cos g1 - (n1.n2)(n2.n3)`. Branch-free, for the lanes.
+    #[inline(always)]
+    pub(crate) fn primitives(&self, at: &impl Fn(usize, usize) -> T) -> Primitives<T> {
         // R v and R^T v, entry by entry.
         let mv = |v: &Vector3<T>| {
             let row = |r| at(r, 0) * v.x + at(r, 1) * v.y + at(r, 2) * v.z;
@@ -104,8 +133,33 @@ impl<T: RealField + Copy> DavenportSolver<T> {
         let a20 = dot(&r_n3, &self.x1);
         let a21 = dot(&r_n3, &self.y1);
         let c1 = dot(&r_n3, &self.n1);
-        let s1_sq = a02 * a02 + a12 * a12;
-        let w = c1 - self.c2c3;
+        Primitives {
+            a02,
+            a12,
+            a20,
+            a21,
+            c1,
+            s1_sq: a02 * a02 + a12 * a12,
+            w: c1 - self.c2c3,
+        }
+    }
+
+    /// [`Self::regular_args`] from the rotation's [`Primitives`].
+    #[inline(always)]
+    pub(crate) fn regular_args_from<const REFIT: bool, const HALF_TURNS: bool>(
+        &self,
+        p: &Primitives<T>,
+        at: impl Fn(usize, usize) -> T,
+    ) -> ([[(T, T); 3]; 2], Lane) {
+        let Primitives {
+            a02,
+            a12,
+            a20,
+            a21,
+            c1,
+            s1_sq,
+            w,
+        } = *p;
         let margin = self.s2s3 - w.abs();
         let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
         // The rewritten terms where they are the more accurate (`closure_terms`): next to a

@@ -539,25 +539,26 @@ impl<T: RealField + Copy> DavenportSolver<T> {
     pub fn decompose(&self, r: &Rotation3<T>) -> Davenport<T> {
         let m = r.matrix();
         let at = |row, col| m[(row, col)];
-        let (sets, lane) = self.regular_lane::<Scalar, false>(at);
+        // The rotation's primitives once: the closed form and the decision tree read them.
+        let p = self.primitives(&at);
+        let (sets, lane) = self.regular_lane::<Scalar, false>(&p, at);
         if lane.regular {
             let sets = if lane.near_lock {
-                self.regular_lane::<Scalar, true>(at).0
+                self.regular_lane::<Scalar, true>(&p, at).0
             } else {
                 sets
             };
             return Davenport::Regular { sets };
         }
-        let rt_n1 = m.tr_mul(&self.n1);
-        let r_n3 = m * self.n3;
-        // Entries of A_1 = C_3^T R^T C_1: A[r][c] = (R w_r) . v_c.
-        let a02 = self.x3.dot(&rt_n1);
-        let a12 = self.y3.dot(&rt_n1);
-        let a20 = r_n3.dot(&self.x1);
-        let a21 = r_n3.dot(&self.y1);
-        let c1 = r_n3.dot(&self.n1);
-        let s1_sq = a02 * a02 + a12 * a12;
-        let w = c1 - self.c2c3;
+        let closed_form::Primitives {
+            a02,
+            a12,
+            a20,
+            a21,
+            c1,
+            s1_sq,
+            w,
+        } = p;
         let near_lock = s1_sq < nalgebra::convert(NEAR_LOCK_SIN_SQ);
         let tol = &self.tol;
         // Very close to a lock (sin^2 g1 < sqrt(eps), where 1 - c1 has lost half its digits) D,
