@@ -4,6 +4,9 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+#[cfg(feature = "std")]
+extern crate alloc;
+
 pub mod angle;
 pub mod batch;
 pub mod continuity;
@@ -12,6 +15,8 @@ pub mod elementary;
 pub mod error;
 pub mod euler;
 pub mod generalized_dual;
+#[cfg(feature = "std")]
+pub mod jcs;
 pub mod kappa;
 mod least_squares;
 pub mod nearest;
