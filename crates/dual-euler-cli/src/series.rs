@@ -31,35 +31,12 @@
 //! with kind `invalid` and empty values, its message goes to standard error, and the run goes on;
 //! a robot pose with no solution within the joint limits gets kind `outside_limits`.
 
-use dual_euler::continuity::{
-    first_davenport, first_dual, first_euler, first_three_c, follow_davenport, follow_dual,
-    follow_euler, follow_three_c,
-};
-use dual_euler::generalized_dual::GeneralizedDual;
-use dual_euler::rotation::check_unit_quaternion;
+use dual_euler::Kind;
+use dual_euler::outcome::Outcome;
+use dual_euler::problem::{Input, InputKind, Set, Solver};
+use dual_euler::rotation::{check_rotation, check_unit_quaternion};
 use dual_euler::screw::{Screw, check_rigid};
-use dual_euler::three_c::Joints;
-use dual_euler::{Convention, DavenportSolver, GeneralizedDualSolver, Kind, ThreeC};
 use nalgebra::{Matrix3, Matrix4, Quaternion};
-
-/// What each pose is decomposed into.
-pub enum Target {
-    /// Standard Euler angles (rotation only).
-    Euler(Convention),
-    /// Generalized Euler angles about three axes (rotation only).
-    Davenport(Box<DavenportSolver<f64>>),
-    /// Screws about three lines.
-    Screw(Box<GeneralizedDualSolver<f64>>),
-    /// The joint values of a 3C robot whose end effector has the pose.
-    Robot(Box<ThreeC<f64>>),
-}
-
-impl Target {
-    /// Whether the output has slides.
-    pub fn has_slides(&self) -> bool {
-        matches!(self, Target::Screw(_) | Target::Robot(_))
-    }
-}
 
 /// One output row.
 #[derive(Clone, Debug, PartialEq)]
@@ -252,39 +229,28 @@ pub fn pose(values: &[f64], columns: Columns) -> Result<Matrix4<f64>, String> {
     Ok(m)
 }
 
-/// The state carried from frame to frame.
-#[derive(Clone, Copy)]
-enum Previous {
-    Angles([f64; 3]),
-    Screws([Screw<f64>; 3]),
-}
-
-/// Follows a motion frame by frame.
+/// Follows a motion frame by frame with any problem of the registry
+/// ([`Solver::first`], [`Solver::follow`]).
 pub struct Follower {
-    target: Target,
-    prev: Option<Previous>,
-}
-
-fn kind_of_dual(d: &GeneralizedDual<f64>) -> (RowKind, Option<f64>) {
-    (RowKind::Outcome(d.kind()), d.residual())
+    solver: Solver<f64>,
+    prev: Option<Set<f64>>,
 }
 
 impl Follower {
-    /// A follower; `start` (angles, then slides for screw targets) is taken as the frame before
-    /// the first, otherwise the first frame takes its first solution.
-    pub fn new(target: Target, start: Option<&[f64]>) -> Result<Self, String> {
+    /// A follower; `start` (angles, then slides for a problem of rigid motions) is taken as the
+    /// frame before the first, otherwise the first frame takes its first solution.
+    pub fn new(solver: Solver<f64>, start: Option<&[f64]>) -> Result<Self, String> {
+        let slides = solver.input() == InputKind::Motion;
         let prev = match start {
             None => None,
-            Some(s) if target.has_slides() => {
+            Some(s) if slides => {
                 if s.len() != 6 {
                     return Err(format!(
                         "--start: expected 6 numbers (three angles, three slides), got {}",
                         s.len()
                     ));
                 }
-                Some(Previous::Screws(core::array::from_fn(|i| {
-                    Screw::new(s[i], s[i + 3])
-                })))
+                Some(core::array::from_fn(|i| Screw::new(s[i], s[i + 3])))
             }
             Some(s) => {
                 if s.len() != 3 {
@@ -293,128 +259,52 @@ impl Follower {
                         s.len()
                     ));
                 }
-                Some(Previous::Angles([s[0], s[1], s[2]]))
+                Some(core::array::from_fn(|i| Screw::new(s[i], 0.0)))
             }
         };
-        Ok(Self { target, prev })
+        Ok(Self { solver, prev })
     }
 
-    /// Whether the output has slides.
+    /// Whether the output has slides: the problem decomposes rigid motions.
     pub fn has_slides(&self) -> bool {
-        self.target.has_slides()
+        self.solver.input() == InputKind::Motion
     }
 
-    /// The next frame's row.
+    /// The next frame's row: the pose checked (its rotation block for a problem of rotations),
+    /// decomposed, and followed from the previous frame's solution. A robot's frame with no
+    /// solution within the joint limits has no values, and the library's kind for a followed
+    /// frame ([`dual_euler::three_c::Inverse::followed_kind`]): `outside_limits` when the pose
+    /// has exact solutions, `unreachable` when it has none.
     pub fn next(&mut self, t: f64, pose: &Matrix4<f64>) -> Result<Row, String> {
-        let rotation = pose.fixed_view::<3, 3>(0, 0).into_owned();
-        let prev_angles = match self.prev {
-            Some(Previous::Angles(a)) => Some(a),
-            _ => None,
+        let tol = Default::default();
+        let input = match self.solver.input() {
+            InputKind::Rotation => {
+                let rotation = pose.fixed_view::<3, 3>(0, 0).into_owned();
+                Input::Rotation(check_rotation(&rotation, &tol).map_err(|e| e.to_string())?)
+            }
+            InputKind::Motion => Input::Motion(check_rigid(pose, &tol).map_err(|e| e.to_string())?),
         };
-        let prev_screws = match self.prev {
-            Some(Previous::Screws(s)) => Some(s),
-            _ => None,
+        let answer = self.solver.decompose(&input).map_err(|e| e.to_string())?;
+        let next = match &self.prev {
+            Some(p) => self.solver.follow(&input, p, &answer),
+            None => self.solver.first(&answer),
         };
-        let row = match &self.target {
-            Target::Euler(c) => {
-                let e = c
-                    .decompose_matrix(&rotation, &Default::default())
-                    .map_err(|e| e.to_string())?;
-                let angles = match prev_angles {
-                    Some(p) => follow_euler(p, &e),
-                    None => first_euler(&e),
-                };
-                let kind = RowKind::Outcome(e.kind());
-                self.prev = Some(Previous::Angles(angles));
-                Row {
-                    t,
-                    angles,
-                    slides: None,
-                    kind,
-                    residual: e.residual(),
-                }
-            }
-            Target::Davenport(solver) => {
-                let d = solver
-                    .decompose_matrix(&rotation)
-                    .map_err(|e| e.to_string())?;
-                let angles = match prev_angles {
-                    Some(p) => follow_davenport(p, &d),
-                    None => first_davenport(&d),
-                };
-                let (kind, residual) = (RowKind::Outcome(d.kind()), d.residual());
-                self.prev = Some(Previous::Angles(angles));
-                Row {
-                    t,
-                    angles,
-                    slides: None,
-                    kind,
-                    residual,
-                }
-            }
-            Target::Screw(solver) => {
-                let rigid = check_rigid(pose, solver.tolerances()).map_err(|e| e.to_string())?;
-                let d = solver.decompose(&rigid);
-                let s = match prev_screws {
-                    Some(p) => follow_dual(solver, &rigid, p, &d),
-                    None => first_dual(&d),
-                };
-                self.dual_row(t, s, &d)
-            }
-            Target::Robot(robot) => {
-                let rigid = check_rigid(pose, &Default::default()).map_err(|e| e.to_string())?;
-                let ik = robot.inverse(&rigid);
-                let prev = prev_screws.map(|p| Joints {
-                    angles: p.map(|s| s.angle),
-                    slides: p.map(|s| s.slide),
-                });
-                // Within the joint limits, angles in the joint ranges (the library's rule).
-                let next = match &prev {
-                    Some(p) => follow_three_c(robot, p, &ik),
-                    None => first_three_c(robot, &ik),
-                };
-                let (kind, residual) = (
-                    RowKind::Outcome(ik.followed_kind(next.is_some())),
-                    ik.outcome.residual(),
-                );
-                match next {
-                    Some(j) => {
-                        self.prev = Some(Previous::Screws(core::array::from_fn(|i| {
-                            Screw::new(j.angles[i], j.slides[i])
-                        })));
-                        Row {
-                            t,
-                            angles: j.angles,
-                            slides: Some(j.slides),
-                            kind,
-                            residual,
-                        }
-                    }
-                    // The library's rule for a followed frame: outside_limits when the pose
-                    // has exact solutions, unreachable when it has none.
-                    None => Row {
-                        t,
-                        angles: [f64::NAN; 3],
-                        slides: Some([f64::NAN; 3]),
-                        kind: RowKind::Outcome(ik.followed_kind(false)),
-                        residual,
-                    },
-                }
-            }
+        let kind = match answer.three_c() {
+            Some(ik) => ik.followed_kind(next.is_some()),
+            None => answer.kind(),
         };
-        Ok(row)
-    }
-
-    fn dual_row(&mut self, t: f64, s: [Screw<f64>; 3], d: &GeneralizedDual<f64>) -> Row {
-        self.prev = Some(Previous::Screws(s));
-        let (kind, residual) = kind_of_dual(d);
-        Row {
-            t,
-            angles: s.map(|x| x.angle),
-            slides: Some(s.map(|x| x.slide)),
-            kind,
-            residual,
+        let slides = self.has_slides();
+        let nan = [f64::NAN; 3];
+        if next.is_some() {
+            self.prev = next;
         }
+        Ok(Row {
+            t,
+            angles: next.map_or(nan, |s| s.map(|x| x.angle)),
+            slides: slides.then(|| next.map_or(nan, |s| s.map(|x| x.slide))),
+            kind: RowKind::Outcome(kind),
+            residual: answer.residual(),
+        })
     }
 }
 

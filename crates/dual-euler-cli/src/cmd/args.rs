@@ -144,12 +144,18 @@ pub fn read_robot(path: &std::path::Path) -> Result<Value, String> {
     }
 }
 
+/// A robot file's description.
+pub fn robot_description(
+    path: &std::path::Path,
+) -> Result<dual_euler::three_c::RobotDescription, String> {
+    let v = read_robot(path)?;
+    serde_json::from_value(v).map_err(|e| format!("--robot {}: {e}", path.display()))
+}
+
 /// A robot file, built.
 pub fn build_robot(path: &std::path::Path) -> Result<dual_euler::ThreeC<f64>, String> {
-    let v = read_robot(path)?;
-    let d: dual_euler::three_c::RobotDescription =
-        serde_json::from_value(v).map_err(|e| format!("--robot {}: {e}", path.display()))?;
-    d.build()
+    robot_description(path)?
+        .build()
         .map_err(|e| format!("--robot {}: {e}", path.display()))
 }
 
@@ -200,24 +206,6 @@ pub fn line_parts(lines: &[String]) -> Result<Vec<LineParts>, String> {
             ))
         })
         .collect()
-}
-
-/// `--axes` as vectors.
-pub fn parse_axes(a: &str) -> Result<[nalgebra::Vector3<f64>; 3], String> {
-    let v = axes_parts(a)?;
-    Ok([0, 1, 2].map(|i| nalgebra::Vector3::from(v[i])))
-}
-
-/// Three `--line` as lines.
-pub fn parse_lines(lines: &[String]) -> Result<[dual_euler::screw::Line<f64>; 3], String> {
-    let parts = line_parts(lines)?;
-    let mut out = [dual_euler::screw::Line::z_axis(); 3];
-    for (i, (d, p)) in parts.iter().enumerate() {
-        out[i] =
-            dual_euler::screw::Line::new(nalgebra::Vector3::from(*d), nalgebra::Vector3::from(*p))
-                .map_err(|e| format!("--line {}: {e}", i + 1))?;
-    }
-    Ok(out)
 }
 
 /// Answers a one-shot request through the protocol and prints it: the JSON answer, or the

@@ -2,8 +2,9 @@
 //! Rows are treated as `batch` treats lines: a bad row gets its own output row (kind `invalid`)
 //! and its message on standard error, and the run goes on.
 
-use super::args::{angles_in, build_robot, numbers, parse_axes, parse_lines, robot_degrees};
-use dual_euler_cli::series::{Columns, Follower, Row, Target, header, is_header, pose, record};
+use super::args::{angles_in, axes_parts, line_parts, numbers, robot_degrees, robot_description};
+use dual_euler::problem::{Description, Solver};
+use dual_euler_cli::series::{Columns, Follower, Row, header, is_header, pose, record};
 use std::io::{BufWriter, IsTerminal};
 
 /// Decompose a CSV of poses frame by frame, following the solution without jumps.
@@ -59,28 +60,50 @@ pub struct Args {
     scalar_first: bool,
 }
 
-fn target(a: &Args) -> Result<Target, String> {
+/// The problem the options describe, as the registry's description.
+fn description(a: &Args) -> Result<(Description, &'static str), String> {
+    use dual_euler::problem::{
+        DavenportDescription, EulerDescription, LineDescription, ScrewDescription,
+        ThreeCDescription,
+    };
     Ok(if let Some(c) = &a.convention {
-        Target::Euler(dual_euler::Convention::parse(c).map_err(|e| format!("--convention: {e}"))?)
+        let convention =
+            dual_euler::Convention::parse(c).map_err(|e| format!("--convention: {e}"))?;
+        (
+            Description::Euler(EulerDescription { convention }),
+            "--convention",
+        )
     } else if let Some(axes) = &a.axes {
-        let ax = parse_axes(axes)?;
-        let solver = if a.extrinsic {
-            dual_euler::DavenportSolver::extrinsic(ax)
-        } else {
-            dual_euler::DavenportSolver::new(ax)
-        };
-        Target::Davenport(Box::new(solver.map_err(|e| format!("--axes: {e}"))?))
+        let v = axes_parts(axes)?;
+        let axes = [v[0], v[1], v[2]];
+        let extrinsic = a.extrinsic;
+        (
+            Description::Davenport(DavenportDescription { axes, extrinsic }),
+            "--axes",
+        )
     } else if !a.lines.is_empty() {
-        Target::Screw(Box::new(
-            dual_euler::GeneralizedDualSolver::new(parse_lines(&a.lines)?)
-                .map_err(|e| format!("--line: {e}"))?,
-        ))
+        let parts = line_parts(&a.lines)?;
+        let lines = [0, 1, 2].map(|i| LineDescription {
+            direction: parts[i].0,
+            point: parts[i].1,
+        });
+        (Description::Screw(ScrewDescription { lines }), "--line")
     } else if let Some(r) = &a.robot {
-        Target::Robot(Box::new(build_robot(r)?))
+        let robot = robot_description(r)?;
+        (Description::Ik3c(ThreeCDescription { robot }), "")
     } else {
         return Err(
             "series: give one of --convention, --axes, --line (three times), --robot".into(),
         );
+    })
+}
+
+/// The problem the options describe, built.
+fn solver(a: &Args) -> Result<Solver<f64>, String> {
+    let (d, what) = description(a)?;
+    d.build(&Default::default()).map_err(|e| match &a.robot {
+        Some(r) => format!("--robot {}: {e}", r.display()),
+        None => format!("{what}: {e}"),
     })
 }
 
@@ -89,10 +112,10 @@ fn is_broken_pipe(e: &csv::Error) -> bool {
 }
 
 pub fn run(a: &Args) -> Result<(), String> {
-    let target = target(a)?;
-    let slides = target.has_slides();
-    let degrees = match (&target, &a.robot) {
-        (Target::Robot(r), Some(path)) => robot_degrees(path, r.degrees(), a.degrees)?,
+    let solver = solver(a)?;
+    let slides = solver.input() == dual_euler::problem::InputKind::Motion;
+    let degrees = match (&solver, &a.robot) {
+        (Solver::Ik3c(r), Some(path)) => robot_degrees(path, r.degrees(), a.degrees)?,
         _ => a.degrees,
     };
     let mut columns = Columns::Positional {
@@ -107,7 +130,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             Some(v)
         }
     };
-    let mut follower = Follower::new(target, start.as_deref())?;
+    let mut follower = Follower::new(solver, start.as_deref())?;
     let (reader, len): (Box<dyn std::io::Read>, Option<u64>) = match &a.input {
         Some(p) => {
             let f = std::fs::File::open(p).map_err(|e| format!("--input {}: {e}", p.display()))?;

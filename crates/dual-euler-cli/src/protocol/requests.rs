@@ -268,21 +268,23 @@ impl Op {
     }
 
     /// Serde's refusal of a request's description: an unknown field (one of the request's
-    /// own) named with the fields the op takes; a bad value with what the description's fields
-    /// are.
+    /// own) named with the fields the op takes; a bad value with what the description's field
+    /// is (named when the op has one: serde's message is about its contents).
     fn description_error(&self, e: &serde_json::Error, given: &Value) -> String {
         let s = e.to_string();
         let unknown = s
             .strip_prefix("unknown field `")
             .and_then(|t| t.split('`').next())
             .filter(|name| given.get(*name).is_some());
-        match unknown {
-            Some(name) => self.unknown(name),
-            None if self.description.is_empty() => s,
-            None => format!(
+        match (unknown, self.description) {
+            (Some(name), _) => self.unknown(name),
+            (None, []) => s,
+            (None, _) if s.starts_with("missing field") => s,
+            (None, [(name, what)]) => format!("field `{name}`: {s} (expected {what})"),
+            (None, fields) => format!(
                 "{s} (op \"{}\" takes {})",
                 self.name,
-                self.description
+                fields
                     .iter()
                     .map(|(t, what)| format!("`{t}`: {what}"))
                     .collect::<Vec<_>>()
