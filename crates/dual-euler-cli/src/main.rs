@@ -27,6 +27,8 @@ enum Command {
     Euler(cmd::euler::Args),
     /// Generalized (Davenport) Euler angles about three axes.
     Davenport(cmd::davenport::Args),
+    /// Dual ZXZ Euler angles: three screws about z, the new x and the new z.
+    DualZxz(cmd::dual_zxz::Args),
     /// Generalized dual Euler angles: three screws about three lines.
     Screw(cmd::screw::Args),
     /// Angles to a rotation: the matrix and the quaternion (x,y,z,w; w first with
@@ -72,6 +74,7 @@ fn main() -> ExitCode {
         Command::Paper => cmd::paper::run().map_err(|e| e.to_string()),
         Command::Euler(a) => cmd::euler::run(a),
         Command::Davenport(a) => cmd::davenport::run(a),
+        Command::DualZxz(a) => cmd::dual_zxz::run(a),
         Command::Screw(a) => cmd::screw::run(a),
         Command::Compose(a) => cmd::compose::run(a),
         Command::Ik3c(a) => cmd::ik3c::run(a),

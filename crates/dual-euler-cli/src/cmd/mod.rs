@@ -5,6 +5,7 @@ pub mod batch;
 pub mod completions;
 pub mod compose;
 pub mod davenport;
+pub mod dual_zxz;
 pub mod euler;
 pub mod fk3c;
 pub mod ik3c;

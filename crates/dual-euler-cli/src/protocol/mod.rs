@@ -280,4 +280,42 @@ mod tests {
             .collect();
         assert_eq!(decomposing, Description::NAMES);
     }
+
+    /// The registry's dual ZXZ problem is an op: its solutions compose back to the transform.
+    #[test]
+    fn dual_zxz_is_an_op() {
+        let t = [
+            [0.36, 0.48, -0.8, 1.0],
+            [-0.8, 0.6, 0.0, 2.0],
+            [0.48, 0.64, 0.6, 3.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
+        let line = serde_json::json!({"id": 1, "op": "dual_zxz", "transform": t}).to_string();
+        let a = answer_line(&line);
+        assert_eq!(a["status"], "ok", "{a}");
+        assert_eq!(a["kind"], "regular", "{a}");
+        let solutions = a["solutions"].as_array().unwrap();
+        assert_eq!(solutions.len(), 2);
+        for s in solutions {
+            let set: [Screw<f64>; 3] = core::array::from_fn(|i| {
+                Screw::new(
+                    s["angles"][i].as_f64().unwrap(),
+                    s["slides"][i].as_f64().unwrap(),
+                )
+            });
+            let m = dual_euler::screw::compose_dual_zxz(set).to_homogeneous();
+            for (r, row) in t.iter().enumerate() {
+                for (c, x) in row.iter().enumerate() {
+                    assert!((m[(r, c)] - x).abs() < 1e-12, "{a}");
+                }
+            }
+        }
+        // Nothing to describe: any other field is refused by name.
+        let bad = serde_json::json!({"op": "dual_zxz", "transform": t, "axes": 1}).to_string();
+        let e = answer_line(&bad);
+        assert_eq!(
+            e["error"],
+            "unknown field `axes` for op \"dual_zxz\": it takes `transform`, `normalize`"
+        );
+    }
 }
