@@ -5,6 +5,7 @@
 use super::args::{angles_in, axes_parts, line_parts, numbers, robot_degrees, robot_description};
 use dual_euler::problem::{Description, Solver};
 use dual_euler_cli::series::{Columns, Follower, Row, header, is_header, pose, record};
+use nalgebra::Vector3;
 use std::io::{BufWriter, IsTerminal};
 
 /// Decompose a CSV of poses frame by frame, following the solution without jumps.
@@ -36,6 +37,9 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     lines: Vec<String>,
+    /// Dual ZXZ Euler angles: screws about z, the new x and the new z.
+    #[arg(long, group = "target")]
+    dual_zxz: bool,
     /// The joint values of this 3C robot (TOML or JSON) for end-effector poses.
     #[arg(long, group = "target")]
     robot: Option<std::path::PathBuf>,
@@ -63,8 +67,8 @@ pub struct Args {
 /// The problem the options describe, as the registry's description.
 fn description(a: &Args) -> Result<(Description, &'static str), String> {
     use dual_euler::problem::{
-        DavenportDescription, EulerDescription, LineDescription, ScrewDescription,
-        ThreeCDescription,
+        DavenportDescription, DualZxzDescription, EulerDescription, LineDescription,
+        ScrewDescription, ThreeCDescription,
     };
     Ok(if let Some(c) = &a.convention {
         let convention =
@@ -83,17 +87,25 @@ fn description(a: &Args) -> Result<(Description, &'static str), String> {
         )
     } else if !a.lines.is_empty() {
         let parts = line_parts(&a.lines)?;
+        // Each line checked on its own, for a message naming it.
+        for (i, (d, p)) in parts.iter().enumerate() {
+            dual_euler::screw::Line::new(Vector3::from(*d), Vector3::from(*p))
+                .map_err(|e| format!("--line {}: {e}", i + 1))?;
+        }
         let lines = [0, 1, 2].map(|i| LineDescription {
             direction: parts[i].0,
             point: parts[i].1,
         });
         (Description::Screw(ScrewDescription { lines }), "--line")
+    } else if a.dual_zxz {
+        (Description::DualZxz(DualZxzDescription {}), "--dual-zxz")
     } else if let Some(r) = &a.robot {
         let robot = robot_description(r)?;
         (Description::Ik3c(ThreeCDescription { robot }), "")
     } else {
         return Err(
-            "series: give one of --convention, --axes, --line (three times), --robot".into(),
+            "series: give one of --convention, --axes, --line (three times), --dual-zxz, --robot"
+                .into(),
         );
     })
 }
