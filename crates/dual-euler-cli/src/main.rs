@@ -31,9 +31,14 @@ enum Command {
     DualZxz(cmd::dual_zxz::Args),
     /// Generalized dual Euler angles: three screws about three lines.
     Screw(cmd::screw::Args),
+    /// Any problem of the library's registry, described as data (`--problem '{"problem":
+    /// "kappa", "alpha": 0.8727}'` or a file), for one rotation or rigid motion.
+    Decompose(cmd::decompose::Args),
     /// Angles to a rotation: the matrix and the quaternion (x,y,z,w; w first with
     /// --scalar-first), from a convention (--convention) or three axes (--axes).
     Compose(cmd::compose::Args),
+    /// Kappa goniometer settings (omega, kappa, phi) of a rotation.
+    Kappa(cmd::kappa::Args),
     /// Inverse kinematics of a 3C robot: every solution.
     Ik3c(cmd::ik3c::Args),
     /// Forward kinematics of a 3C robot.
@@ -75,6 +80,8 @@ fn main() -> ExitCode {
         Command::Euler(a) => cmd::euler::run(a),
         Command::Davenport(a) => cmd::davenport::run(a),
         Command::DualZxz(a) => cmd::dual_zxz::run(a),
+        Command::Kappa(a) => cmd::kappa::run(a),
+        Command::Decompose(a) => cmd::decompose::run(a),
         Command::Screw(a) => cmd::screw::run(a),
         Command::Compose(a) => cmd::compose::run(a),
         Command::Ik3c(a) => cmd::ik3c::run(a),

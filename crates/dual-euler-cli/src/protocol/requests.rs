@@ -89,6 +89,11 @@ const EXTRINSIC: (&str, &str) = (
     "bool, default false: R = R_n3(a3) R_n2(a2) R_n1(a1) instead of R_n1(a1) R_n2(a2) R_n3(a3)",
 );
 const AXES: (&str, &str) = ("axes", "three 3-vectors (normalized by the tool)");
+const ALPHA: (&str, &str) = (
+    "alpha",
+    "radians, in (0, pi): the kappa axis's inclination to the omega axis (50 degrees on most \
+     instruments)",
+);
 const CONVENTION: (&str, &str) = (
     "convention",
     "one of the 24, SciPy style (\"ZXZ\" intrinsic, \"zxz\" extrinsic)",
@@ -159,6 +164,7 @@ impl Op {
         Op::decompose("dual_zxz", &[], TRANSFORM_INPUT),
         Op::decompose("screw", &[LINES], TRANSFORM_INPUT),
         Op::decompose("ik3c", &[ROBOT], POSE_INPUT),
+        Op::decompose("kappa", &[ALPHA], ROTATION_INPUT),
         Op {
             name: "fk3c",
             action: Action::Forward,

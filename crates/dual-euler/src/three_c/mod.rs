@@ -81,6 +81,7 @@ pub struct Frames<T: RealField> {
 /// One Denavit-Hartenberg link: the twist `alpha` about x and the length `a` along x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Link<T> {
     /// Twist about x (radians, or degrees in a [`RobotDescription`] with `degrees = true`).
     pub alpha: T,
@@ -98,6 +99,7 @@ impl<T> Link<T> {
 /// Joint values: the revolute angles `theta_i` and the prismatic slides `d_i`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Joints<T> {
     /// `theta_1..3` (radians).
     pub angles: [T; 3],
@@ -127,6 +129,7 @@ impl<T: RealField + Copy> Joints<T> {
 /// is reported.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct JointLimit<T> {
     /// Range of `theta_i`.
     #[cfg_attr(feature = "serde", serde(default))]

@@ -1,0 +1,97 @@
+//! `dual-euler decompose`: any problem of the registry, described as data, for one input: the
+//! one-shot every problem has without a subcommand of its own.
+
+use super::args::{Output, numbers, print_answer, rows};
+use serde_json::{Value, json};
+
+/// Decomposes one input with any problem of the library's registry, described as the batch
+/// protocol describes it (docs/batch-protocol.md): `--problem '{"problem": "kappa", "alpha":
+/// 0.8727}'`, or a JSON or TOML file holding that object. Its values are the protocol's
+/// (radians); `--degrees` converts the input's and the answer's angles only.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The problem: a JSON object `{"problem": NAME, ...its fields}`, or a .json or .toml file
+    /// holding one.
+    #[arg(long)]
+    problem: String,
+    /// The input, row-major: 9 numbers (a rotation matrix) or, for a problem of rigid motions,
+    /// 16 (the 4x4 matrix).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "quaternion")]
+    matrix: Option<String>,
+    /// A unit quaternion "x,y,z,w" (SciPy's order; "w,x,y,z" with --scalar-first).
+    #[arg(long, allow_hyphen_values = true)]
+    quaternion: Option<String>,
+    /// The quaternion is "w,x,y,z".
+    #[arg(long, requires = "quaternion")]
+    scalar_first: bool,
+    /// Accept a rotation (or a rigid motion's rotation block) that is not quite one, projected
+    /// onto the nearest rotation, and report how far it was.
+    #[arg(long)]
+    normalize: bool,
+    #[command(flatten)]
+    out: Output,
+}
+
+/// The problem's JSON object, from the argument or its file.
+fn problem(arg: &str) -> Result<serde_json::Map<String, Value>, String> {
+    let text;
+    let (source, what): (&str, &str) = if arg.trim_start().starts_with('{') {
+        (arg, "--problem")
+    } else {
+        text = std::fs::read_to_string(arg).map_err(|e| format!("--problem {arg}: {e}"))?;
+        (&text, arg)
+    };
+    let value: Value = if what.ends_with(".toml") {
+        toml::from_str(source).map_err(|e| format!("{what}: {e}"))?
+    } else {
+        serde_json::from_str(source).map_err(|e| format!("{what}: {e}"))?
+    };
+    match value {
+        Value::Object(o) => Ok(o),
+        _ => Err(format!(
+            "{what}: a problem is an object {{\"problem\": NAME, ...}}"
+        )),
+    }
+}
+
+pub fn run(a: &Args) -> Result<(), String> {
+    let mut fields = problem(&a.problem)?;
+    let name = match fields.remove("problem") {
+        Some(Value::String(s)) => s,
+        Some(_) => return Err("--problem: `problem` must be a name".into()),
+        None => return Err("--problem: missing field `problem` (the problem's name)".into()),
+    };
+    // The op of the problem's name, and its input field: `rotation`, or a rigid motion's
+    // (`transform`, a robot's `pose`).
+    let op = dual_euler_cli::protocol::Op::ALL
+        .iter()
+        .find(|o| o.name() == name && o.action() == dual_euler_cli::protocol::Action::Decompose)
+        .ok_or_else(|| format!("--problem: unknown problem {name:?}"))?;
+    let field = op.inputs()[0].0;
+    let mut req = json!({"op": name});
+    for (k, v) in fields {
+        req[k] = v;
+    }
+    match (&a.matrix, &a.quaternion) {
+        (Some(m), None) => {
+            let n = if field == "rotation" { 9 } else { 16 };
+            req[field] = rows(&numbers(m, n, "--matrix")?, if n == 9 { 3 } else { 4 });
+        }
+        (None, Some(q)) if field == "rotation" => {
+            req["quaternion"] = json!(numbers(q, 4, "--quaternion")?);
+            if a.scalar_first {
+                req["scalar_first"] = json!(true);
+            }
+        }
+        (None, Some(_)) => {
+            return Err(format!(
+                "--quaternion: {name} decomposes a rigid motion (--matrix, 16 numbers)"
+            ));
+        }
+        _ => return Err("give --matrix or --quaternion".into()),
+    }
+    if a.normalize {
+        req["normalize"] = json!(true);
+    }
+    print_answer(req, &a.out)
+}
