@@ -373,8 +373,11 @@ def test_three_c_and_results_pickle():
     # The description is the robot-file form and builds the same robot.
     same = de.ThreeC.from_description(rb.description())
     assert np.array_equal(same.inverse(poses).slides, a.slides)
-    with pytest.raises(ValueError, match="unknown keys"):
+    # The library's RobotDescription reads it: its message names the first problem it meets.
+    with pytest.raises(ValueError, match="robot description: invalid length 0, expected an array of length 3"):
         de.ThreeC.from_description({"links": [], "colour": "red"})
+    with pytest.raises(ValueError, match="robot description: unknown field `colour`"):
+        de.ThreeC.from_description(dict(rb.description(), colour="red"))
 
 
 def test_robot_file(tmp_path):

@@ -300,7 +300,7 @@ def test_errors_name_the_index_or_the_single_item():
 
 RECORDS = ["ANGLE_RECORD", "RATE_RECORD", "DUAL_ZXZ_RECORD", "SCREW_RECORD", "FIT_RECORD",
            "TWIST_RECORD", "JOINT_RATE_RECORD", "FOLLOW_SCREW_RECORD", "INVERSE_RECORD",
-           "FOLLOW_ROBOT_RECORD", "LIMIT_RECORD"]
+           "FOLLOW_ROBOT_RECORD", "PROBLEM_RECORD", "PROBLEM_FOLLOW_RECORD"]
 
 
 @pytest.mark.parametrize("name", RECORDS)

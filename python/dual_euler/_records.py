@@ -19,7 +19,8 @@ _JOINT_RATE = _native.JOINT_RATE_RECORD
 _FOLLOW_SCREW = _native.FOLLOW_SCREW_RECORD
 _INVERSE = _native.INVERSE_RECORD
 _FOLLOW_ROBOT = _native.FOLLOW_ROBOT_RECORD
-_LIMIT = _native.LIMIT_RECORD  # a joint's row of the limits ThreeC passes in
+_PROBLEM = _native.PROBLEM_RECORD  # the library's one record of every registry problem
+_PROBLEM_FOLLOW = _native.PROBLEM_FOLLOW_RECORD
 
 
 def _field(rec: np.ndarray, layout: dict, name: str) -> np.ndarray:

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from . import _native
-from ._records import _FOLLOW_ROBOT, _INVERSE, _LIMIT, _field, _width
+from ._records import _FOLLOW_ROBOT, _INVERSE, _field, _width
 from ._results import (
     FollowScrewResult,
     InverseResult,
@@ -39,9 +39,6 @@ from ._args import (
     _unify,
     _workers,
 )
-
-
-_DESCRIPTION_KEYS = {"degrees", "links", "base", "tool", "offsets", "limits"}
 
 
 def _three_c_from_description(description: dict, tolerances: Any = None) -> "ThreeC":
@@ -93,37 +90,43 @@ class ThreeC:
         lk = _float_array(links, "links")
         if lk.shape != (3, 2):
             raise ValueError(f"links: expected shape (3, 2) of (alpha, a), got {lk.shape}")
-        b = None if base is None else _float_array(base, "base")
-        t = None if tool is None else _float_array(tool, "tool")
-        for name, m in (("base", b), ("tool", t)):
-            if m is not None and m.shape != (4, 4):
-                raise ValueError(f"{name}: expected shape (4, 4), got {m.shape}")
-        off = None
+        d: dict = {"degrees": _degrees(degrees), "links": [{"alpha": x, "a": y} for x, y in lk.tolist()]}
+        for name, m in (("base", base), ("tool", tool)):
+            if m is not None:
+                d[name] = _float_array(m, name).tolist()
         if offsets is not None:
-            if isinstance(offsets, dict):
-                offsets = (offsets.get("angles", [0, 0, 0]), offsets.get("slides", [0, 0, 0]))
-            off = _float_array(offsets, "offsets")
-            if off.shape != (2, 3):
-                raise ValueError(f"offsets: expected (angles, slides), shape (2, 3), got {off.shape}")
-        lim = None
+            if not isinstance(offsets, dict):
+                try:
+                    angles, slides = offsets
+                except (TypeError, ValueError):
+                    raise ValueError("offsets: expected (angles, slides)") from None
+                offsets = {"angles": angles, "slides": slides}
+            d["offsets"] = {
+                k: _float_array(offsets.get(k, [0, 0, 0]), f"offsets.{k}").tolist()
+                for k in ("angles", "slides")
+            } | {k: v for k, v in offsets.items() if k not in ("angles", "slides")}
         if limits is not None:
-            if len(limits) != 3:
-                raise ValueError(f"limits: expected one limit per joint (3), got {len(limits)}")
-            lim = np.full((3, _width(_LIMIT)), np.nan)
-            for i, l in enumerate(limits):
-                l = {} if l is None else l
-                unknown = set(l) - set(_LIMIT)
-                if unknown:
-                    raise ValueError(f"limits[{i}]: unknown keys {sorted(unknown)}")
-                for key, (start, stop) in _LIMIT.items():
-                    if l.get(key) is not None:
-                        r = _float_array(l[key], f"limits[{i}].{key}")
-                        if r.shape != (stop - start,):
-                            raise ValueError(f"limits[{i}].{key}: expected (min, max)")
-                        lim[i, start:stop] = r
-        self._parts = (lk, b, t, off, lim, _degrees(degrees))
+            # A joint without limits may be None here; the description has {} there.
+            d["limits"] = [
+                {} if l is None else {
+                    k: (v if v is None or isinstance(v, str) else _float_array(v, f"limits.{k}").tolist())
+                    for k, v in l.items()
+                }
+                for l in limits
+            ]
+        self._init(d, tolerances)
+
+    def _init(self, description: dict, tolerances: Any) -> None:
+        # The library reads and builds the description (RobotDescription, serde): the one
+        # parser and validator of robot files, its messages naming the field or part.
+        try:
+            text = json.dumps(description, allow_nan=False)
+        except ValueError as e:
+            raise ValueError(f"robot description: {e}") from None
+        except TypeError as e:
+            raise TypeError(f"robot description: {e}") from None
         self._tolerances = tolerances
-        self._native = _native.NativeThreeC(lk, b, t, off, lim, _degrees(degrees), _tol(tolerances))
+        self._native = _native.NativeThreeC(text, _tol(tolerances))
 
     # -- descriptions and pickling
 
@@ -134,24 +137,11 @@ class ThreeC:
         >>> dual_euler.ThreeC([[-30, 35], [70, 0], [0, 30]], degrees=True).description()
         {'degrees': True, 'links': [{'alpha': -30.0, 'a': 35.0}, {'alpha': 70.0, 'a': 0.0}, {'alpha': 0.0, 'a': 30.0}]}
         """
-        lk, b, t, off, lim, degrees = self._parts
-        d: dict = {"degrees": degrees, "links": [{"alpha": float(x), "a": float(y)} for x, y in lk]}
-        if b is not None:
-            d["base"] = b.tolist()
-        if t is not None:
-            d["tool"] = t.tolist()
-        if off is not None:
-            d["offsets"] = {"angles": off[0].tolist(), "slides": off[1].tolist()}
-        if lim is not None:
-            d["limits"] = [
-                {
-                    k: row[start:stop].tolist()
-                    for k, (start, stop) in _LIMIT.items()
-                    if not np.all(np.isnan(row[start:stop]))
-                }
-                for row in lim
-            ]
-        return d
+        d = json.loads(self._native.description_json())
+        out = {k: v for k, v in d.items() if v is not None}
+        if "limits" in out:
+            out["limits"] = [{k: v for k, v in l.items() if v is not None} for l in out["limits"]]
+        return out
 
     @classmethod
     def from_description(cls, description: dict, *, tolerances: Any = None) -> "ThreeC":
@@ -165,22 +155,11 @@ class ThreeC:
         >>> robot.forward([0, 0, 0], [0, 0, 0])[:3, 3]
         array([65.,  0.,  0.])
         """
-        unknown = set(description) - _DESCRIPTION_KEYS
-        if unknown:
-            raise ValueError(f"robot description: unknown keys {sorted(unknown)}")
-        try:
-            links = [(l["alpha"], l["a"]) for l in description["links"]]
-        except (KeyError, TypeError):
-            raise ValueError("robot description: links must be three {alpha, a} tables") from None
-        return cls(
-            links,
-            base=description.get("base"),
-            tool=description.get("tool"),
-            offsets=description.get("offsets"),
-            limits=description.get("limits"),
-            degrees=bool(description.get("degrees", False)),
-            tolerances=tolerances,
-        )
+        if not isinstance(description, dict):
+            raise TypeError(f"robot description: expected a dict, got {type(description).__name__}")
+        robot = cls.__new__(cls)
+        robot._init(description, tolerances)
+        return robot
 
     @classmethod
     def from_file(cls, path: Any, *, tolerances: Any = None) -> "ThreeC":

@@ -16,6 +16,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 mod motions;
+mod problems;
 mod robot;
 mod rotations;
 mod run;
@@ -333,6 +334,7 @@ fn kind_names() -> Vec<&'static str> {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rotations::register(m)?;
     motions::register(m)?;
+    problems::register(m)?;
     m.add_class::<robot::NativeThreeC>()?;
     m.add_function(wrap_pyfunction!(resolve_tolerances, m)?)?;
     m.add_function(wrap_pyfunction!(scipy_tolerances, m)?)?;
@@ -353,7 +355,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         ("FOLLOW_SCREW_RECORD", motions::FOLLOW_SCREW_RECORD),
         ("INVERSE_RECORD", robot::INVERSE_RECORD),
         ("FOLLOW_ROBOT_RECORD", robot::FOLLOW_ROBOT_RECORD),
-        ("LIMIT_RECORD", robot::LIMIT_RECORD),
     ] {
         add_layout(m, name, fields)?;
     }

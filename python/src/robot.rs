@@ -16,9 +16,9 @@ use crate::{
 use dual_euler::continuity::{first_three_c, follow_three_c};
 use dual_euler::nearest::PoseMetric;
 use dual_euler::screw::check_rigid;
-use dual_euler::three_c::{Checked, JointLimit, Joints, Link, ThreeC as Robot, Variable};
+use dual_euler::three_c::{Checked, Joints, RobotDescription, ThreeC as Robot, Variable};
 use dual_euler::{Error, Tolerances};
-use nalgebra::{Isometry3, Matrix4, Vector3};
+use nalgebra::Vector3;
 use numpy::PyReadonlyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -62,7 +62,7 @@ const INVERSE: usize = crate::width(INVERSE_RECORD);
 
 /// The columns of a 3C follow frame (and its carry): the joint values, then 1 where a
 /// solution within the limits was found (0 otherwise).
-const FOUND: core::ops::Range<usize> = JOINT_SLIDES.end..JOINT_SLIDES.end + 1;
+pub(crate) const FOUND: core::ops::Range<usize> = JOINT_SLIDES.end..JOINT_SLIDES.end + 1;
 
 /// The 3C follow record's layout.
 pub const FOLLOW_ROBOT_RECORD: &crate::Layout = &[
@@ -72,36 +72,18 @@ pub const FOLLOW_ROBOT_RECORD: &crate::Layout = &[
 ];
 
 /// Values per frame of a 3C follow record.
-const FOLLOW_ROBOT: usize = crate::width(FOLLOW_ROBOT_RECORD);
+pub(crate) const FOLLOW_ROBOT: usize = crate::width(FOLLOW_ROBOT_RECORD);
 
 /// One dropped solution: flat index, solution slot and the library's reason.
 type Reason = (usize, usize, String);
-
-const ANGLE_LIMIT: core::ops::Range<usize> = 0..2;
-const SLIDE_LIMIT: core::ops::Range<usize> = 2..4;
-
-/// The layout of a joint's row of the `limits` argument: the angle's `(min, max)`, then the
-/// slide's (a NaN pair is no limit).
-pub const LIMIT_RECORD: &crate::Layout = &[("angle", ANGLE_LIMIT), ("slide", SLIDE_LIMIT)];
-
-/// Values per joint of the `limits` argument.
-const LIMIT: usize = crate::width(LIMIT_RECORD);
-
-/// The parts of a robot's description, in float64 (`limits` NaN pairs are no limit).
-struct Parts {
-    links: [[f64; 2]; 3],
-    base: Option<[[f64; 4]; 4]>,
-    tool: Option<[[f64; 4]; 4]>,
-    offsets: Option<[[f64; 3]; 2]>,
-    limits: Option<[[f64; LIMIT]; 3]>,
-    degrees: bool,
-}
 
 #[pyclass(name = "NativeThreeC", module = "dual_euler._native", frozen)]
 pub struct NativeThreeC {
     robot: Robot<f64>,
     /// The same robot in `f32`, or why it cannot be built there (its tolerances are looser).
     robot32: Result<Robot<f32>, String>,
+    /// The description it was built from, as the library writes it (JSON).
+    description: String,
 }
 
 /// The robot of a scalar type.
@@ -123,67 +105,38 @@ impl Scalar for f32 {
     }
 }
 
-fn matrix_rows(
-    m: Option<PyReadonlyArray2<'_, f64>>,
-    what: &str,
-) -> PyResult<Option<[[f64; 4]; 4]>> {
-    let Some(m) = m else { return Ok(None) };
-    let r = rows::<f64, 4>(&m, what)?;
-    if r.len() != 4 {
-        return Err(PyValueError::new_err(format!(
-            "{what}: expected a 4x4 matrix"
-        )));
-    }
-    Ok(Some([r[0], r[1], r[2], r[3]]))
-}
+/// Copies one part of a description (the second) into another (the first).
+type AddPart = fn(&mut RobotDescription, &RobotDescription);
 
-fn isometry<T: Real>(m: &[[f64; 4]; 4], tol: &Tolerances<T>, what: &str) -> PyResult<Isometry3<T>> {
-    let h = Matrix4::from_fn(|i, j| cv::<T>(m[i][j]));
-    check_rigid(&h, tol).map_err(|e| value_error(what, e))
-}
-
-/// The robot of `parts` in `T`, as `RobotDescription::build` builds it (angles in degrees
-/// converted to radians) but with the given tolerances; each part checked in turn.
-fn build<T: Real>(p: &Parts, tol: &Tolerances<T>) -> PyResult<Robot<T>> {
-    let k = if p.degrees {
-        core::f64::consts::PI / 180.0
-    } else {
-        1.0
-    };
-    let links = p.links.map(|l| Link::new(cv::<T>(l[0] * k), cv::<T>(l[1])));
-    let mut robot = Robot::with_tolerances(links, tol)
-        .map_err(|e| value_error("links", e))?
-        .with_degrees(p.degrees);
-    if let Some(b) = &p.base {
-        robot = robot
-            .with_base(isometry(b, tol, "base")?)
-            .map_err(|e| value_error("base", e))?;
-    }
-    if let Some(t) = &p.tool {
-        robot = robot
-            .with_tool(isometry(t, tol, "tool")?)
-            .map_err(|e| value_error("tool", e))?;
-    }
-    if let Some(o) = &p.offsets {
-        robot = robot
-            .with_offsets(Joints {
-                angles: o[0].map(|a| cv::<T>(a * k)),
-                slides: o[1].map(cv::<T>),
-            })
-            .map_err(|e| value_error("offsets", e))?;
-    }
-    if let Some(lim) = &p.limits {
-        let pair = |a: f64, b: f64, k: f64| {
-            (!(a.is_nan() && b.is_nan())).then_some([cv::<T>(a * k), cv::<T>(b * k)])
+/// The robot of a description in `T` with tolerances `tol`: the library's
+/// `RobotDescription::build_with`, the one builder of robot files. Its error is prefixed with
+/// the part that failed (`links`, `base`, `tool`, `offsets`, `limits`): the first part whose
+/// addition to the description before it makes the library refuse it.
+fn build<T: Real>(d: &RobotDescription, tol: &Tolerances<T>) -> PyResult<Robot<T>> {
+    d.build_with(tol).map_err(|e| {
+        let mut partial = RobotDescription {
+            base: None,
+            tool: None,
+            offsets: None,
+            limits: None,
+            ..d.clone()
         };
-        robot = robot
-            .with_limits(lim.map(|l| JointLimit {
-                angle: pair(l[ANGLE_LIMIT.start], l[ANGLE_LIMIT.start + 1], k),
-                slide: pair(l[SLIDE_LIMIT.start], l[SLIDE_LIMIT.start + 1], 1.0),
-            }))
-            .map_err(|e| value_error("limits", e))?;
-    }
-    Ok(robot)
+        let mut part = "links";
+        let steps: [(&str, AddPart); 4] = [
+            ("base", |p, d| p.base = d.base),
+            ("tool", |p, d| p.tool = d.tool),
+            ("offsets", |p, d| p.offsets = d.offsets),
+            ("limits", |p, d| p.limits = d.limits),
+        ];
+        for (name, add) in steps {
+            if partial.build_with(tol).is_err() {
+                break;
+            }
+            add(&mut partial, d);
+            part = name;
+        }
+        value_error(part, e)
+    })
 }
 
 fn joints<T: Real>(a: [T; 3], s: [T; 3]) -> Joints<T> {
@@ -438,67 +391,31 @@ fn nearest_t<'py, T: Scalar>(
 
 #[pymethods]
 impl NativeThreeC {
-    /// A robot from the parts of its description: `links` `(3, 2)` of `(alpha, a)`, optional
-    /// `base` and `tool` `(4, 4)`, `offsets` `(2, 3)` (angles, slides), `limits` `(3, 4)` (angle
-    /// min, max, slide min, max per joint; a NaN pair is no limit), `degrees` (alpha, angle
-    /// offsets and limits in degrees, as in a robot file) and the tolerance fields given
-    /// (`tol`). Each part is checked in turn.
+    /// A robot from its description, the robot file's contents as JSON (`degrees`, `links`,
+    /// `base`, `tool`, `offsets`, `limits`), read by the library's `RobotDescription` (unknown
+    /// fields refused) and built by it in `f64` and `f32` with the tolerance fields given
+    /// (`tol`).
     #[new]
-    #[pyo3(signature = (links, base=None, tool=None, offsets=None, limits=None, degrees=false, tol=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        links: PyReadonlyArray2<'_, f64>,
-        base: Option<PyReadonlyArray2<'_, f64>>,
-        tool: Option<PyReadonlyArray2<'_, f64>>,
-        offsets: Option<PyReadonlyArray2<'_, f64>>,
-        limits: Option<PyReadonlyArray2<'_, f64>>,
-        degrees: bool,
-        tol: Tol,
-    ) -> PyResult<Self> {
-        let l = rows::<f64, 2>(&links, "links")?;
-        if l.len() != 3 {
-            return Err(PyValueError::new_err(format!(
-                "links: expected 3 links (alpha, a), got {}",
-                l.len()
-            )));
-        }
-        let offsets = match offsets {
-            None => None,
-            Some(o) => {
-                let o = rows::<f64, 3>(&o, "offsets")?;
-                if o.len() != 2 {
-                    return Err(PyValueError::new_err(
-                        "offsets: expected (angles, slides), shape (2, 3)",
-                    ));
-                }
-                Some([o[0], o[1]])
-            }
-        };
-        let limits = match limits {
-            None => None,
-            Some(lim) => {
-                let lim = rows::<f64, LIMIT>(&lim, "limits")?;
-                if lim.len() != 3 {
-                    return Err(PyValueError::new_err(
-                        "limits: expected one (angle min, max, slide min, max) per joint, shape (3, 4)",
-                    ));
-                }
-                Some([lim[0], lim[1], lim[2]])
-            }
-        };
-        let parts = Parts {
-            links: [l[0], l[1], l[2]],
-            base: matrix_rows(base, "base")?,
-            tool: matrix_rows(tool, "tool")?,
-            offsets,
-            limits,
-            degrees,
-        };
-        let robot = build::<f64>(&parts, &tolerances(&tol)?)?;
+    #[pyo3(signature = (description_json, tol=None))]
+    fn new(description_json: &str, tol: Tol) -> PyResult<Self> {
+        let d: RobotDescription = serde_json::from_str(description_json)
+            .map_err(|e| PyValueError::new_err(format!("robot description: {e}")))?;
+        let robot = build::<f64>(&d, &tolerances(&tol)?)?;
         let robot32 = tolerances::<f32>(&tol)
-            .and_then(|t| build::<f32>(&parts, &t))
+            .and_then(|t| build::<f32>(&d, &t))
             .map_err(|e| e.to_string());
-        Ok(Self { robot, robot32 })
+        let description = serde_json::to_string(&d)
+            .map_err(|e| PyValueError::new_err(format!("internal: robot description: {e}")))?;
+        Ok(Self {
+            robot,
+            robot32,
+            description,
+        })
+    }
+
+    /// The description as the library reads it, JSON (absent parts `null`).
+    fn description_json(&self) -> &str {
+        &self.description
     }
 
     /// Forward kinematics: row-major poses (16).
