@@ -27,7 +27,8 @@ The mathematics is the Rust library ``dual-euler``; this package checks shapes a
 argument layer, ``dual_euler._args``), calls it (with the GIL released) and maps its answers to
 numpy arrays and result objects (``_records``: the native records read by field name;
 ``_results``). The functions live by subject in ``dual_euler.rotations``, ``.motions``,
-``.rates``, ``.follow`` and ``.robot`` (:class:`Tolerances` in ``._tolerances``); the API is
+``.rates``, ``.follow`` and ``.robot``, the registry's generic functions in ``._problems``
+(one table: :func:`decompose`, :func:`follow`) (:class:`Tolerances` in ``._tolerances``); the API is
 this module's, every public name is importable from ``dual_euler``.
 
 >>> import numpy as np, dual_euler
@@ -75,6 +76,7 @@ from .motions import (
 )
 from .rates import angular_velocity, angle_rates, screw_twist, screw_joint_rates
 from .follow import follow_euler, follow_davenport, follow_screws
+from ._problems import decompose, follow, ProblemResult, PROBLEMS
 from .robot import ThreeC, _three_c_from_description  # noqa: F401  (pickles of older versions)
 
 try:
@@ -117,6 +119,10 @@ __all__ = [
     "KINDS",
     "STATUSES",
     "MAX_WORKERS",
+    "decompose",
+    "follow",
+    "ProblemResult",
+    "PROBLEMS",
 ]
 
 

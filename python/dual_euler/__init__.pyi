@@ -8,6 +8,7 @@ __version__: str
 KINDS: tuple[str, ...]
 STATUSES: tuple[str, ...]
 MAX_WORKERS: int
+PROBLEMS: tuple[str, ...]
 
 _Errors = Literal["nan", "raise"]
 _Order = Literal["intrinsic", "extrinsic", "i", "e"]
@@ -304,6 +305,44 @@ def follow_screws(
     degrees: bool = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
+    seed: npt.ArrayLike | None = ...,
+) -> FollowScrewResult: ...
+
+class ProblemResult(NamedTuple):
+    angles: np.ndarray
+    slides: np.ndarray
+    status: Any
+    residual: Any
+    lock_combination: Any
+    lock_value: Any
+    free_slides: np.ndarray
+    other: np.ndarray
+    other_residual: Any
+    angle_free: Any
+    exact_count: Any
+
+# The registry's functions (generated from the table in dual_euler/_problems.py).
+def decompose(
+    inputs: Any,
+    description: dict[str, Any] | str,
+    degrees: bool = ...,
+    *,
+    workers: int = ...,
+    errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    scalar_first: bool = ...,
+    quaternions: bool | None = ...,
+) -> ProblemResult: ...
+def follow(
+    inputs: Any,
+    description: dict[str, Any] | str,
+    start: Any = ...,
+    *,
+    degrees: bool = ...,
+    errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    scalar_first: bool = ...,
+    quaternions: bool | None = ...,
     seed: npt.ArrayLike | None = ...,
 ) -> FollowScrewResult: ...
 

@@ -1,0 +1,336 @@
+"""The package's functions over the library's registry of problems, from one table.
+
+Each entry of :data:`_TABLE` says a function's name, the registry problem it solves (or that
+the description is an argument), its description arguments and how they make the description
+(a dict, sent as JSON to the library's ``problem::Description``), what it decomposes and what it
+returns; the functions are generated from the table, with their signature and docstring. A new
+problem of the library's registry is already served by :func:`decompose` and :func:`follow`;
+a function of its own is one entry here (and its stub in ``__init__.pyi``).
+
+Every answer is the library's one record (``_native.PROBLEM_RECORD``, read by field name; the
+fields it marks as angles, ``PROBLEM_ANGLE_FIELDS``, are converted with ``degrees=True``).
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+from dataclasses import dataclass
+from typing import Any, Callable, NamedTuple
+
+import numpy as np
+
+from . import _native
+from ._args import (
+    _call,
+    _carry,
+    _data,
+    _degrees,
+    _float_array,
+    _items,
+    _rotations,
+    _seed,
+    _start,
+    _tol,
+    _trajectory,
+    _workers,
+)
+from ._records import _PROBLEM, _PROBLEM_FOLLOW, _field, _width
+from ._results import FollowScrewResult, _flag, _scalar, _status
+
+#: The registry's problems, in the library's order (``problem::Description::NAMES``).
+PROBLEMS: tuple[str, ...] = tuple(_native.PROBLEMS)
+#: The record fields whose values are angles (``problem::RECORD``'s ``angle`` flag).
+_ANGLE_FIELDS: tuple[str, ...] = tuple(_native.PROBLEM_ANGLE_FIELDS)
+# The record's lock combination: +1 sum, -1 difference, 0 none.
+_COMBINATION_NAMES = np.array(["", "sum", "difference"])
+
+
+class ProblemResult(NamedTuple):
+    """Any registry problem's answer per input, read from the library's one record by field
+    name (``_native.PROBLEM_RECORD``).
+
+    ``angles`` and ``slides`` ``(..., 2, 3)``: both solution slots (slides zero for a
+    rotation); ``status`` the kind (``"invalid"`` for an item that failed its check: NaN);
+    ``residual`` (0 when the answer has none); ``lock_combination`` (``"sum"``,
+    ``"difference"`` or ``""``) and ``lock_value`` (NaN without a lock); ``free_slides``
+    ``(..., 3)`` (NaN when none); ``other`` ``(..., 2, 3)``: a ``"single"`` answer's other root,
+    its angles then its slides (NaN otherwise) and ``other_residual`` its residual;
+    ``angle_free`` whether a screw lock's angles are free too; ``exact_count`` the exact
+    solutions."""
+
+    angles: np.ndarray
+    slides: np.ndarray
+    status: Any
+    residual: Any
+    lock_combination: Any
+    lock_value: Any
+    free_slides: np.ndarray
+    other: np.ndarray
+    other_residual: Any
+    angle_free: Any
+    exact_count: Any
+
+
+def _description_json(description: Any) -> str:
+    """A description (a dict or its JSON text) as JSON; a :class:`ThreeC` where a robot goes
+    is its description."""
+    if isinstance(description, str):
+        return description
+    if not isinstance(description, dict):
+        raise TypeError(
+            f"description: expected a dict or a JSON string, got {type(description).__name__}"
+        )
+    d = dict(description)
+    robot = d.get("robot")
+    if robot is not None and hasattr(robot, "description") and callable(robot.description):
+        d["robot"] = robot.description()
+    try:
+        return json.dumps(d, allow_nan=False)
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"description: {e}") from None
+
+
+def _inputs(inputs: Any, kind: str, scalar_first: Any, quaternions: Any) -> tuple:
+    """``(flat items, leading shape, scalar_first, argument name)`` of a problem's inputs."""
+    if kind == "rotation":
+        flat, lead, sf = _rotations(inputs, "rotations", scalar_first, quaternions)
+        return flat, lead, sf, "rotations"
+    flat, lead = _items(_data(inputs, "transforms"), "transforms", (4, 4))
+    return flat, lead, False, "transforms"
+
+
+def _in_degrees(rec: np.ndarray, layout: dict, fields: tuple[str, ...]) -> np.ndarray:
+    """The record with the angle fields' columns in degrees."""
+    rec = rec.copy()
+    for name in fields:
+        start, stop = layout[name]
+        rec[:, start:stop] = np.degrees(rec[:, start:stop])
+    return rec
+
+
+def _combination(x: np.ndarray, lead: tuple[int, ...]) -> Any:
+    names = _COMBINATION_NAMES[np.where(x > 0, 1, np.where(x < 0, 2, 0))]
+    return str(names[0]) if lead == () else names.reshape(lead)
+
+
+def _count(x: np.ndarray, lead: tuple[int, ...]) -> Any:
+    n = x.astype(np.int64)
+    return int(n[0]) if lead == () else n.reshape(lead)
+
+
+def _problem_result(rec: np.ndarray, codes: np.ndarray, lead: tuple, workers: int) -> ProblemResult:
+    def f(name: str) -> np.ndarray:
+        return _field(rec, _PROBLEM, name)
+
+    other = np.stack([f("other_angles"), f("other_slides")], axis=1)
+    return ProblemResult(
+        f("angles").reshape(lead + (2, 3)),
+        f("slides").reshape(lead + (2, 3)),
+        _status(codes, lead, workers=workers),
+        _scalar(f("residual"), lead),
+        _combination(f("lock_combination"), lead),
+        _scalar(f("lock_value"), lead),
+        f("free_slides").reshape(lead + (3,)),
+        other.reshape(lead + (2, 3)),
+        _scalar(f("other_residual"), lead),
+        _flag(f("angle_free"), lead),
+        _count(f("exact_count"), lead),
+    )
+
+
+def _run_decompose(text: str, a: dict) -> ProblemResult:
+    _, kind = _native.problem_input(text)
+    flat, lead, sf, name = _inputs(a["inputs"], kind, a["scalar_first"], a["quaternions"])
+    workers = _workers(a["workers"])
+    rec, codes = _call(
+        _native.decompose, name, lead, a["errors"], text, flat, sf, workers, _tol(a["tolerances"])
+    )
+    if _degrees(a["degrees"]):
+        rec = _in_degrees(rec, _PROBLEM, _ANGLE_FIELDS)
+    return _problem_result(rec, codes, lead, workers)
+
+
+def _follow_start(start: Any, degrees: bool) -> Any:
+    """``start``: angles ``(3,)``, or ``(angles, slides)``; in radians, ``(1, 6)``."""
+    if start is None:
+        return None
+    if isinstance(start, tuple) and len(start) == 2:
+        angles, slides = start
+    else:
+        angles, slides = start, np.zeros(3)
+    a = _float_array(angles, "start").reshape(-1)
+    s = _float_array(slides, "start").reshape(-1)
+    if a.shape != (3,) or s.shape != (3,):
+        raise ValueError("start: expected three angles, or (angles, slides) of three each")
+    if degrees:
+        a = np.radians(a)
+    return _start(np.concatenate([a, s]), 6)
+
+
+def _run_follow(text: str, a: dict) -> FollowScrewResult:
+    _, kind = _native.problem_input(text)
+    flat, lead, sf, name = _inputs(a["inputs"], kind, a["scalar_first"], a["quaternions"])
+    length = _trajectory(lead, name)
+    degrees = _degrees(a["degrees"])
+    rec, codes, carry = _call(
+        _native.follow, name, lead, a["errors"], text, flat, sf, length,
+        _follow_start(a["start"], degrees), _tol(a["tolerances"]),
+        _seed(a["seed"], lead, _width(_PROBLEM_FOLLOW)),
+    )
+    angles = _field(rec, _PROBLEM_FOLLOW, "angles")
+    return FollowScrewResult(
+        (np.degrees(angles) if degrees else angles).reshape(lead + (3,)),
+        _field(rec, _PROBLEM_FOLLOW, "slides").reshape(lead + (3,)),
+        _status(codes, lead),
+        _flag(_field(rec, _PROBLEM_FOLLOW, "found"), lead),
+        _carry(carry, lead),
+    )
+
+
+#: What a table entry returns: its runner (description JSON, bound arguments -> result).
+_RESULTS: dict[str, Callable[[str, dict], Any]] = {
+    "record": _run_decompose,
+    "follow": _run_follow,
+}
+
+_P = inspect.Parameter
+
+
+def _positional(name: str, default: Any = _P.empty) -> inspect.Parameter:
+    return _P(name, _P.POSITIONAL_OR_KEYWORD, default=default)
+
+
+def _keyword(name: str, default: Any) -> inspect.Parameter:
+    return _P(name, _P.KEYWORD_ONLY, default=default)
+
+
+# SciPy's habits: the inputs, the description's arguments, degrees (below); the options
+# keyword-only.
+_OPTIONS = {
+    "record": [
+        _keyword("workers", 1), _keyword("errors", "nan"), _keyword("tolerances", None),
+        _keyword("scalar_first", False), _keyword("quaternions", None),
+    ],
+    "follow": [
+        _keyword("errors", "nan"), _keyword("tolerances", None),
+        _keyword("scalar_first", False), _keyword("quaternions", None), _keyword("seed", None),
+    ],
+}
+# What comes between the description's arguments and degrees.
+_AFTER_DESCRIPTION = {"record": [], "follow": [_positional("start", None)]}
+# degrees: positional where SciPy has the function (a decomposition, as ``Rotation.as_euler``),
+# keyword-only along trajectories (as follow_euler, follow_screws).
+_DEGREES = {"record": [_positional("degrees", False)], "follow": [_keyword("degrees", False)]}
+
+
+@dataclass(frozen=True)
+class _Entry:
+    """One function of the table."""
+
+    #: The Python function's name.
+    name: str
+    #: The registry problem (``None``: any, the description is an argument).
+    problem: str | None
+    #: The description's arguments, after the inputs.
+    arguments: tuple[str, ...]
+    #: Those arguments -> the description dict (or its JSON text).
+    describe: Callable[..., Any]
+    #: What it decomposes: ``"rotation"``, ``"motion"`` or ``"described"`` (the description's).
+    input: str
+    #: Its result: ``"record"`` (:class:`ProblemResult`) or ``"follow"``
+    #: (:class:`FollowScrewResult`).
+    result: str
+    #: Its docstring (with an example).
+    doc: str
+
+
+_TABLE: tuple[_Entry, ...] = (
+    _Entry(
+        name="decompose",
+        problem=None,
+        arguments=("description",),
+        describe=lambda description: description,
+        input="described",
+        result="record",
+        doc='''Decomposes rotations or rigid motions by any problem of the library's registry
+        (``PROBLEMS``), given by its description: a dict or its JSON text, tagged by
+        ``"problem"`` (``{"problem": "euler", "convention": "ZXZ"}``, ``{"problem":
+        "davenport", "axes": [...], "extrinsic": False}``, ``{"problem": "dual_zxz"}``,
+        ``{"problem": "screw", "lines": [{"direction": ..., "point": ...}] * 3}``,
+        ``{"problem": "ik3c", "robot": <a robot file's contents, or a ThreeC>}``; unknown
+        problems and fields are refused, by name). ``inputs`` are rotations (as
+        :func:`euler_angles` takes them) or rigid motions ``(..., 4, 4)``, as the problem
+        decomposes; the answer is a :class:`ProblemResult`, read from the library's one record.
+
+        >>> import numpy as np, dual_euler
+        >>> r = dual_euler.from_euler_angles("ZXZ", [0.1, 0.2, 0.3])
+        >>> res = dual_euler.decompose(r, {"problem": "euler", "convention": "ZXZ"})
+        >>> res.status, np.round(res.angles[0], 12)
+        ('regular', array([0.1, 0.2, 0.3]))
+        >>> dual_euler.decompose(r, '{"problem": "euler", "convention": "ZXZ", "seq": 1}')
+        Traceback (most recent call last):
+        ...
+        ValueError: description: unknown field `seq`, expected `convention`
+        ''',
+    ),
+    _Entry(
+        name="follow",
+        problem=None,
+        arguments=("description",),
+        describe=lambda description: description,
+        input="described",
+        result="follow",
+        doc='''Follows trajectories ``(..., T, ...)`` of rotations or rigid motions by any
+        problem of the registry (its description as in :func:`decompose`): each frame's
+        solution nearest the previous frame's, unwrapped, through locks (the library's
+        ``Solver::follow``). ``start`` is the angles, or ``(angles, slides)``, before the first
+        frame (default: the first frame's first solution). An invalid frame is NaN and the next
+        follows the last valid one; where no solution is admitted (a robot's limits) ``found``
+        is False and the frame NaN. ``carry`` (radians) seeds a next chunk (``seed=``).
+
+        >>> import numpy as np, dual_euler
+        >>> t = np.linspace(0, 4, 5)
+        >>> r = dual_euler.from_euler_angles("ZXZ", np.stack([t, 0.5 + 0 * t, 0 * t], axis=1))
+        >>> res = dual_euler.follow(r, {"problem": "euler", "convention": "ZXZ"})
+        >>> np.round(res.angles[:, 0], 9)  # past pi, unwrapped
+        array([0., 1., 2., 3., 4.])
+        ''',
+    ),
+)
+
+
+def _make(entry: _Entry) -> Callable[..., Any]:
+    params = (
+        [_positional("inputs")]
+        + [_positional(a) for a in entry.arguments]
+        + _AFTER_DESCRIPTION[entry.result]
+        + _DEGREES[entry.result]
+        + _OPTIONS[entry.result]
+    )
+    signature = inspect.Signature(params)
+    run = _RESULTS[entry.result]
+
+    def function(*args: Any, **kwargs: Any) -> Any:
+        bound = signature.bind(*args, **kwargs)
+        bound.apply_defaults()
+        a = bound.arguments
+        description = entry.describe(**{k: a[k] for k in entry.arguments})
+        if entry.problem is not None and isinstance(description, dict):
+            description = {"problem": entry.problem, **description}
+        text = _description_json(description)
+        if entry.input != "described":
+            _, kind = _native.problem_input(text)
+            if kind != entry.input:
+                raise ValueError(f"internal: {entry.name} decomposes {kind}, not {entry.input}")
+        return run(text, a)
+
+    function.__name__ = function.__qualname__ = entry.name
+    function.__doc__ = inspect.cleandoc(entry.doc)
+    function.__signature__ = signature  # type: ignore[attr-defined]
+    return function
+
+
+_FUNCTIONS: dict[str, Callable[..., Any]] = {e.name: _make(e) for e in _TABLE}
+decompose = _FUNCTIONS["decompose"]
+follow = _FUNCTIONS["follow"]
