@@ -234,3 +234,27 @@ def test_the_table_generates_the_functions_with_signatures_and_examples():
         assert attempted >= 3 and failed == 0, entry.name
     with pytest.raises(TypeError):
         de.decompose(np.eye(3), {"problem": "dual_zxz"}, False, 1)  # options are keyword-only
+
+
+def test_a_table_entry_of_one_problem_makes_its_description_from_its_arguments():
+    entry = _problems._Entry(
+        name="screws_about",
+        problem="screw",
+        arguments=("lines",),
+        describe=lambda lines: {"lines": [{"direction": d, "point": p} for d, p in lines]},
+        input="motion",
+        result="record",
+        doc=">>> 1\n1",
+        native="decompose",
+    )
+    f = _problems._make(entry)
+    assert list(inspect.signature(f).parameters)[:3] == ["inputs", "lines", "degrees"]
+    a, s = angles(20), RNG.uniform(-2, 2, (20, 3))
+    t = de.from_screw_angles(a, s, LINES)
+    res = f(t, LINES, True)
+    ref = de.decompose(t, {"problem": "screw", "lines": LINE_DESCRIPTION}, degrees=True)
+    assert np.array_equal(res.angles, ref.angles) and np.array_equal(res.status, ref.status)
+    wrong = _problems._make(entry._replace(input="rotation") if hasattr(entry, "_replace")
+                            else _problems._Entry(**{**entry.__dict__, "input": "rotation"}))
+    with pytest.raises(ValueError, match="internal: screws_about decomposes motion"):
+        wrong(t, LINES)

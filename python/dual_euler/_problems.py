@@ -139,12 +139,13 @@ def _problem_result(rec: np.ndarray, codes: np.ndarray, lead: tuple, workers: in
     )
 
 
-def _run_decompose(text: str, a: dict) -> ProblemResult:
+def _run_decompose(text: str, a: dict, native: Any = None) -> ProblemResult:
     _, kind = _native.problem_input(text)
     flat, lead, sf, name = _inputs(a["inputs"], kind, a["scalar_first"], a["quaternions"])
     workers = _workers(a["workers"])
     rec, codes = _call(
-        _native.decompose, name, lead, a["errors"], text, flat, sf, workers, _tol(a["tolerances"])
+        native or _native.decompose, name, lead, a["errors"], text, flat, sf, workers,
+        _tol(a["tolerances"]),
     )
     if _degrees(a["degrees"]):
         rec = _in_degrees(rec, _PROBLEM, _ANGLE_FIELDS)
@@ -168,13 +169,13 @@ def _follow_start(start: Any, degrees: bool) -> Any:
     return _start(np.concatenate([a, s]), 6)
 
 
-def _run_follow(text: str, a: dict) -> FollowScrewResult:
+def _run_follow(text: str, a: dict, native: Any = None) -> FollowScrewResult:
     _, kind = _native.problem_input(text)
     flat, lead, sf, name = _inputs(a["inputs"], kind, a["scalar_first"], a["quaternions"])
     length = _trajectory(lead, name)
     degrees = _degrees(a["degrees"])
     rec, codes, carry = _call(
-        _native.follow, name, lead, a["errors"], text, flat, sf, length,
+        native or _native.follow, name, lead, a["errors"], text, flat, sf, length,
         _follow_start(a["start"], degrees), _tol(a["tolerances"]),
         _seed(a["seed"], lead, _width(_PROBLEM_FOLLOW)),
     )
@@ -188,8 +189,9 @@ def _run_follow(text: str, a: dict) -> FollowScrewResult:
     )
 
 
-#: What a table entry returns: its runner (description JSON, bound arguments -> result).
-_RESULTS: dict[str, Callable[[str, dict], Any]] = {
+#: What a table entry returns: its runner (description JSON, bound arguments, native function
+#: -> result).
+_RESULTS: dict[str, Callable[..., Any]] = {
     "record": _run_decompose,
     "follow": _run_follow,
 }
@@ -243,6 +245,9 @@ class _Entry:
     result: str
     #: Its docstring (with an example).
     doc: str
+    #: The native function it calls (``_native.decompose`` or ``_native.follow``, the
+    #: registry's generic ones, by default; a specialized one takes the same arguments).
+    native: str | None = None
 
 
 _TABLE: tuple[_Entry, ...] = (
@@ -310,6 +315,7 @@ def _make(entry: _Entry) -> Callable[..., Any]:
     )
     signature = inspect.Signature(params)
     run = _RESULTS[entry.result]
+    native = None if entry.native is None else getattr(_native, entry.native)
 
     def function(*args: Any, **kwargs: Any) -> Any:
         bound = signature.bind(*args, **kwargs)
@@ -323,7 +329,7 @@ def _make(entry: _Entry) -> Callable[..., Any]:
             _, kind = _native.problem_input(text)
             if kind != entry.input:
                 raise ValueError(f"internal: {entry.name} decomposes {kind}, not {entry.input}")
-        return run(text, a)
+        return run(text, a, native)
 
     function.__name__ = function.__qualname__ = entry.name
     function.__doc__ = inspect.cleandoc(entry.doc)
