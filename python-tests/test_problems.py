@@ -27,7 +27,7 @@ def angles(n, middle=(0.3, 2.8)):
 
 
 def test_every_registry_problem_is_listed_and_the_record_is_named():
-    assert de.PROBLEMS == ("euler", "davenport", "dual_zxz", "screw", "ik3c")
+    assert de.PROBLEMS == ("euler", "davenport", "dual_zxz", "screw", "ik3c", "kappa")
     layout = _native.PROBLEM_RECORD
     for f in ("angles", "slides", "residual", "lock_combination", "lock_value", "free_slides",
               "other_angles", "other_slides", "other_residual", "angle_free", "exact_count"):
@@ -258,3 +258,47 @@ def test_a_table_entry_of_one_problem_makes_its_description_from_its_arguments()
                             else _problems._Entry(**{**entry.__dict__, "input": "rotation"}))
     with pytest.raises(ValueError, match="internal: screws_about decomposes motion"):
         wrong(t, LINES)
+
+
+def _kappa_compose(settings, alpha):
+    """R_z(omega) R_k(kappa) R_z(phi), k = (0, sin alpha, cos alpha): SciPy's rotations."""
+    k = np.array([0.0, np.sin(alpha), np.cos(alpha)])
+    om, ka, ph = settings.T
+    return (Rotation.from_rotvec(om[:, None] * [0, 0, 1]) * Rotation.from_rotvec(ka[:, None] * k)
+            * Rotation.from_rotvec(ph[:, None] * [0, 0, 1]))
+
+
+@pytest.mark.parametrize("alpha_deg", [50.0, 30.0, 75.0])
+def test_kappa_known_answers_and_the_closed_form(alpha_deg):
+    alpha = np.radians(alpha_deg)
+    s = RNG.uniform(-3.0, 3.0, (400, 3))
+    r = _kappa_compose(s, alpha)
+    res = de.kappa_angles(r, alpha)
+    assert np.all(res.status == "regular")
+    # |kappa| from the phi axis's tilt alone: 2 asin(sin(chi / 2) / sin alpha).
+    chi = np.arccos(np.clip(r.apply([0, 0, 1])[:, 2], -1, 1))
+    oracle = 2 * np.arcsin(np.minimum(np.sin(chi / 2) / np.sin(alpha), 1))
+    assert np.max(np.abs(np.abs(res.angles[:, :, 1]) - oracle[:, None])) < 1e-6
+    for k in range(2):
+        back = _kappa_compose(res.angles[:, k], alpha)
+        assert np.max(np.abs(back.as_matrix() - r.as_matrix())) < 1e-12
+    # The known settings are one of the two.
+    d = np.abs(np.angle(np.exp(1j * (res.angles - s[:, None, :])))).max(axis=2).min(axis=1)
+    assert np.max(d) < 1e-9
+    # degrees=True: alpha in degrees in, the settings in degrees out (SciPy's habit).
+    deg = de.kappa_angles(r, alpha_deg, True)
+    assert np.max(np.abs(deg.angles - np.degrees(res.angles))) < 1e-9
+
+
+def test_kappa_lock_reach_and_a_bad_alpha():
+    alpha = np.radians(50)
+    lock = _kappa_compose(np.array([[0.4, 0.0, 0.7]]), alpha)
+    res = de.kappa_angles(lock, alpha)
+    assert res.status[0] == "gimbal_lock" and res.lock_combination[0] == "sum"
+    assert abs(res.lock_value[0] - 1.1) < 1e-12
+    far = Rotation.from_rotvec([[np.radians(101), 0, 0], [np.radians(130), 0, 0]])
+    res = de.kappa_angles(far, alpha)
+    assert list(res.status) == ["unreachable", "unreachable"]
+    assert np.all(res.residual > 0)
+    with pytest.raises(ValueError, match="kappa alpha = 0 is outside"):
+        de.kappa_angles(lock, 0.0)

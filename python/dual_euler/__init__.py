@@ -76,7 +76,10 @@ from .motions import (
 )
 from .rates import angular_velocity, angle_rates, screw_twist, screw_joint_rates
 from .follow import follow_euler, follow_davenport, follow_screws
-from ._problems import decompose, follow, ProblemResult, PROBLEMS
+from ._problems import ProblemResult, PROBLEMS, _FUNCTIONS
+
+# The table's functions (dual_euler/_problems.py): decompose, follow and one per problem entry.
+globals().update(_FUNCTIONS)
 from .robot import ThreeC, _three_c_from_description  # noqa: F401  (pickles of older versions)
 
 try:
@@ -119,10 +122,9 @@ __all__ = [
     "KINDS",
     "STATUSES",
     "MAX_WORKERS",
-    "decompose",
-    "follow",
     "ProblemResult",
     "PROBLEMS",
+    *_FUNCTIONS,
 ]
 
 

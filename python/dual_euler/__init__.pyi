@@ -333,6 +333,17 @@ def decompose(
     scalar_first: bool = ...,
     quaternions: bool | None = ...,
 ) -> ProblemResult: ...
+def kappa_angles(
+    inputs: Any,
+    alpha: float,
+    degrees: bool = ...,
+    *,
+    workers: int = ...,
+    errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    scalar_first: bool = ...,
+    quaternions: bool | None = ...,
+) -> ProblemResult: ...
 def follow(
     inputs: Any,
     description: dict[str, Any] | str,

@@ -248,6 +248,9 @@ class _Entry:
     #: The native function it calls (``_native.decompose`` or ``_native.follow``, the
     #: registry's generic ones, by default; a specialized one takes the same arguments).
     native: str | None = None
+    #: The description's arguments that are angles: in degrees with ``degrees=True`` (SciPy's
+    #: habit: ``degrees`` is the unit of every angle in and out), radians to the library.
+    angles: tuple[str, ...] = ()
 
 
 _TABLE: tuple[_Entry, ...] = (
@@ -302,6 +305,32 @@ _TABLE: tuple[_Entry, ...] = (
         array([0., 1., 2., 3., 4.])
         ''',
     ),
+    _Entry(
+        name="kappa_angles",
+        problem="kappa",
+        arguments=("alpha",),
+        describe=lambda alpha: {"alpha": alpha},
+        input="rotation",
+        result="record",
+        angles=("alpha",),
+        doc='''Kappa goniometer settings ``(omega, kappa, phi)`` of rotations:
+        ``R = R_z(omega) R_k(kappa) R_z(phi)``, the kappa axis ``k = (0, sin alpha, cos alpha)``
+        inclined by ``alpha`` to the omega axis (50 degrees on most instruments; in degrees with
+        ``degrees=True``, as the answer). Both settings when the phi axis is tilted less than
+        ``2 alpha`` (``"regular"``), one at ``2 alpha`` (``"double_root"``), the lock at
+        ``kappa = 0`` (``"gimbal_lock"``: only ``omega + phi`` is determined), and beyond
+        ``2 alpha`` the nearest setting (``"unreachable"``). Returns a :class:`ProblemResult`.
+
+        >>> import numpy as np, dual_euler
+        >>> from scipy.spatial.transform import Rotation
+        >>> r = Rotation.from_rotvec([60, 0, 0], degrees=True)  # phi axis tilted 60 degrees
+        >>> res = dual_euler.kappa_angles(r, 50, True)
+        >>> res.status, np.round(res.angles[:, 1], 6)  # kappa = +-2 asin(sin 30 / sin 50)
+        ('regular', array([ 81.491513, -81.491513]))
+        >>> dual_euler.kappa_angles(Rotation.from_rotvec([120, 0, 0], degrees=True), 50, True).status
+        'unreachable'
+        ''',
+    ),
 )
 
 
@@ -321,7 +350,10 @@ def _make(entry: _Entry) -> Callable[..., Any]:
         bound = signature.bind(*args, **kwargs)
         bound.apply_defaults()
         a = bound.arguments
-        description = entry.describe(**{k: a[k] for k in entry.arguments})
+        given = {k: a[k] for k in entry.arguments}
+        if _degrees(a["degrees"]):
+            given.update({k: np.radians(_float_array(given[k], k)).tolist() for k in entry.angles})
+        description = entry.describe(**given)
         if entry.problem is not None and isinstance(description, dict):
             description = {"problem": entry.problem, **description}
         text = _description_json(description)
@@ -337,6 +369,7 @@ def _make(entry: _Entry) -> Callable[..., Any]:
     return function
 
 
+#: Every function of the table, by name (``dual_euler`` exports them all).
 _FUNCTIONS: dict[str, Callable[..., Any]] = {e.name: _make(e) for e in _TABLE}
 decompose = _FUNCTIONS["decompose"]
 follow = _FUNCTIONS["follow"]

@@ -1,0 +1,182 @@
+//! The registry's problems on the command line: the kappa goniometer (its op, its one-shot)
+//! and `decompose`, the one-shot of any problem described as data; answers composed back
+//! through the library.
+use assert_cmd::Command;
+use dual_euler::kappa::KappaGoniometer;
+use nalgebra::{Matrix3, Rotation3};
+use serde_json::{Value, json};
+
+fn bin() -> Command {
+    Command::cargo_bin("dual-euler").unwrap()
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = bin()
+        .args(args)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    serde_json::from_slice(&out).unwrap()
+}
+
+fn matrix_arg(r: &Rotation3<f64>) -> String {
+    let m = r.matrix();
+    (0..9)
+        .map(|k| format!("{:.17e}", m[(k / 3, k % 3)]))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn sets(answer: &Value) -> Vec<[f64; 3]> {
+    answer["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let a = s["angles"].as_array().unwrap();
+            [0, 1, 2].map(|i| a[i].as_f64().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn kappa_settings_compose_back_from_every_surface() {
+    let alpha = 50f64.to_radians();
+    let g = KappaGoniometer::new(alpha).unwrap();
+    let known = [[0.3, 1.2, -0.4], [-2.0, -0.7, 2.5], [1.0, 2.9, 0.1]];
+    for s in known {
+        let r = g.compose(s);
+        let m = matrix_arg(&r);
+        // The kappa one-shot in degrees, the generic one in radians, the batch op.
+        let one = json_of(&[
+            "kappa",
+            "--alpha",
+            "50",
+            "--degrees",
+            "--matrix",
+            &m,
+            "--json",
+        ]);
+        let problem = format!(r#"{{"problem": "kappa", "alpha": {alpha:e}}}"#);
+        let generic = json_of(&["decompose", "--problem", &problem, "--matrix", &m, "--json"]);
+        let rows: Vec<Vec<f64>> = (0..3)
+            .map(|i| (0..3).map(|j| r.matrix()[(i, j)]).collect())
+            .collect();
+        let line = json!({"op": "kappa", "alpha": alpha, "rotation": rows}).to_string();
+        let out = bin().arg("batch").write_stdin(line).assert().success();
+        let batch: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+        for (answer, degrees) in [(&one, true), (&generic, false), (&batch, false)] {
+            assert_eq!(answer["kind"], "regular", "{answer}");
+            let found = sets(answer);
+            assert_eq!(found.len(), 2);
+            for set in found {
+                let set = if degrees {
+                    set.map(f64::to_radians)
+                } else {
+                    set
+                };
+                let back = g.compose(set);
+                assert!((back.matrix() - r.matrix()).abs().max() < 1e-9, "{answer}");
+            }
+        }
+        // The generic one-shot and the op are the same answer.
+        assert_eq!(generic, batch);
+    }
+}
+
+#[test]
+fn kappa_lock_reach_and_refusals() {
+    let lock = json_of(&[
+        "kappa",
+        "--alpha",
+        "50",
+        "--degrees",
+        "--axis-angle",
+        "0,0,1,30",
+        "--json",
+    ]);
+    assert_eq!(lock["kind"], "gimbal_lock");
+    assert!((lock["degenerate"]["value"].as_f64().unwrap() - 30.0).abs() < 1e-9);
+    let far = json_of(&[
+        "kappa",
+        "--alpha",
+        "50",
+        "--degrees",
+        "--axis-angle",
+        "1,0,0,120",
+        "--json",
+    ]);
+    assert_eq!(far["kind"], "unreachable");
+    assert!(far["residual"].as_f64().unwrap() > 0.1);
+    let err = bin()
+        .args(["kappa", "--alpha", "0", "--axis-angle", "1,0,0,1"])
+        .assert()
+        .failure();
+    let text = String::from_utf8(err.get_output().stderr.clone()).unwrap();
+    assert!(text.contains("kappa alpha = 0 is outside"), "{text}");
+    let line = r#"{"op": "kappa", "alpha": 0.8, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "beta": 1}"#;
+    let out = bin().arg("batch").write_stdin(line).assert().success();
+    let answer: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(answer["status"], "error");
+    assert!(
+        answer["error"]
+            .as_str()
+            .unwrap()
+            .contains("unknown field `beta`"),
+        "{answer}"
+    );
+}
+
+#[test]
+fn decompose_reads_a_problem_file_and_refuses_an_unknown_one() {
+    let dir = std::env::temp_dir().join(format!("dual-euler-problems-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("zxz.toml");
+    std::fs::write(&file, "problem = \"euler\"\nconvention = \"ZXZ\"\n").unwrap();
+    let r = dual_euler::Convention::parse("ZXZ")
+        .unwrap()
+        .compose([0.1, 0.2, 0.3]);
+    let m: Matrix3<f64> = *r.matrix();
+    let arg = (0..9)
+        .map(|k| format!("{:.17e}", m[(k / 3, k % 3)]))
+        .collect::<Vec<_>>()
+        .join(",");
+    let a = json_of(&[
+        "decompose",
+        "--problem",
+        file.to_str().unwrap(),
+        "--matrix",
+        &arg,
+        "--json",
+    ]);
+    assert_eq!(a["kind"], "regular");
+    assert!((sets(&a)[0][1] - 0.2).abs() < 1e-12, "{a}");
+    let err = bin()
+        .args([
+            "decompose",
+            "--problem",
+            r#"{"problem": "kepler"}"#,
+            "--matrix",
+            &arg,
+        ])
+        .assert()
+        .failure();
+    let text = String::from_utf8(err.get_output().stderr.clone()).unwrap();
+    assert!(text.contains("unknown problem \"kepler\""), "{text}");
+    // A rigid-motion problem wants 16 numbers.
+    let err = bin()
+        .args([
+            "decompose",
+            "--problem",
+            r#"{"problem": "dual_zxz"}"#,
+            "--matrix",
+            &arg,
+        ])
+        .assert()
+        .failure();
+    let text = String::from_utf8(err.get_output().stderr.clone()).unwrap();
+    assert!(text.contains("--matrix"), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
+}
