@@ -21,6 +21,12 @@ fn json_of(args: &[&str]) -> Value {
     serde_json::from_slice(&out).unwrap()
 }
 
+/// The standard error of a command that must fail.
+fn fails(args: &[&str]) -> String {
+    let err = bin().args(args).assert().failure();
+    String::from_utf8(err.get_output().stderr.clone()).unwrap()
+}
+
 fn matrix_arg(r: &Rotation3<f64>) -> String {
     let m = r.matrix();
     (0..9)
@@ -110,11 +116,7 @@ fn kappa_lock_reach_and_refusals() {
     ]);
     assert_eq!(far["kind"], "unreachable");
     assert!(far["residual"].as_f64().unwrap() > 0.1);
-    let err = bin()
-        .args(["kappa", "--alpha", "0", "--axis-angle", "1,0,0,1"])
-        .assert()
-        .failure();
-    let text = String::from_utf8(err.get_output().stderr.clone()).unwrap();
+    let text = fails(&["kappa", "--alpha", "0", "--axis-angle", "1,0,0,1"]);
     assert!(text.contains("kappa alpha = 0 is outside"), "{text}");
     let line = r#"{"op": "kappa", "alpha": 0.8, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "beta": 1}"#;
     let out = bin().arg("batch").write_stdin(line).assert().success();
