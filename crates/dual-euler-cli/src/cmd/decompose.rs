@@ -1,7 +1,9 @@
 //! `dual-euler decompose`: any problem of the registry, described as data, for one input: the
 //! one-shot every problem has without a subcommand of its own.
 
-use super::args::{Output, numbers, print_answer, rows};
+use super::args::{
+    Output, RotationInput, RotationOptions, numbers, print_answer, rotation_fields, rows,
+};
 use serde_json::{Value, json};
 
 /// Decomposes one input with any problem of the library's registry, described as the batch
@@ -19,8 +21,15 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true, conflicts_with = "quaternion")]
     matrix: Option<String>,
     /// A unit quaternion "x,y,z,w" (SciPy's order; "w,x,y,z" with --scalar-first).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "axis_angle")]
     quaternion: Option<String>,
+    /// A rotation's axis and angle "x,y,z,angle" (degrees with --degrees).
+    #[arg(
+        long = "axis-angle",
+        allow_hyphen_values = true,
+        conflicts_with = "matrix"
+    )]
+    axis_angle: Option<String>,
     /// The quaternion is "w,x,y,z".
     #[arg(long, requires = "quaternion")]
     scalar_first: bool,
@@ -72,26 +81,31 @@ pub fn run(a: &Args) -> Result<(), String> {
     for (k, v) in fields {
         req[k] = v;
     }
-    match (&a.matrix, &a.quaternion) {
-        (Some(m), None) => {
-            let n = if field == "rotation" { 9 } else { 16 };
-            req[field] = rows(&numbers(m, n, "--matrix")?, if n == 9 { 3 } else { 4 });
+    if field == "rotation" {
+        let input = RotationInput {
+            matrix: a.matrix.clone(),
+            quaternion: a.quaternion.clone(),
+            axis_angle: a.axis_angle.clone(),
+        };
+        if input.matrix.is_none() && input.quaternion.is_none() && input.axis_angle.is_none() {
+            return Err("give --matrix, --quaternion or --axis-angle".into());
         }
-        (None, Some(q)) if field == "rotation" => {
-            req["quaternion"] = json!(numbers(q, 4, "--quaternion")?);
-            if a.scalar_first {
-                req["scalar_first"] = json!(true);
-            }
-        }
-        (None, Some(_)) => {
+        let options = RotationOptions {
+            scalar_first: a.scalar_first,
+            normalize: a.normalize,
+        };
+        rotation_fields(&mut req, &input, &options, a.out.degrees)?;
+    } else {
+        let Some(m) = &a.matrix else {
             return Err(format!(
-                "--quaternion: {name} decomposes a rigid motion (--matrix, 16 numbers)"
+                "{name} decomposes a rigid motion: give --matrix with the 16 numbers of its 4x4 \
+                 matrix"
             ));
+        };
+        req[field] = rows(&numbers(m, 16, "--matrix")?, 4);
+        if a.normalize {
+            req["normalize"] = json!(true);
         }
-        _ => return Err("give --matrix or --quaternion".into()),
-    }
-    if a.normalize {
-        req["normalize"] = json!(true);
     }
     print_answer(req, &a.out)
 }
