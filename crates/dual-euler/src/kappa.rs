@@ -37,6 +37,7 @@
 //! ```
 
 use crate::davenport::{Davenport, DavenportSolver};
+use crate::jacobian::{Jacobian, Perturbation};
 use crate::outcome::Frame;
 use crate::problem::{Input, InputKind, Problem, Set};
 use crate::tolerance::Tolerances;
@@ -126,5 +127,8 @@ impl<T: RealField + Copy> Problem<T> for KappaGoniometer<T> {
     }
     fn follow(&self, input: &Input<T>, previous: &Set<T>, answer: &Davenport<T>) -> Option<Set<T>> {
         Problem::follow(&self.solver, input, previous, answer)
+    }
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, p: Perturbation) -> Jacobian<T> {
+        Problem::jacobian(&self.solver, input, set, p)
     }
 }

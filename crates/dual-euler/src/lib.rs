@@ -15,6 +15,7 @@ pub mod elementary;
 pub mod error;
 pub mod euler;
 pub mod generalized_dual;
+pub mod jacobian;
 #[cfg(feature = "std")]
 pub mod jcs;
 pub mod kappa;

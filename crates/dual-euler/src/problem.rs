@@ -33,13 +33,14 @@ use crate::continuity;
 use crate::davenport::{Davenport, DavenportSolver};
 use crate::euler::{Convention, EulerAngles};
 use crate::generalized_dual::{GeneralizedDual, GeneralizedDualSolver};
+use crate::jacobian::{Jacobian, Perturbation, motion_jacobian, rotation_jacobian};
 use crate::kappa::{KappaDescription, KappaGoniometer};
 use crate::outcome::{Combination, Frame, Kind, Outcome};
 use crate::screw::{DualZxz, Line, Screw};
 use crate::three_c::{Inverse, Joints, RobotDescription, ThreeC};
 use crate::tolerance::Tolerances;
 use crate::{Error, Result};
-use nalgebra::{Isometry3, RealField, Rotation3, Vector3};
+use nalgebra::{Isometry3, RealField, Rotation3, Unit, Vector3};
 
 /// One solution of any problem: three angles and three slides (zero for a rotation).
 pub type Set<T> = [Screw<T>; 3];
@@ -154,6 +155,48 @@ pub trait Problem<T: RealField + Copy>: Sized {
     }
     /// The solution of `answer` (the decomposition of `input`) nearest the previous frame's.
     fn follow(&self, input: &Input<T>, previous: &Set<T>, answer: &Self::Answer) -> Option<Set<T>>;
+    /// The Jacobian of the solution `set` of `input` with respect to a perturbation of the
+    /// input ([`crate::jacobian`]): 3x3 for a rotation, 6x6 for a rigid motion.
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, perturbation: Perturbation) -> Jacobian<T>;
+}
+
+/// [`rotation_jacobian`] of angles about `axes` in `frame` at the rotation `input`.
+fn angles_jacobian<T: RealField + Copy>(
+    axes: &[Unit<Vector3<T>>; 3],
+    frame: Frame,
+    input: &Input<T>,
+    set: &Set<T>,
+    perturbation: Perturbation,
+    rank: T,
+) -> Jacobian<T> {
+    let w = crate::rates::axes_at(axes, frame, angles_of(set));
+    let r = match input {
+        Input::Rotation(r) => *r,
+        Input::Motion(m) => m.rotation.to_rotation_matrix(),
+    };
+    rotation_jacobian(&w, &r, perturbation, rank)
+}
+
+/// [`motion_jacobian`] of screws about `lines` (their zero configuration) at `input`.
+fn screws_jacobian<T: RealField + Copy>(
+    lines: &[Line<T>; 3],
+    input: &Input<T>,
+    set: &Set<T>,
+    perturbation: Perturbation,
+    rank: T,
+) -> Jacobian<T> {
+    let j = crate::least_squares::joint_lines(lines, set);
+    motion_jacobian(&j.w, &j.q, &pose_of(input), perturbation, rank)
+}
+
+fn pose_of<T: RealField + Copy>(input: &Input<T>) -> Isometry3<T> {
+    match input {
+        Input::Motion(m) => *m,
+        Input::Rotation(r) => Isometry3::from_parts(
+            nalgebra::Translation3::identity(),
+            nalgebra::UnitQuaternion::from_rotation_matrix(r),
+        ),
+    }
 }
 
 fn angles_of<T: Copy>(s: &Set<T>) -> [T; 3] {
@@ -210,6 +253,15 @@ impl<T: RealField + Copy> Problem<T> for Euler<T> {
             answer,
         )))
     }
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, p: Perturbation) -> Jacobian<T> {
+        let axes = self.convention.axes().map(|a| {
+            let mut v = Vector3::zeros();
+            v[a.index()] = T::one();
+            Unit::new_unchecked(v)
+        });
+        let frame = self.convention.frame();
+        angles_jacobian(&axes, frame, input, set, p, self.tolerances.rank)
+    }
 }
 
 /// Davenport angles about three axes ([`DavenportSolver`]).
@@ -252,6 +304,10 @@ impl<T: RealField + Copy> Problem<T> for DavenportSolver<T> {
             answer,
         )))
     }
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, p: Perturbation) -> Jacobian<T> {
+        let rank = self.tolerances().rank;
+        angles_jacobian(&self.axes(), self.frame(), input, set, p, rank)
+    }
 }
 
 /// Dual ZXZ Euler angles ([`crate::screw::dual_zxz_with`]): nothing to describe.
@@ -289,6 +345,15 @@ impl<T: RealField + Copy> Problem<T> for DualZxzProblem<T> {
     fn follow(&self, _: &Input<T>, previous: &Set<T>, answer: &DualZxz<T>) -> Option<Set<T>> {
         Some(continuity::follow_dual_zxz(*previous, answer))
     }
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, p: Perturbation) -> Jacobian<T> {
+        let lines = [Line::z_axis(), x_axis_line(), Line::z_axis()];
+        screws_jacobian(&lines, input, set, p, self.tolerances.rank)
+    }
+}
+
+/// The x axis as a line.
+fn x_axis_line<T: RealField + Copy>() -> Line<T> {
+    Line::new(Vector3::x(), Vector3::zeros()).unwrap_or_else(|_| Line::z_axis())
 }
 
 /// A line of a [`ScrewDescription`]: a direction (any non-zero length) and a point.
@@ -341,6 +406,9 @@ impl<T: RealField + Copy> Problem<T> for GeneralizedDualSolver<T> {
         let t = input.motion(Self::NAME).ok()?;
         Some(continuity::follow_dual(self, &t, *previous, answer))
     }
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, p: Perturbation) -> Jacobian<T> {
+        screws_jacobian(&self.lines(), input, set, p, self.tolerances().rank)
+    }
 }
 
 /// A 3C robot's inverse kinematics ([`ThreeC`]), described by a robot file's contents.
@@ -382,6 +450,15 @@ impl<T: RealField + Copy> Problem<T> for ThreeC<T> {
     }
     fn follow(&self, _: &Input<T>, previous: &Set<T>, answer: &Inverse<T>) -> Option<Set<T>> {
         continuity::follow_three_c(self, &joints(previous), answer).map(|j| joint_set(&j))
+    }
+    fn jacobian(&self, input: &Input<T>, set: &Set<T>, p: Perturbation) -> Jacobian<T> {
+        // Joint axis i is the z axis of F_(i-1) through its origin (ThreeC::frames); the tool
+        // is fixed to F_3, so the end effector's space twist is the chain's.
+        let f = self.frames(&joints(set));
+        let before = [f.base, f.links[0], f.links[1]];
+        let w = before.map(|b| b.rotation * Vector3::z());
+        let q = before.map(|b| b.translation.vector);
+        motion_jacobian(&w, &q, &pose_of(input), p, self.tolerances().rank)
     }
 }
 
@@ -462,6 +539,12 @@ macro_rules! registry {
                     $((Solver::$v(p), Answer::$v(a)) => Problem::first(p, a),)*
                     _ => None,
                 }
+            }
+
+            /// The Jacobian of the solution `set` of `input` ([`Problem::jacobian`]).
+            pub fn jacobian(&self, input: &Input<T>, set: &Set<T>, perturbation: Perturbation)
+                -> Jacobian<T> {
+                match self { $(Solver::$v(p) => Problem::jacobian(p, input, set, perturbation),)* }
             }
 
             /// The next frame of a trajectory ([`Problem::follow`]); `None` also when `answer`
