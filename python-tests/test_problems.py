@@ -33,7 +33,9 @@ def test_every_registry_problem_is_listed_and_the_record_is_named():
               "other_angles", "other_slides", "other_residual", "angle_free", "exact_count"):
         assert f in layout
     assert set(_native.PROBLEM_ANGLE_FIELDS) == {"angles", "lock_value", "other_angles"}
-    assert set(de.ProblemResult._fields) - {"status", "other"} <= set(layout)
+    # The record's fields; the Jacobian's come from their own record (test_jacobians.py).
+    jacobian = {"jacobian", "covariance", "conditioning", "adequate"}
+    assert set(de.ProblemResult._fields) - {"status", "other"} - jacobian <= set(layout)
 
 
 @pytest.mark.parametrize("seq", ["ZXZ", "XYZ", "zyx", "yxy"])

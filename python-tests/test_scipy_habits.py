@@ -130,7 +130,7 @@ def test_rates_order_with_axes_and_convention_case():
 # --- keyword-only options, one vocabulary -----------------------------------------------------
 
 SCIPY_DEGREES = {"euler_angles", "euler_decomposition", "from_euler_angles", "davenport_angles",
-                 "from_davenport_angles", "decompose"}
+                 "from_davenport_angles", "decompose", "kappa_angles"}
 KEYWORD_ONLY = {"workers", "tolerances", "errors", "scalar_first", "both", "quaternions",
                 "quaternion", "as_rotation", "seed", "body", "length", "max_slide"}
 RATES = {"angular_velocity", "angle_rates"}
@@ -355,8 +355,8 @@ PUBLIC = [
     "follow_euler", "follow_davenport", "follow_screws", "ThreeC", "EulerResult",
     "DavenportResult", "DualZxzResult", "ScrewResult", "InverseResult", "RatesResult",
     "JointRatesResult", "FollowResult", "FollowScrewResult", "PoseFitResult", "Tolerances",
-    "nearest_in_pose", "KINDS", "STATUSES", "MAX_WORKERS", "decompose", "follow",
-    "ProblemResult", "PROBLEMS",
+    "nearest_in_pose", "KINDS", "STATUSES", "MAX_WORKERS", "ProblemResult", "PROBLEMS",
+    "decompose", "follow", "kappa_angles",
 ]
 SUBJECTS = {
     "rotations": ["euler_angles", "euler_decomposition", "from_euler_angles", "davenport_angles",
@@ -366,7 +366,7 @@ SUBJECTS = {
     "rates": ["angular_velocity", "angle_rates", "screw_twist", "screw_joint_rates"],
     "follow": ["follow_euler", "follow_davenport", "follow_screws"],
     "robot": ["ThreeC"],
-    "_problems": ["decompose", "follow", "ProblemResult", "PROBLEMS"],
+    "_problems": ["decompose", "follow", "kappa_angles", "ProblemResult", "PROBLEMS"],
 }
 
 

@@ -320,6 +320,10 @@ class ProblemResult(NamedTuple):
     other_residual: Any
     angle_free: Any
     exact_count: Any
+    jacobian: npt.NDArray[Any] | None
+    covariance: npt.NDArray[Any] | None
+    conditioning: npt.NDArray[Any] | None
+    adequate: npt.NDArray[Any] | None
 
 # The registry's functions (generated from the table in dual_euler/_problems.py).
 def decompose(
@@ -332,6 +336,9 @@ def decompose(
     tolerances: Tolerances | None = ...,
     scalar_first: bool = ...,
     quaternions: bool | None = ...,
+    covariance: npt.ArrayLike | None = ...,
+    perturbation: Literal["right", "left"] = ...,
+    jacobian: bool = ...,
 ) -> ProblemResult: ...
 def kappa_angles(
     inputs: Any,
@@ -343,6 +350,9 @@ def kappa_angles(
     tolerances: Tolerances | None = ...,
     scalar_first: bool = ...,
     quaternions: bool | None = ...,
+    covariance: npt.ArrayLike | None = ...,
+    perturbation: Literal["right", "left"] = ...,
+    jacobian: bool = ...,
 ) -> ProblemResult: ...
 def follow(
     inputs: Any,

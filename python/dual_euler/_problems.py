@@ -35,7 +35,7 @@ from ._args import (
     _trajectory,
     _workers,
 )
-from ._records import _PROBLEM, _PROBLEM_FOLLOW, _field, _width
+from ._records import _JACOBIAN, _PROBLEM, _PROBLEM_FOLLOW, _field, _width
 from ._results import FollowScrewResult, _flag, _scalar, _status
 
 #: The registry's problems, in the library's order (``problem::Description::NAMES``).
@@ -70,6 +70,20 @@ class ProblemResult(NamedTuple):
     other_residual: Any
     angle_free: Any
     exact_count: Any
+    #: With ``covariance`` (or ``jacobian=True``): ``(..., 2, k, m)`` per solution slot, ``k``
+    #: the variables (3 angles, then 3 slides for a rigid motion), ``m`` the input's tangent
+    #: (3 for a rotation, 4 for a quaternion's entries in the input's order, 6 for a rigid
+    #: motion's twist ``[omega, v]``); NaN for a slot the kind does not have. At a singular
+    #: configuration the minimum-norm one (the Jacobian of what is determined).
+    jacobian: Any = None
+    #: ``J S J^T`` per slot, ``(..., 2, k, k)`` (with ``covariance``).
+    covariance: Any = None
+    #: The smallest singular value of the map from the angle rates to the tangent, ``(..., 2)``:
+    #: 1 for orthogonal axes, about the distance to a singularity near one.
+    conditioning: Any = None
+    #: Whether first order is adequate, ``(..., 2)``: the input's rotational standard deviation
+    #: at most ``0.1 * conditioning`` (with ``covariance``).
+    adequate: Any = None
 
 
 def _description_json(description: Any) -> str:
@@ -143,13 +157,63 @@ def _run_decompose(text: str, a: dict, native: Any = None) -> ProblemResult:
     _, kind = _native.problem_input(text)
     flat, lead, sf, name = _inputs(a["inputs"], kind, a["scalar_first"], a["quaternions"])
     workers = _workers(a["workers"])
-    rec, codes = _call(
-        native or _native.decompose, name, lead, a["errors"], text, flat, sf, workers,
-        _tol(a["tolerances"]),
-    )
-    if _degrees(a["degrees"]):
+    tol = _tol(a["tolerances"])
+    rec, codes = _call(native or _native.decompose, name, lead, a["errors"], text, flat, sf, workers, tol)
+    degrees = _degrees(a["degrees"])
+    if degrees:
         rec = _in_degrees(rec, _PROBLEM, _ANGLE_FIELDS)
-    return _problem_result(rec, codes, lead, workers)
+    result = _problem_result(rec, codes, lead, workers)
+    if a["covariance"] is None and not a["jacobian"]:
+        return result
+    return result._replace(**_jacobians(text, flat, sf, lead, kind, a, workers, tol, degrees))
+
+
+_PERTURBATIONS = ("right", "left")
+
+
+def _jacobians(text, flat, sf, lead, kind, a, workers, tol, degrees) -> dict:
+    """The Jacobian fields of a :class:`ProblemResult` (``_native.jacobians``)."""
+    perturbation = a["perturbation"]
+    if perturbation not in _PERTURBATIONS:
+        raise ValueError(f'perturbation: expected "right" or "left", got {perturbation!r}')
+    # A SciPy Rotation arrives as quaternions; its covariance is the tangent's (3, 3).
+    entries = flat.shape[1] == 4 and not hasattr(a["inputs"], "as_quat")
+    m = {9: 3, 4: 4 if entries else 3, 16: 6}[flat.shape[1]]
+    k = 3 if kind == "rotation" else 6
+    cov = a["covariance"]
+    if cov is not None:
+        cov = _float_array(cov, "covariance")
+        if cov.shape[-2:] != (m, m):
+            raise ValueError(
+                f"covariance: expected (..., {m}, {m}) for these inputs "
+                f"({'quaternions' if m == 4 else 'rigid motions' if m == 6 else 'rotations'}), "
+                f"got {cov.shape}"
+            )
+        try:
+            cov = np.broadcast_to(cov, lead + (m, m)) if cov.ndim > 2 else cov
+        except ValueError:
+            raise ValueError(
+                f"covariance: shape {cov.shape} does not broadcast against the inputs' {lead}"
+            ) from None
+        cov = np.ascontiguousarray(cov.reshape(-1, m * m), dtype=flat.dtype)
+    rec, _, _ = _native.jacobians(text, flat, sf, entries, perturbation, cov, workers, tol)
+    jac = _field(rec, _JACOBIAN, "jacobian").reshape((-1, 2, 6, 6))[:, :, :k, :m]
+    out = _field(rec, _JACOBIAN, "covariance").reshape((-1, 2, 6, 6))[:, :, :k, :k]
+    if degrees:
+        # The angle rows (and columns of the covariance) in degrees.
+        scale = np.ones(k)
+        scale[:3] = 180.0 / np.pi
+        jac = jac * scale[:, None]
+        out = out * scale[:, None] * scale[None, :]
+    fields = {
+        "jacobian": jac.reshape(lead + (2, k, m)),
+        "conditioning": _field(rec, _JACOBIAN, "conditioning").reshape(lead + (2,)),
+    }
+    if cov is not None:
+        fields["covariance"] = out.reshape(lead + (2, k, k))
+        adequate = _field(rec, _JACOBIAN, "adequate").reshape(lead + (2,))
+        fields["adequate"] = np.where(np.isnan(adequate), False, adequate > 0.5)
+    return fields
 
 
 def _follow_start(start: Any, degrees: bool) -> Any:
@@ -213,6 +277,8 @@ _OPTIONS = {
     "record": [
         _keyword("workers", 1), _keyword("errors", "nan"), _keyword("tolerances", None),
         _keyword("scalar_first", False), _keyword("quaternions", None),
+        _keyword("covariance", None), _keyword("perturbation", "right"),
+        _keyword("jacobian", False),
     ],
     "follow": [
         _keyword("errors", "nan"), _keyword("tolerances", None),
@@ -371,5 +437,5 @@ def _make(entry: _Entry) -> Callable[..., Any]:
 
 #: Every function of the table, by name (``dual_euler`` exports them all).
 _FUNCTIONS: dict[str, Callable[..., Any]] = {e.name: _make(e) for e in _TABLE}
-decompose = _FUNCTIONS["decompose"]
-follow = _FUNCTIONS["follow"]
+# Each also a name of this module (pickles and the subject modules' re-exports find it).
+globals().update(_FUNCTIONS)

@@ -21,6 +21,7 @@ _INVERSE = _native.INVERSE_RECORD
 _FOLLOW_ROBOT = _native.FOLLOW_ROBOT_RECORD
 _PROBLEM = _native.PROBLEM_RECORD  # the library's one record of every registry problem
 _PROBLEM_FOLLOW = _native.PROBLEM_FOLLOW_RECORD
+_JACOBIAN = _native.JACOBIAN_RECORD  # per item: both slots' Jacobian, covariance, conditioning
 
 
 def _field(rec: np.ndarray, layout: dict, name: str) -> np.ndarray:

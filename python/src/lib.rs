@@ -274,6 +274,21 @@ impl<'a, T: Real> Rotations<'a, T> {
     }
 
     /// Item `i` checked (matrix: a rotation within the tolerances; quaternion: of unit norm).
+    /// Whether the items are quaternions.
+    fn is_quaternions(&self) -> bool {
+        matches!(self, Rotations::Quaternions(..))
+    }
+
+    /// Item `i` as a unit quaternion (normalized), when the items are quaternions.
+    fn unit_quaternion(&self, i: usize) -> Option<nalgebra::UnitQuaternion<T>> {
+        match self {
+            Rotations::Quaternions(q, sf) => {
+                nalgebra::UnitQuaternion::try_new(Self::quaternion(&q[i], *sf), T::zero())
+            }
+            Rotations::Matrices(_) => None,
+        }
+    }
+
     fn rotation(&self, i: usize, tol: &Tolerances<T>) -> Result<Rotation3<T>, Error> {
         match self {
             Rotations::Matrices(m) => {

@@ -9,12 +9,14 @@ use crate::robot::{FOLLOW_ROBOT, FOLLOW_ROBOT_RECORD, FOUND};
 use crate::rotations::{FollowOut, follow_frames};
 use crate::run::{Out, compute_ranges, threads};
 use crate::{Real, Rotations, Units, by_dtype, matrix4, nan, rows, tolerances, typed, value_error};
+use dual_euler::jacobian::{Perturbation, first_order_adequate, quaternion_tangent};
 use dual_euler::outcome::Outcome;
 use dual_euler::problem::{
     Description, Input, InputKind, RECORD, RECORD_WIDTH, Set, Solver, decompose_each,
 };
 use dual_euler::screw::{Screw, check_rigid};
 use dual_euler::{Error, Kind, Tolerances};
+use nalgebra::{Matrix3x4, Matrix6};
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -231,6 +233,214 @@ fn follow_t<'py, T: Real>(
     )
 }
 
+/// The per-item record of [`jacobians`]: per slot the Jacobian (6x6 row-major, its leading
+/// `k x m` block used), the propagated covariance (6x6, leading `k x k`), the conditioning and
+/// whether first order is adequate; NaN for a slot the kind does not have.
+const JACOBIAN_RECORD: &crate::Layout = &[
+    ("jacobian", 0..72),
+    ("covariance", 72..144),
+    ("conditioning", 144..146),
+    ("adequate", 146..148),
+];
+const JACOBIAN_WIDTH: usize = 148;
+
+/// The Jacobians of every item's exact solutions ([`Solver::jacobian`], `perturbation`
+/// `"right"` or `"left"`) and, when `covariance` is given (`(1 or N, w * w)`, `w` 3 for a
+/// rotation matrix, 4 for a quaternion `[x, y, z, w]` or in the caller's order with
+/// `scalar_first`, 6 for a rigid motion; radians), the propagated covariance `J S J^T`. For
+/// quaternion inputs with `entries` the Jacobian is with respect to the quaternion's entries
+/// (`J P`, `jacobian::quaternion_tangent`), `k x 4`; otherwise to the tangent.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (description_json, inputs, scalar_first, entries, perturbation, covariance, workers, tol))]
+fn jacobians<'py>(
+    py: Python<'py>,
+    description_json: &str,
+    inputs: Bound<'py, PyAny>,
+    scalar_first: bool,
+    entries: bool,
+    perturbation: &str,
+    covariance: Option<Bound<'py, PyAny>>,
+    workers: i64,
+    tol: Tol,
+) -> PyResult<Out<'py>> {
+    let d = description(description_json)?;
+    let side = match perturbation {
+        "right" => Perturbation::Right,
+        "left" => Perturbation::Left,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "perturbation: expected \"right\" or \"left\", got {other:?}"
+            )));
+        }
+    };
+    by_dtype!(
+        inputs,
+        jacobians_t(
+            py,
+            &d,
+            &inputs,
+            scalar_first,
+            entries,
+            side,
+            covariance.as_ref(),
+            workers,
+            &tol
+        )
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn jacobians_t<'py, T: Real>(
+    py: Python<'py>,
+    d: &Description,
+    inputs: &Bound<'py, PyAny>,
+    scalar_first: bool,
+    entries: bool,
+    side: Perturbation,
+    covariance: Option<&Bound<'py, PyAny>>,
+    workers: i64,
+    tol: &Tol,
+) -> PyResult<Out<'py>> {
+    let (solver, tol) = solver::<T>(d, tol)?;
+    let inputs = typed::<T>(inputs, "inputs")?;
+    let items = Items::new(&inputs, scalar_first, d.input(), d.name())?;
+    // With respect to the quaternion's entries only when the caller gave quaternions (a SciPy
+    // Rotation arrives as quaternions, and its covariance is the tangent's).
+    let quaternions = entries && matches!(&items, Items::Rotations(r) if r.is_quaternions());
+    let width = match (d.input(), quaternions) {
+        (InputKind::Motion, _) => 6,
+        (InputKind::Rotation, true) => 4,
+        (InputKind::Rotation, false) => 3,
+    };
+    let cov = match covariance {
+        Some(c) => Some(typed::<T>(c, "covariance")?),
+        None => None,
+    };
+    let cov_rows: Option<&[T]> = match &cov {
+        Some(c) => {
+            let (m, w) = (c.shape()[0], c.shape()[1]);
+            if w != width * width || (m != 1 && m != items.len()) {
+                return Err(PyValueError::new_err(format!(
+                    "covariance: expected ({width}, {width}) per item for {} inputs, got {m} of \
+                     {w} values",
+                    if quaternions {
+                        "quaternion"
+                    } else {
+                        d.input().name()
+                    }
+                )));
+            }
+            Some(
+                c.as_slice()
+                    .map_err(|_| PyValueError::new_err("internal: covariance"))?,
+            )
+        }
+        None => None,
+    };
+    let threads = threads(workers)?;
+    compute_ranges(
+        py,
+        threads,
+        items.len(),
+        JACOBIAN_WIDTH,
+        |start, records: &mut [T], codes| {
+            let mut first = None;
+            for (j, (rec, code)) in records
+                .chunks_exact_mut(JACOBIAN_WIDTH)
+                .zip(codes.iter_mut())
+                .enumerate()
+            {
+                rec.fill(nan());
+                let i = start + j;
+                let answer = items
+                    .input(i, &tol)
+                    .and_then(|x| Ok((x, solver.decompose(&x)?)));
+                let (input, answer) = match answer {
+                    Ok(a) => a,
+                    Err(e) => {
+                        *code = Kind::Invalid as u8;
+                        first = first.or(Some((i, e.to_string())));
+                        continue;
+                    }
+                };
+                *code = answer.kind() as u8;
+                // The quaternion's tangent map, in the caller's order of its entries.
+                let q_map = match &items {
+                    Items::Rotations(r) if quaternions => r.unit_quaternion(i).map(|q| {
+                        let p = quaternion_tangent(&q, side);
+                        if scalar_first {
+                            Matrix3x4::from_columns(&[
+                                p.column(3),
+                                p.column(0),
+                                p.column(1),
+                                p.column(2),
+                            ])
+                        } else {
+                            p
+                        }
+                    }),
+                    _ => None,
+                };
+                let s = cov_rows.map(|c| {
+                    let m = if c.len() == width * width { 0 } else { i };
+                    let row = &c[m * width * width..(m + 1) * width * width];
+                    let full = nalgebra::DMatrix::from_row_slice(width, width, row);
+                    // To the tangent (a quaternion's covariance projected), 6x6 padded.
+                    let tangent = match &q_map {
+                        Some(p) => {
+                            let p = nalgebra::DMatrix::from_iterator(3, 4, p.iter().copied());
+                            &p * &full * p.transpose()
+                        }
+                        None => full,
+                    };
+                    let mut s6 = Matrix6::<T>::zeros();
+                    let n = tangent.nrows();
+                    s6.view_mut((0, 0), (n, n)).copy_from(&tangent);
+                    s6
+                });
+                let slots = answer.slots();
+                for k in 0..answer.exact_count().min(2) {
+                    let jac = solver.jacobian(&input, &slots[k], side);
+                    let n = jac.size;
+                    let mut out = Matrix6::<T>::repeat(nan());
+                    match &q_map {
+                        Some(p) => {
+                            let jq = jac.matrix.fixed_view::<3, 3>(0, 0) * p;
+                            out.fixed_view_mut::<3, 4>(0, 0).copy_from(&jq);
+                        }
+                        None => out
+                            .view_mut((0, 0), (n, n))
+                            .copy_from(&jac.matrix.view((0, 0), (n, n))),
+                    }
+                    // Row-major.
+                    for r in 0..6 {
+                        for c in 0..6 {
+                            rec[36 * k + 6 * r + c] = out[(r, c)];
+                        }
+                    }
+                    if let Some(s6) = &s {
+                        let p = jac.propagate(s6);
+                        for r in 0..6 {
+                            for c in 0..6 {
+                                rec[72 + 36 * k + 6 * r + c] =
+                                    if r < n && c < n { p[(r, c)] } else { nan() };
+                            }
+                        }
+                        rec[146 + k] = if first_order_adequate(s6, jac.conditioning) {
+                            T::one()
+                        } else {
+                            T::zero()
+                        };
+                    }
+                    rec[144 + k] = jac.conditioning;
+                }
+            }
+            first
+        },
+    )
+}
+
 /// Exports the library's record layout as `PROBLEM_RECORD` (`{name: (start, stop)}`, as the
 /// other layouts), its angle fields as `PROBLEM_ANGLE_FIELDS`, the follow frames' layout as
 /// `PROBLEM_FOLLOW_RECORD` and the registry's problems as `PROBLEMS`.
@@ -238,6 +448,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(problem_input, m)?)?;
     m.add_function(wrap_pyfunction!(decompose, m)?)?;
     m.add_function(wrap_pyfunction!(follow, m)?)?;
+    m.add_function(wrap_pyfunction!(jacobians, m)?)?;
+    crate::add_layout(m, "JACOBIAN_RECORD", JACOBIAN_RECORD)?;
     let layout = pyo3::types::PyDict::new(m.py());
     let mut start = 0;
     for f in RECORD {

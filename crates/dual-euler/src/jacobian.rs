@@ -205,18 +205,15 @@ pub fn motion_jacobian<T: RealField + Copy>(
     }
 }
 
-/// A unit-quaternion covariance `s` (4x4, `[x, y, z, w]` order as SciPy's) projected onto the
-/// tangent space of `q`: right `d = 2 Im(q^* dq)`, left `d = 2 Im(dq q^*)` (first order), so
-/// `S_d = P s P^T`.
-pub fn quaternion_tangent_covariance<T: RealField + Copy>(
+/// The first-order map from a change `dq` of the unit quaternion `q` (`[x, y, z, w]`, SciPy's
+/// order) to the tangent: right `d = 2 Im(q^* dq)`, left `d = 2 Im(dq q^*)`.
+pub fn quaternion_tangent<T: RealField + Copy>(
     q: &UnitQuaternion<T>,
-    s: &SMatrix<T, 4, 4>,
     perturbation: Perturbation,
-) -> Matrix3<T> {
+) -> Matrix3x4<T> {
     let (x, y, z, w) = (q.i, q.j, q.k, q.w);
     let two: T = nalgebra::convert(2.0);
-    // Im(a b) for a quaternion product, as a linear map of b = dq ([x, y, z, w]) with a = q^*
-    // (right), or of a = dq with b = q^* (left).
+    // Im(a b) as a linear map of b = dq with a = q^* (right), or of a = dq with b = q^* (left).
     #[rustfmt::skip]
     let p = match perturbation {
         Perturbation::Right => Matrix3x4::new(
@@ -229,7 +226,18 @@ pub fn quaternion_tangent_covariance<T: RealField + Copy>(
              z,  w, -x, -y,
             -y,  x,  w, -z,
         ),
-    } * two;
+    };
+    p * two
+}
+
+/// A unit-quaternion covariance `s` (4x4, `[x, y, z, w]` order as SciPy's) projected onto the
+/// tangent space of `q`: `P s P^T` with `P` the [`quaternion_tangent`] map.
+pub fn quaternion_tangent_covariance<T: RealField + Copy>(
+    q: &UnitQuaternion<T>,
+    s: &SMatrix<T, 4, 4>,
+    perturbation: Perturbation,
+) -> Matrix3<T> {
+    let p = quaternion_tangent(q, perturbation);
     p * s * p.transpose()
 }
 

@@ -47,13 +47,13 @@ impl Point {
     }
 
     fn check(&self, what: &str) -> Result<(), JcsError> {
-        if let Point::Midpoint(ns) = self {
-            if ns.is_empty() {
-                return Err(JcsError::Malformed {
-                    what: what.to_string(),
-                    why: "a midpoint of no landmarks".to_string(),
-                });
-            }
+        if let Point::Midpoint(ns) = self
+            && ns.is_empty()
+        {
+            return Err(JcsError::Malformed {
+                what: what.to_string(),
+                why: "a midpoint of no landmarks".to_string(),
+            });
         }
         Ok(())
     }

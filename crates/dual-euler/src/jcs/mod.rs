@@ -206,13 +206,14 @@ impl Joint {
                 });
             }
         }
-        if let Some([lo, hi]) = joint.first_middle {
-            if !(lo < hi) {
-                return Err(JcsError::Malformed {
-                    what: alloc::format!("{what}, first_middle"),
-                    why: alloc::format!("[{lo}, {hi}] is empty"),
-                });
-            }
+        // Not `lo >= hi`: a NaN end is refused too.
+        if let Some([lo, hi]) = joint.first_middle
+            && lo.partial_cmp(&hi) != Some(core::cmp::Ordering::Less)
+        {
+            return Err(JcsError::Malformed {
+                what: alloc::format!("{what}, first_middle"),
+                why: alloc::format!("[{lo}, {hi}] is empty"),
+            });
         }
         let proximal = descriptions.segment(&joint.proximal)?.clone();
         let distal = descriptions.segment(&joint.distal)?.clone();
