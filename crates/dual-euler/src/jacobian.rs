@@ -82,13 +82,11 @@ impl<T: RealField + Copy> Jacobian<T> {
     /// The first-order covariance of the variables, `J S J^T`, for a covariance `s` of the
     /// perturbation (its leading `size x size` block is used, the rest of the answer zero).
     pub fn propagate(&self, s: &Matrix6<T>) -> Matrix6<T> {
+        // Fixed-size products (no allocation): the block past `size` of `s` masked, and `J`'s
+        // is zero already.
         let n = self.size;
-        let mut out = Matrix6::zeros();
-        let j = self.matrix.view((0, 0), (n, n));
-        let s = s.view((0, 0), (n, n));
-        out.view_mut((0, 0), (n, n))
-            .copy_from(&(j * s * j.transpose()));
-        out
+        let s = Matrix6::from_fn(|r, c| if r < n && c < n { s[(r, c)] } else { T::zero() });
+        self.matrix * s * self.matrix.transpose()
     }
 }
 
