@@ -182,3 +182,72 @@ fn decompose_reads_a_problem_file_and_refuses_an_unknown_one() {
     assert!(text.contains("--matrix"), "{text}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_batch_protocol_answers_jacobians_and_covariances() {
+    use dual_euler::rates::{AngleRates, angle_rates};
+    use nalgebra::{Unit, Vector3};
+    let conv = dual_euler::Convention::parse("ZYX").unwrap();
+    let r = conv.compose([0.4, -0.3, 1.1]);
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|i| (0..3).map(|j| r.matrix()[(i, j)]).collect())
+        .collect();
+    let s = [[4e-6, 1e-6, 0.0], [1e-6, 2e-6, 0.0], [0.0, 0.0, 1e-6]];
+    let line = json!({"op": "euler", "convention": "ZYX", "rotation": rows, "covariance": s});
+    let out = bin()
+        .arg("batch")
+        .write_stdin(line.to_string())
+        .assert()
+        .success();
+    let a: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(a["kind"], "regular", "{a}");
+    let axes = [Vector3::z_axis(), Vector3::y_axis(), Vector3::x_axis()];
+    for sol in a["solutions"].as_array().unwrap() {
+        let angles: [f64; 3] = [0, 1, 2].map(|i| sol["angles"][i].as_f64().unwrap());
+        let j: Vec<Vec<f64>> = serde_json::from_value(sol["jacobian"].clone()).unwrap();
+        // The right Jacobian applied to a body angular velocity is the angle rates (the
+        // library's rates, solved independently by least squares).
+        for w in [Vector3::x(), Vector3::new(0.3, -1.0, 0.5)] {
+            let AngleRates::Regular(want) = angle_rates(
+                &axes.map(|a: Unit<Vector3<f64>>| a),
+                dual_euler::Frame::Intrinsic,
+                angles,
+                &w,
+                true,
+                1e-8,
+            ) else {
+                panic!("regular")
+            };
+            for i in 0..3 {
+                let got: f64 = (0..3).map(|c| j[i][c] * w[c]).sum();
+                assert!((got - want[i]).abs() < 1e-12, "{got} vs {want:?}");
+            }
+        }
+        // The covariance is J S J^T.
+        let c: Vec<Vec<f64>> = serde_json::from_value(sol["covariance"].clone()).unwrap();
+        for p in 0..3 {
+            for q in 0..3 {
+                let want: f64 = (0..3)
+                    .flat_map(|u| (0..3).map(move |v| (u, v)))
+                    .map(|(u, v)| j[p][u] * s[u][v] * j[q][v])
+                    .sum();
+                assert!((c[p][q] - want).abs() < 1e-18, "{p}{q}");
+            }
+        }
+        assert_eq!(sol["adequate"], true);
+        // W = [z, R_z y, R_z R_y x]: z and R_z y orthonormal, the third at angle b from the
+        // plane they span, so its smallest singular value is sqrt(1 - |sin b|).
+        let want = (1.0 - angles[1].sin().abs()).sqrt();
+        assert!((sol["conditioning"].as_f64().unwrap() - want).abs() < 1e-9, "{sol}");
+    }
+    // A wrong size is refused in-band.
+    let bad = json!({"op": "euler", "convention": "ZYX", "rotation": rows, "covariance": [[1.0]]});
+    let out = bin()
+        .arg("batch")
+        .write_stdin(bad.to_string())
+        .assert()
+        .success();
+    let a: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(a["status"], "error");
+    assert!(a["error"].as_str().unwrap().contains("3x3"), "{a}");
+}

@@ -25,6 +25,46 @@ pub struct Solution {
     /// The slides (`d_i` for ik3c), absent for rotations.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub slides: Option<[f64; 3]>,
+    /// Its Jacobian (and the propagated covariance), when the request asked
+    /// (`"covariance"`, `"jacobian": true`).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<Uncertainty>,
+}
+
+/// The Jacobian of one solution with respect to a perturbation of the input
+/// (`dual_euler::jacobian`): rows the solution's variables (three angles, then three slides),
+/// columns the tangent's (`omega`, then `v`); the propagated covariance `J S J^T`; the
+/// conditioning (the smallest singular value of the axes at the solution); whether first order
+/// is adequate. Angle rows (and the covariance's angle rows and columns) follow the answer's
+/// unit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Uncertainty {
+    /// `k x m`, row-major rows.
+    pub jacobian: Vec<Vec<f64>>,
+    /// `k x k`, when a covariance was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub covariance: Option<Vec<Vec<f64>>>,
+    /// The conditioning.
+    pub conditioning: f64,
+    /// Whether first order is adequate, when a covariance was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adequate: Option<bool>,
+}
+
+impl Units for Uncertainty {
+    fn degrees(&mut self) {
+        let k = 180.0 / core::f64::consts::PI;
+        for row in self.jacobian.iter_mut().take(3) {
+            row.iter_mut().for_each(|x| *x *= k);
+        }
+        if let Some(c) = &mut self.covariance {
+            for (r, row) in c.iter_mut().enumerate() {
+                for (col, x) in row.iter_mut().enumerate() {
+                    *x *= if r < 3 { k } else { 1.0 } * if col < 3 { k } else { 1.0 };
+                }
+            }
+        }
+    }
 }
 
 impl Solution {
@@ -33,6 +73,7 @@ impl Solution {
         Self {
             angles: set.map(|x| Angle(x.angle)),
             slides: motion.then(|| set.map(|x| x.slide)),
+            uncertainty: None,
         }
     }
 
@@ -40,6 +81,7 @@ impl Solution {
         Self {
             angles: j.angles.map(Angle),
             slides: Some(j.slides),
+            uncertainty: None,
         }
     }
 }
@@ -316,6 +358,9 @@ impl<T: Units> Units for Option<T> {
 impl Units for Solution {
     fn degrees(&mut self) {
         self.angles.degrees();
+        if let Some(u) = &mut self.uncertainty {
+            u.degrees();
+        }
     }
 }
 

@@ -27,9 +27,10 @@ pub use answers::{
 pub use requests::{Action, Op, Request, ops_help};
 
 use dual_euler::Tolerances;
+use dual_euler::jacobian::{Perturbation, first_order_adequate};
 use dual_euler::problem::{self, Description, Input, InputKind, Solver, angles_set};
 use dual_euler::screw::{Screw, check_rigid};
-use nalgebra::UnitQuaternion;
+use nalgebra::{Matrix6, UnitQuaternion};
 use requests::{
     Inputs, RotationIn, field, flag, get, parse, rigid_in, rotation_error, rotation_in, vector,
 };
@@ -80,12 +81,99 @@ fn decompose_rotation(
         .map_err(|e| e.to_string())
 }
 
+/// What a request asks of the solutions' uncertainty: the perturbation's side and the input's
+/// covariance (`k x k`), or only the Jacobians.
+struct Asked {
+    side: Perturbation,
+    covariance: Option<Matrix6<f64>>,
+}
+
+/// The request's `covariance`, `perturbation` and `jacobian` fields; `None` when it asks for
+/// none of them.
+fn asked(inputs: &Inputs, k: usize) -> Result<Option<Asked>, String> {
+    let side = match inputs.get("perturbation") {
+        None => Perturbation::Right,
+        Some(Value::String(s)) if s == "right" => Perturbation::Right,
+        Some(Value::String(s)) if s == "left" => Perturbation::Left,
+        Some(v) => {
+            return Err(format!(
+                "field `perturbation` must be \"right\" or \"left\", got {v}"
+            ));
+        }
+    };
+    let covariance = match inputs.get("covariance") {
+        None => None,
+        Some(v) => {
+            let rows = v
+                .as_array()
+                .filter(|r| r.len() == k)
+                .ok_or_else(|| format!("field `covariance` must be {k}x{k} (rows of numbers)"))?;
+            let mut s = Matrix6::zeros();
+            for (r, row) in rows.iter().enumerate() {
+                let row = row.as_array().filter(|x| x.len() == k).ok_or_else(|| {
+                    format!("field `covariance` must be {k}x{k} (rows of numbers)")
+                })?;
+                for (c, x) in row.iter().enumerate() {
+                    s[(r, c)] = x.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                        format!("field `covariance`: entry [{r}][{c}] is not a finite number")
+                    })?;
+                }
+            }
+            Some(s)
+        }
+    };
+    let jacobian = flag(inputs.get("jacobian"), "jacobian")?;
+    let any = covariance.is_some() || jacobian || inputs.get("perturbation").is_some();
+    Ok(any.then_some(Asked { side, covariance }))
+}
+
+/// Each exact solution's [`Uncertainty`] (its Jacobian at the input, in the solution's own
+/// variables).
+fn with_uncertainty(mut b: Body, solver: &Solver<f64>, input: &Input<f64>, asked: &Asked) -> Body {
+    if let Body::Exact { solutions, .. } = &mut b {
+        for s in solutions.iter_mut() {
+            let slides = s.slides.unwrap_or([0.0; 3]);
+            let set = core::array::from_fn(|i| Screw::new(s.angles[i].0, slides[i]));
+            let j = solver.jacobian(input, &set, asked.side);
+            let n = j.size;
+            let rows = |m: &Matrix6<f64>| {
+                (0..n)
+                    .map(|r| (0..n).map(|c| m[(r, c)]).collect())
+                    .collect()
+            };
+            s.uncertainty = Some(answers::Uncertainty {
+                jacobian: rows(&j.matrix),
+                covariance: asked.covariance.as_ref().map(|c| rows(&j.propagate(c))),
+                conditioning: j.conditioning,
+                adequate: asked
+                    .covariance
+                    .as_ref()
+                    .map(|c| first_order_adequate(c, j.conditioning)),
+            });
+        }
+    }
+    b
+}
+
 /// Decomposes the op's input with its problem.
 fn decompose(op: &Op, solver: &Solver<f64>, inputs: &Inputs) -> Result<Solved, String> {
-    let (answer, normalized) = match solver.input() {
+    let k = match solver.input() {
+        InputKind::Rotation => 3,
+        InputKind::Motion => 6,
+    };
+    let asked = asked(inputs, k)?;
+    let (answer, input, normalized) = match solver.input() {
         InputKind::Rotation => {
             let (input, normalized) = rotation_in(inputs)?;
-            (decompose_rotation(solver, input)?, normalized)
+            let r = match &input {
+                RotationIn::Matrix(m) => *m,
+                RotationIn::Quaternion(q) => *UnitQuaternion::new_normalize(*q)
+                    .to_rotation_matrix()
+                    .matrix(),
+            };
+            let answer = decompose_rotation(solver, input)?;
+            let r = nalgebra::Rotation3::from_matrix_unchecked(r);
+            (answer, Input::Rotation(r), normalized)
         }
         InputKind::Motion => {
             let name = op.inputs().first().map_or("transform", |(n, _)| *n);
@@ -94,12 +182,16 @@ fn decompose(op: &Op, solver: &Solver<f64>, inputs: &Inputs) -> Result<Solved, S
             let answer = solver
                 .decompose(&Input::Motion(rigid))
                 .map_err(|e| e.to_string())?;
-            (answer, normalized)
+            (answer, Input::Motion(rigid), normalized)
         }
     };
+    let mut b = body(&answer, solver.input());
+    if let Some(a) = &asked {
+        b = with_uncertainty(b, solver, &input, a);
+    }
     Ok(Solved {
         normalized,
-        ..in_solver_unit(body(&answer, solver.input()), solver)
+        ..in_solver_unit(b, solver)
     })
 }
 

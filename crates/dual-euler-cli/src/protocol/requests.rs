@@ -108,12 +108,43 @@ const LINES: (&str, &str) = (
     "lines",
     "three objects {\"direction\": [3], \"point\": [3]}",
 );
-const ROTATION_INPUT: &[(&str, &str)] = &[ROTATION, QUATERNION, SCALAR_FIRST, NORMALIZE];
+const COVARIANCE: (&str, &str) = (
+    "covariance",
+    "k x k, radians: the input's covariance in the tangent space (3x3 for a rotation, 6x6 \
+     [omega, v] for a rigid motion); each solution then has `jacobian`, `covariance` (J S J^T), \
+     `conditioning` and `adequate` (dual_euler::jacobian)",
+);
+const PERTURBATION: (&str, &str) = (
+    "perturbation",
+    "\"right\" (default: R Exp(d), body frame) or \"left\" (Exp(d) R, space frame)",
+);
+const JACOBIAN: (&str, &str) = (
+    "jacobian",
+    "bool, default false: each solution's `jacobian` and `conditioning`, without a covariance",
+);
+const ROTATION_INPUT: &[(&str, &str)] = &[
+    ROTATION,
+    QUATERNION,
+    SCALAR_FIRST,
+    NORMALIZE,
+    COVARIANCE,
+    PERTURBATION,
+    JACOBIAN,
+];
 const TRANSFORM_INPUT: &[(&str, &str)] = &[
     ("transform", "4x4 rigid motion, row-major"),
     NORMALIZE_BLOCK,
+    COVARIANCE,
+    PERTURBATION,
+    JACOBIAN,
 ];
-const POSE_INPUT: &[(&str, &str)] = &[("pose", "4x4 rigid motion, row-major"), NORMALIZE_BLOCK];
+const POSE_INPUT: &[(&str, &str)] = &[
+    ("pose", "4x4 rigid motion, row-major"),
+    NORMALIZE_BLOCK,
+    COVARIANCE,
+    PERTURBATION,
+    JACOBIAN,
+];
 
 /// What an op does with its problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
