@@ -112,3 +112,34 @@ def test_refusals_name_the_argument():
         de.decompose(r, ZYX, covariance=np.eye(3), perturbation="body")
     with pytest.raises(ValueError, match="does not broadcast"):
         de.decompose(Rotation.random(3), ZYX, covariance=np.stack([np.eye(3)] * 2))
+
+
+def test_the_specialized_functions_carry_the_registry_uncertainty_only_when_asked():
+    import pickle
+
+    r = Rotation.from_euler("ZYX", RNG.uniform(-1, 1, (20, 3)))
+    s = _spd(3, 1e-3)
+    plain = de.euler_decomposition(r, "ZYX")
+    assert len(plain) == 5  # unpacking the usual call is unchanged
+    e = de.euler_decomposition(r, "ZYX", True, covariance=s)
+    assert type(e).__name__ == "EulerResultWithUncertainty" and len(e) == 9
+    g = de.decompose(r, ZYX, True, covariance=s)
+    assert np.allclose(e.covariance, g.covariance) and np.allclose(e.angles, g.angles)
+    assert pickle.loads(pickle.dumps(e)).covariance.shape == (20, 2, 3, 3)
+    # The yaw's standard deviation, as the issue writes it.
+    assert e.covariance[..., 0, 0, 0].shape == (20,)
+    d = de.davenport_angles(r, [[0, 0, 1], [0, 1, 0], [1, 0, 0]], "intrinsic", covariance=s)
+    assert np.allclose(d.covariance, de.euler_decomposition(r, "ZYX", covariance=s).covariance)
+    lines = [([0, 0, 1], [0, 0, 0]), ([1, 0, 0], [0, 1, 0]), ([0, 1, 1], [1, 0, 0])]
+    t = de.from_screw_angles([0.1, 0.2, 0.3], [1, 2, 3], lines)
+    sc = de.screw_angles(t, lines, jacobian=True)
+    assert sc.jacobian.shape == (2, 6, 6) and sc.covariance is None
+    z = de.dual_zxz_angles(t, covariance=np.eye(6) * 1e-8)
+    assert z.covariance.shape == (2, 6, 6) and z.adequate.all()
+    robot = de.ThreeC([[-30, 35], [70, 0], [0, 30]], degrees=True)
+    pose = robot.forward([45, 100, 10], [1, 2, 3], degrees=True)
+    ik = robot.inverse(pose, degrees=True, covariance=np.eye(6) * 1e-8)
+    assert ik.status == "regular" and ik.covariance.shape == (2, 6, 6)
+    # Through the generic function the same robot gives the same Jacobians.
+    g = de.decompose(pose, {"problem": "ik3c", "robot": robot}, True, jacobian=True)
+    assert np.allclose(g.jacobian, ik.jacobian)

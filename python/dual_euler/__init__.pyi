@@ -148,6 +148,9 @@ def euler_decomposition(
     quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
+    covariance: npt.ArrayLike | None = ...,
+    perturbation: Literal["right", "left"] = ...,
+    jacobian: bool = ...,
 ) -> EulerResult: ...
 def from_euler_angles(
     seq: str,
@@ -171,6 +174,9 @@ def davenport_angles(
     quaternions: bool | None = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
+    covariance: npt.ArrayLike | None = ...,
+    perturbation: Literal["right", "left"] = ...,
+    jacobian: bool = ...,
 ) -> DavenportResult: ...
 def from_davenport_angles(
     axes: npt.ArrayLike,
@@ -185,7 +191,15 @@ def from_davenport_angles(
     errors: _Errors = ...,
 ) -> Any: ...
 def dual_zxz_angles(
-    transforms: npt.ArrayLike, *, degrees: bool = ..., workers: int = ..., errors: _Errors = ..., tolerances: Tolerances | None = ...
+    transforms: npt.ArrayLike,
+    *,
+    degrees: bool = ...,
+    workers: int = ...,
+    errors: _Errors = ...,
+    tolerances: Tolerances | None = ...,
+    covariance: npt.ArrayLike | None = ...,
+    perturbation: Literal["right", "left"] = ...,
+    jacobian: bool = ...,
 ) -> DualZxzResult: ...
 def from_dual_zxz_angles(
     angles: npt.ArrayLike,
@@ -203,6 +217,9 @@ def screw_angles(
     workers: int = ...,
     errors: _Errors = ...,
     tolerances: Tolerances | None = ...,
+    covariance: npt.ArrayLike | None = ...,
+    perturbation: Literal["right", "left"] = ...,
+    jacobian: bool = ...,
 ) -> ScrewResult: ...
 def from_screw_angles(
     angles: npt.ArrayLike,
@@ -406,6 +423,9 @@ class ThreeC:
         degrees: bool = ...,
         workers: int = ...,
         errors: _Errors = ...,
+        covariance: npt.ArrayLike | None = ...,
+        perturbation: Literal["right", "left"] = ...,
+        jacobian: bool = ...,
     ) -> InverseResult: ...
     def nearest_in_pose(
         self,

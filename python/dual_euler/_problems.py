@@ -36,7 +36,14 @@ from ._args import (
     _workers,
 )
 from ._records import _JACOBIAN, _PROBLEM, _PROBLEM_FOLLOW, _field, _width
-from ._results import FollowScrewResult, _flag, _scalar, _status
+from ._results import (
+    _UNCERTAINTY_FIELDS,
+    _WITH_UNCERTAINTY,
+    FollowScrewResult,
+    _flag,
+    _scalar,
+    _status,
+)
 
 #: The registry's problems, in the library's order (``problem::Description::NAMES``).
 PROBLEMS: tuple[str, ...] = tuple(_native.PROBLEMS)
@@ -165,22 +172,47 @@ def _run_decompose(text: str, a: dict, native: Any = None) -> ProblemResult:
     result = _problem_result(rec, codes, lead, workers)
     if a["covariance"] is None and not a["jacobian"]:
         return result
-    return result._replace(**_jacobians(text, flat, sf, lead, kind, a, workers, tol, degrees))
+    return result._replace(**_jacobians(
+        text, flat, sf, lead, kind, a["inputs"], a["covariance"], a["perturbation"], workers,
+        tol, degrees,
+    ))
 
 
 _PERTURBATIONS = ("right", "left")
 
 
-def _jacobians(text, flat, sf, lead, kind, a, workers, tol, degrees) -> dict:
-    """The Jacobian fields of a :class:`ProblemResult` (``_native.jacobians``)."""
-    perturbation = a["perturbation"]
+def _uncertainty(
+    result: Any, description: dict, inputs: Any, flat: np.ndarray, sf: bool, lead: tuple,
+    covariance: Any, perturbation: Any, jacobian: Any, workers: int, tolerances: Any,
+    degrees: Any,
+) -> Any:
+    """``result`` with its uncertainty fields when ``covariance`` or ``jacobian`` asks (the
+    specialized functions' results: their sets are the registry problem's, in its order)."""
+    if covariance is None and not jacobian:
+        return result
+    text = _description_json(description)
+    _, kind = _native.problem_input(text)
+    fields = dict.fromkeys(_UNCERTAINTY_FIELDS)
+    fields.update(_jacobians(
+        text, flat, sf, lead, kind, inputs, covariance, perturbation, workers, _tol(tolerances),
+        _degrees(degrees),
+    ))
+    return _WITH_UNCERTAINTY[type(result)](*result, **fields)
+
+
+def _jacobians(
+    text: str, flat: np.ndarray, sf: bool, lead: tuple, kind: str, inputs: Any, cov: Any,
+    perturbation: Any, workers: int, tol: Any, degrees: bool,
+) -> dict:
+    """The uncertainty fields of a result (``jacobian``, ``conditioning``, and with ``cov``
+    ``covariance`` and ``adequate``), from the registry's ``_native.jacobians`` for the problem
+    ``text`` (a description's JSON): every result type that carries them reads them here."""
     if perturbation not in _PERTURBATIONS:
         raise ValueError(f'perturbation: expected "right" or "left", got {perturbation!r}')
     # A SciPy Rotation arrives as quaternions; its covariance is the tangent's (3, 3).
-    entries = flat.shape[1] == 4 and not hasattr(a["inputs"], "as_quat")
+    entries = flat.shape[1] == 4 and not hasattr(inputs, "as_quat")
     m = {9: 3, 4: 4 if entries else 3, 16: 6}[flat.shape[1]]
     k = 3 if kind == "rotation" else 6
-    cov = a["covariance"]
     if cov is not None:
         cov = _float_array(cov, "covariance")
         if cov.shape[-2:] != (m, m):

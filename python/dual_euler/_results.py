@@ -311,3 +311,36 @@ def _twist(rec: np.ndarray, lead: tuple[int, ...]) -> tuple[np.ndarray, np.ndarr
         _field(rec, _TWIST, "omega").reshape(lead + (3,)),
         _field(rec, _TWIST, "velocity").reshape(lead + (3,)),
     )
+
+
+#: The fields a result gains when its call asks for its uncertainty (``covariance=`` or
+#: ``jacobian=True``): each solution slot's Jacobian ``(..., 2, k, m)``, ``J S J^T``
+#: ``(..., 2, k, k)``, the conditioning ``(..., 2)`` and whether first order is adequate.
+_UNCERTAINTY_FIELDS = ("jacobian", "covariance", "conditioning", "adequate")
+
+
+def _with_uncertainty_type(base: type) -> type:
+    """``base`` with the uncertainty fields after its own: returned only when asked, so that
+    unpacking a result of the usual call keeps its length."""
+    name = base.__name__ + "WithUncertainty"
+    cls = NamedTuple(name, [(f, Any) for f in base._fields + _UNCERTAINTY_FIELDS])
+    cls.__module__ = __name__
+    cls.__doc__ = (
+        f"A :class:`{base.__name__}` with its uncertainty: ``jacobian``, ``covariance``, "
+        "``conditioning`` and ``adequate`` (see ``ProblemResult``)."
+    )
+    return cls
+
+
+EulerResultWithUncertainty = _with_uncertainty_type(EulerResult)
+DavenportResultWithUncertainty = _with_uncertainty_type(DavenportResult)
+DualZxzResultWithUncertainty = _with_uncertainty_type(DualZxzResult)
+ScrewResultWithUncertainty = _with_uncertainty_type(ScrewResult)
+InverseResultWithUncertainty = _with_uncertainty_type(InverseResult)
+_WITH_UNCERTAINTY = {
+    EulerResult: EulerResultWithUncertainty,
+    DavenportResult: DavenportResultWithUncertainty,
+    DualZxzResult: DualZxzResultWithUncertainty,
+    ScrewResult: ScrewResultWithUncertainty,
+    InverseResult: InverseResultWithUncertainty,
+}

@@ -20,6 +20,7 @@ from ._results import (
     _screw_result,
     _status,
 )
+from ._problems import _uncertainty
 from ._args import (
     _call,
     _data,
@@ -34,7 +35,15 @@ from ._args import (
 
 
 def dual_zxz_angles(
-    transforms: Any, *, degrees: bool = False, workers: int = 1, errors: str = "nan", tolerances: Any = None
+    transforms: Any,
+    *,
+    degrees: bool = False,
+    workers: int = 1,
+    errors: str = "nan",
+    tolerances: Any = None,
+    covariance: Any = None,
+    perturbation: str = "right",
+    jacobian: bool = False,
 ) -> DualZxzResult:
     """Dual ZXZ Euler angles ``T = Z(b, sb) X(g, sg) Z(d, sd)`` of rigid motions
     ``(..., 4, 4)`` (see :class:`DualZxzResult`).
@@ -54,7 +63,7 @@ def dual_zxz_angles(
     def f(name: str) -> np.ndarray:
         return _field(rec, _DUAL_ZXZ, name)
 
-    return DualZxzResult(
+    result = DualZxzResult(
         f("angles").reshape(lead + (2, 3)),
         f("slides").reshape(lead + (2, 3)),
         _status(codes, lead, workers=_workers(workers)),
@@ -62,6 +71,10 @@ def dual_zxz_angles(
         _scalar(f("lock_angle"), lead),
         _scalar(f("lock_slide"), lead),
         _flag(f("coaxial"), lead),
+    )
+    return _uncertainty(
+        result, {"problem": "dual_zxz"}, transforms, flat, False, lead, covariance, perturbation,
+        jacobian, _workers(workers), tolerances, degrees,
     )
 
 
@@ -96,6 +109,9 @@ def screw_angles(
     workers: int = 1,
     errors: str = "nan",
     tolerances: Any = None,
+    covariance: Any = None,
+    perturbation: str = "right",
+    jacobian: bool = False,
 ) -> ScrewResult:
     """Generalized dual Euler angles: three screws about three lines.
 
@@ -121,7 +137,13 @@ def screw_angles(
         _native.screw_angles, "transforms", lead, errors,
         flat, d, p, _degrees(degrees), _workers(workers), _tol(tolerances)
     )
-    return ScrewResult(*_screw_result(rec, codes, lead, _workers(workers)))
+    result = ScrewResult(*_screw_result(rec, codes, lead, _workers(workers)))
+    description = {"problem": "screw", "lines": [
+        {"direction": d[i].tolist(), "point": p[i].tolist()} for i in range(3)]}
+    return _uncertainty(
+        result, description, transforms, flat, False, lead, covariance, perturbation, jacobian,
+        _workers(workers), tolerances, degrees,
+    )
 
 
 def from_screw_angles(

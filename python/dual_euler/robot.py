@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from . import _native
+from ._problems import _uncertainty
 from ._records import _FOLLOW_ROBOT, _INVERSE, _field, _width
 from ._results import (
     FollowScrewResult,
@@ -219,7 +220,15 @@ class ThreeC:
         return rec.reshape(lead + (4, 4))
 
     def inverse(
-        self, poses: Any, *, degrees: bool = False, workers: int = 1, errors: str = "nan"
+        self,
+        poses: Any,
+        *,
+        degrees: bool = False,
+        workers: int = 1,
+        errors: str = "nan",
+        covariance: Any = None,
+        perturbation: str = "right",
+        jacobian: bool = False,
     ) -> InverseResult:
         """Every inverse-kinematics solution of poses ``(..., 4, 4)``: joint angles
         ``theta_i`` (in the joint ranges) and slides ``d_i``, ``(..., 2, 3)`` each, with the
@@ -245,10 +254,17 @@ class ThreeC:
         reasons = np.full((len(codes), 2), None, dtype=object)
         for index, slot, message in dropped:
             reasons[index, slot] = message
-        return InverseResult(
+        result = InverseResult(
             *_screw_result(rec, codes, lead, _workers(workers), _INVERSE),
             (_field(rec, _INVERSE, "accepted") == 1.0).reshape(lead + (2,)),
             reasons.reshape(lead + (2,)),
+        )
+        # The Jacobians of the joint values (the robot's unit: degrees rows when it is in
+        # degrees and degrees=True) through the registry's ik3c problem.
+        description = {"problem": "ik3c", "robot": self.description()}
+        return _uncertainty(
+            result, description, poses, flat, False, lead, covariance, perturbation, jacobian,
+            _workers(workers), self.tolerances, degrees,
         )
 
     def nearest_in_pose(

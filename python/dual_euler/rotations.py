@@ -16,6 +16,7 @@ from ._results import (
     _scalar,
     _status,
 )
+from ._problems import _uncertainty
 from ._args import (
     _as_rotation,
     _call,
@@ -92,10 +93,18 @@ def euler_decomposition(
     quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
+    covariance: Any = None,
+    perturbation: str = "right",
+    jacobian: bool = False,
 ) -> EulerResult:
     """Euler angles with the kind of each answer: both sets, the status (``"regular"``,
     ``"gimbal_lock"``, ``"invalid"``), the residual, the lock's combination and value (see
-    :class:`EulerResult`). Arguments as in :func:`euler_angles`.
+    :class:`EulerResult`). Arguments as in :func:`euler_angles`. With ``covariance`` (the
+    rotations' ``(..., 3, 3)`` in the tangent space, or ``(..., 4, 4)`` of quaternion inputs'
+    entries; radians; ``perturbation="right"``: ``R Exp(d)``, or ``"left"``) the result also has
+    each set's ``jacobian``, ``covariance`` (``J S J^T``, in degrees with ``degrees=True``),
+    ``conditioning`` and ``adequate`` (``jacobian=True``: without a covariance); the yaw's
+    standard deviation of ``"ZYX"`` is ``res.covariance[..., 0, 0, 0] ** 0.5``.
 
     >>> import numpy as np, dual_euler
     >>> r = dual_euler.from_euler_angles("ZXZ", [[30, 0, 20], [10, 20, 30]], degrees=True)
@@ -112,12 +121,16 @@ def euler_decomposition(
         flat, sf, _seq(seq, "euler_decomposition(rotations, seq, degrees)"), _width(_ANGLE),
         _degrees(degrees), n, _tol(tolerances)
     )
-    return EulerResult(
+    result = EulerResult(
         _span(rec, _ANGLE, "primary", "alternate").reshape(lead + (2, 3)),
         _status(codes, lead, workers=n),
         _scalar(_field(rec, _ANGLE, "residual"), lead),
         _combination(_field(rec, _ANGLE, "lock_combination"), codes, lead),
         _scalar(_field(rec, _ANGLE, "lock_value"), lead),
+    )
+    return _uncertainty(
+        result, {"problem": "euler", "convention": seq}, rotations, flat, sf, lead, covariance,
+        perturbation, jacobian, n, tolerances, degrees,
     )
 
 
@@ -184,6 +197,9 @@ def davenport_angles(
     quaternions: Any = None,
     errors: str = "nan",
     tolerances: Any = None,
+    covariance: Any = None,
+    perturbation: str = "right",
+    jacobian: bool = False,
 ) -> DavenportResult:
     """Generalized Euler angles about three arbitrary axes, both solution sets.
 
@@ -218,12 +234,17 @@ def davenport_angles(
         _native.davenport, "rotations", lead, errors,
         flat, sf, ax, extrinsic, _degrees(degrees), n, _tol(tolerances)
     )
-    return DavenportResult(
+    result = DavenportResult(
         sets.reshape(lead + (2, 3)),
         _status(codes, lead, workers=n),
         _scalar(residual, lead),
         _lock_combination(lock_index, lock_code, codes.shape, lead),
         _scalar(value, lead),
+    )
+    description = {"problem": "davenport", "axes": ax.tolist(), "extrinsic": extrinsic}
+    return _uncertainty(
+        result, description, rotations, flat, sf, lead, covariance, perturbation, jacobian, n,
+        tolerances, degrees,
     )
 
 
