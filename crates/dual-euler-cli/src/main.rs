@@ -57,6 +57,13 @@ enum Command {
     /// message on standard error) and the run goes on. With --robot, angles (output, --start,
     /// --plot) are in the robot file's unit.
     Series(cmd::series::Args),
+    /// Joint angles from a C3D trial (ISB joint coordinate systems): angles, translations and
+    /// each frame's status as CSV, and optionally a plot.
+    ///
+    /// CSV columns: `frame`, `time` (seconds), then for each joint and side
+    /// `{side}_{joint}_{angle}` (degrees) for its three angles, `{side}_{joint}_e1`, `_e2`,
+    /// `_e3` (the translations, in the capture's length unit) and `{side}_{joint}_status`.
+    Joints(cmd::joints::Args),
     /// Draw a 3C robot in every inverse-kinematics configuration of a pose (or in one
     /// configuration) side by side, as SVG.
     Render(cmd::render::Args),
@@ -88,6 +95,7 @@ fn main() -> ExitCode {
         Command::Fk3c(a) => cmd::fk3c::run(a),
         Command::Batch(a) => cmd::batch::run(a),
         Command::Series(a) => cmd::series::run(a),
+        Command::Joints(a) => cmd::joints::run(a),
         Command::Render(a) => cmd::render::run(a),
         Command::Completions(a) => quiet_pipe(cmd::completions::run(a.shell, Cli::command())),
         Command::Man(a) => quiet_pipe(cmd::man::run(Cli::command(), a.dir.as_deref())),

@@ -248,3 +248,127 @@ pub fn series_svg(rows: &[Row], path: &Path, degrees: bool) -> Result<(), String
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// A curve of a [`Panel`]: its name and its pieces (each drawn as one line; a gap between
+/// pieces is a missing frame or a new gait cycle).
+pub struct Curve {
+    /// The legend's name.
+    pub name: String,
+    /// The pieces, each `(x, y)` points in order.
+    pub pieces: Vec<Vec<(f64, f64)>>,
+}
+
+/// One panel of [`panels_svg`]: a title, the y unit and up to three curves.
+pub struct Panel {
+    /// The caption.
+    pub title: String,
+    /// The y axis's description.
+    pub unit: String,
+    /// The curves.
+    pub curves: Vec<Curve>,
+}
+
+/// A piece thinned as [`series_svg`]'s curves are: per column of `[x0, x1]` the first,
+/// smallest, largest and last point.
+fn thin_piece(piece: &[(f64, f64)], x0: f64, x1: f64) -> Vec<(f64, f64)> {
+    let span = x1 - x0;
+    let col = |x: f64| {
+        if span > 0.0 {
+            (((x - x0) / span * COLUMNS as f64) as usize).min(COLUMNS - 1)
+        } else {
+            0
+        }
+    };
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut start = 0;
+    while start < piece.len() {
+        let c = col(piece[start].0);
+        let mut end = start;
+        while end < piece.len() && col(piece[end].0) == c {
+            end += 1;
+        }
+        let run = &piece[start..end];
+        let lo = (0..run.len()).min_by(|&a, &b| run[a].1.total_cmp(&run[b].1));
+        let hi = (0..run.len()).max_by(|&a, &b| run[a].1.total_cmp(&run[b].1));
+        let mut idx = vec![0, lo.unwrap_or(0), hi.unwrap_or(0), run.len() - 1];
+        idx.sort_unstable();
+        idx.dedup();
+        out.extend(idx.into_iter().map(|i| run[i]));
+        start = end;
+    }
+    out
+}
+
+/// Draws panels (a grid of `rows` x `cols`, filled row by row) of curves against a common x
+/// axis `x_desc` spanning `x_range`, into an SVG file: `dual-euler joints --plot`.
+pub fn panels_svg(
+    path: &Path,
+    panels: &[Panel],
+    cols: usize,
+    x_desc: &str,
+    x_range: (f64, f64),
+) -> Result<(), String> {
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let size = (480 * cols as u32, 320 * rows as u32);
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    let err = |e: DrawingAreaErrorKind<_>| format!("plot {}: {e:?}", path.display());
+    root.fill(&WHITE).map_err(err)?;
+    let (x0, x1) = if x_range.1 > x_range.0 {
+        x_range
+    } else {
+        (x_range.0 - 0.5, x_range.0 + 0.5)
+    };
+    let areas = root.split_evenly((rows, cols));
+    for (panel, area) in panels.iter().zip(&areas) {
+        let perr = |e: DrawingAreaErrorKind<_>| format!("plot {}: {e:?}", path.display());
+        let curves: Vec<Vec<Vec<(f64, f64)>>> = panel
+            .curves
+            .iter()
+            .map(|c| c.pieces.iter().map(|p| thin_piece(p, x0, x1)).collect())
+            .collect();
+        let (lo, hi) = range(curves.iter().flatten().flatten().map(|p| p.1));
+        let pad = (x1 - x0) * 0.02;
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(32)
+            .y_label_area_size(56)
+            .build_cartesian_2d((x0 - pad)..(x1 + pad), lo..hi)
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(panel.unit.as_str())
+            .x_label_formatter(&|x: &f64| label(*x))
+            .y_label_formatter(&|y: &f64| label(*y))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(perr)?;
+        for (k, (curve, pieces)) in panel.curves.iter().zip(&curves).enumerate() {
+            let color = COLORS[k % COLORS.len()];
+            for (n, piece) in pieces.iter().enumerate() {
+                let s = chart
+                    .draw_series(LineSeries::new(
+                        piece.iter().copied(),
+                        color.stroke_width(2),
+                    ))
+                    .map_err(perr)?;
+                if n == 0 {
+                    s.label(curve.name.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                    });
+                }
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(perr)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

@@ -68,6 +68,22 @@ pub enum MocapError {
         /// The capture's labels.
         have: String,
     },
+    /// A description file cannot be parsed.
+    #[error("{}: not a description file ({why})", path.display())]
+    DescriptionFile {
+        /// The file.
+        path: PathBuf,
+        /// What the parser reported.
+        why: String,
+    },
+    /// An argument is malformed (a side's name, an events file's line).
+    #[error("{what}: {why}")]
+    Argument {
+        /// What it is.
+        what: String,
+        /// What is wrong.
+        why: String,
+    },
     /// A description or joint cannot be used.
     #[error("{0}")]
     Description(#[from] dual_euler::jcs::JcsError),

@@ -15,6 +15,7 @@
 
 pub mod capture;
 pub mod error;
+pub mod gait;
 pub mod markers;
 pub mod synthetic;
 pub mod trial;
@@ -22,7 +23,7 @@ pub mod trial;
 pub use capture::{Capture, Event};
 pub use error::MocapError;
 pub use markers::{Landmarks, MarkerMap};
-pub use trial::{JointSeries, Trial, isb};
+pub use trial::{JointSeries, Trial, descriptions, isb, parse_side};
 
 /// The example marker map (`maps/example.toml`): the labels, completed for the foot.
 pub const EXAMPLE_MAP_TOML: &str = include_str!("../maps/example.toml");

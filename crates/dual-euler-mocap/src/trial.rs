@@ -75,6 +75,38 @@ pub struct Trial {
     pub series: Vec<JointSeries>,
 }
 
+/// The shipped ISB descriptions extended (entries added or replaced) by each of `files` in
+/// order (TOML, the format of [`dual_euler::jcs::ISB_TOML`]).
+pub fn descriptions(files: &[impl AsRef<std::path::Path>]) -> Result<Descriptions, MocapError> {
+    let mut d = isb();
+    for f in files {
+        let path = f.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| MocapError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let more: Descriptions =
+            toml::from_str(&text).map_err(|e| MocapError::DescriptionFile {
+                path: path.to_path_buf(),
+                why: e.to_string(),
+            })?;
+        d.extend(more);
+    }
+    Ok(d)
+}
+
+/// A side from its name: `right` or `left` (any case).
+pub fn parse_side(s: &str) -> Result<Side, MocapError> {
+    match s.trim().to_ascii_lowercase().as_str() {
+        "right" => Ok(Side::Right),
+        "left" => Ok(Side::Left),
+        _ => Err(MocapError::Argument {
+            what: "side".into(),
+            why: format!("{s:?} is not right or left"),
+        }),
+    }
+}
+
 /// The joints `names` of `descriptions`, checked.
 pub fn joints(names: &[&str], descriptions: &Descriptions) -> Result<Vec<Joint>, MocapError> {
     names

@@ -10,6 +10,7 @@ pub mod dual_zxz;
 pub mod euler;
 pub mod fk3c;
 pub mod ik3c;
+pub mod joints;
 pub mod kappa;
 pub mod man;
 pub mod paper;
