@@ -69,6 +69,24 @@ impl Capture {
         Ok(capture)
     }
 
+    /// [`Capture::from_arrays`] from a flat `(frames, markers, 3)` array (C order): what a
+    /// binding passes from NumPy.
+    pub fn from_flat(
+        labels: Vec<String>,
+        rate: f64,
+        unit: &str,
+        flat: &[f64],
+    ) -> Result<Self, MocapError> {
+        if !flat.len().is_multiple_of(3) {
+            return Err(MocapError::Capture {
+                what: "arrays".into(),
+                why: format!("{} values are not (frames, markers, 3)", flat.len()),
+            });
+        }
+        let points = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        Self::from_arrays(labels, rate, unit, points)
+    }
+
     fn check(&self, what: &str) -> Result<(), MocapError> {
         let bad = |why: String| MocapError::Capture {
             what: what.to_string(),
@@ -218,7 +236,8 @@ impl Capture {
                 grid[(f, m)] = mp;
             }
         }
-        let first = (self.start * self.rate).round() as u16 + 1;
+        // The header's frame numbers are 16-bit (a longer trial's count is POINT:FRAMES).
+        let first = ((self.start * self.rate).round().clamp(0.0, 65534.0) as u16) + 1;
         let pts = &mut c3d.points;
         pts.points = grid;
         pts.labels = self.labels.clone();
@@ -231,7 +250,7 @@ impl Capture {
         pts.frame_rate = self.rate as f32;
         pts.scale_factor = 1.0;
         pts.first_frame = first;
-        pts.last_frame = first + frames.saturating_sub(1) as u16;
+        pts.last_frame = first.saturating_add(frames.saturating_sub(1).min(65535) as u16);
         // Labels are read only from a file whose header says it supports them.
         c3d.events.supports_events_labels = !self.events.is_empty();
         for e in &self.events {

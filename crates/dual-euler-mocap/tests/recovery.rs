@@ -296,3 +296,52 @@ fn events_survive_the_file() {
     assert_eq!(back.events[1].context, "Right");
     assert!((back.events[1].time - 0.4).abs() < 1e-6);
 }
+
+#[test]
+fn flat_arrays_and_moments_in_both_bases() {
+    let isb = isb();
+    let map = example();
+    let knee = Joint::new("knee", &isb).unwrap();
+    let (capture, _) = synthetic::capture(&[knee], &map, 20, 100.0).unwrap();
+    let flat: Vec<f64> = capture.points.iter().flatten().copied().collect();
+    let again = Capture::from_flat(capture.labels.clone(), 100.0, "mm", &flat).unwrap();
+    assert_eq!(again, capture);
+    assert!(Capture::from_flat(capture.labels.clone(), 100.0, "mm", &flat[1..]).is_err());
+    // A moment per frame in the lab: both projections reconstruct it and meet the power
+    // identity M . omega = sum (M . e_i) rate_i.
+    let trial = Trial::run(&capture, &map, &["knee"], &Side::ALL, &isb).unwrap();
+    for s in &trial.series {
+        let moments: Vec<Vector3<f64>> = (0..20)
+            .map(|f| Vector3::new(10.0 + f as f64, -20.0, 5.0 * f as f64))
+            .collect();
+        let c = s.moments(&moments);
+        assert_eq!(c.len(), 20);
+        for (f, (m, g)) in moments.iter().zip(&c).enumerate() {
+            let axes = s.frames[f].axes;
+            let back: Vector3<f64> = (0..3).map(|i| axes[i] * g.nonorthogonal[i]).sum();
+            assert!((back - m).norm() < 1e-9 * m.norm(), "{back} {m}");
+            let rates = [0.3, -1.1, 2.0];
+            let omega: Vector3<f64> = (0..3).map(|i| axes[i] * rates[i]).sum();
+            let power: f64 = (0..3).map(|i| g.orthogonal[i] * rates[i]).sum();
+            assert!((m.dot(&omega) - power).abs() < 1e-9 * m.norm() * omega.norm());
+        }
+    }
+}
+
+#[test]
+fn a_trial_longer_than_the_headers_16_bit_frame_numbers_reads_back_whole() {
+    let labels = vec!["A".to_string(), "B".to_string()];
+    let frames = 70_000;
+    let points: Vec<[f64; 3]> = (0..frames * 2)
+        .map(|i| [i as f64 * 1e-3, 1.0, -1.0])
+        .collect();
+    let c = Capture::from_arrays(labels, 200.0, "mm", points).unwrap();
+    let path = tmp("long.c3d");
+    c.write_c3d(&path).unwrap();
+    let back = Capture::read_c3d(&path).unwrap();
+    assert_eq!(back.frames(), frames);
+    assert_eq!(
+        back.points[2 * frames - 1][0],
+        ((2 * frames - 1) as f64 * 1e-3) as f32 as f64
+    );
+}
