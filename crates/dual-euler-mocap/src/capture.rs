@@ -124,6 +124,11 @@ impl Capture {
 
     /// Reads a C3D file through `c3dio`: labels (trimmed), `POINT:RATE`, `POINT:UNITS`, the
     /// points (a residual below zero marks a missing point: NaN), the events.
+    ///
+    /// The residual is c3dio's: the low byte of the fourth word as a signed byte, times the
+    /// scale's magnitude. A missing point written as `-1` (what Vicon, Qualisys, ezc3d and
+    /// c3dio write) reads as missing; a file with `POINT:SCALE` 0 (which the standard does not
+    /// allow) would read every residual as 0, and so every point as present.
     pub fn read_c3d(path: impl AsRef<Path>) -> Result<Self, MocapError> {
         let path = path.as_ref();
         let c3d_err = |why: String| MocapError::C3d {
