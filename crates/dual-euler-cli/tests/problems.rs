@@ -238,7 +238,10 @@ fn the_batch_protocol_answers_jacobians_and_covariances() {
         // W = [z, R_z y, R_z R_y x]: z and R_z y orthonormal, the third at angle b from the
         // plane they span, so its smallest singular value is sqrt(1 - |sin b|).
         let want = (1.0 - angles[1].sin().abs()).sqrt();
-        assert!((sol["conditioning"].as_f64().unwrap() - want).abs() < 1e-9, "{sol}");
+        assert!(
+            (sol["conditioning"].as_f64().unwrap() - want).abs() < 1e-9,
+            "{sol}"
+        );
     }
     // A wrong size is refused in-band.
     let bad = json!({"op": "euler", "convention": "ZYX", "rotation": rows, "covariance": [[1.0]]});
