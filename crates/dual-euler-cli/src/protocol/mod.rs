@@ -407,7 +407,8 @@ mod tests {
         let e = answer_line(&bad);
         assert_eq!(
             e["error"],
-            "unknown field `axes` for op \"dual_zxz\": it takes `transform`, `normalize`"
+            "unknown field `axes` for op \"dual_zxz\": it takes `transform`, `normalize`, \
+             `covariance`, `perturbation`, `jacobian`"
         );
     }
 }
