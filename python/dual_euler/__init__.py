@@ -27,7 +27,7 @@ The mathematics is the Rust library ``dual-euler``; this package checks shapes a
 argument layer, ``dual_euler._args``), calls it (with the GIL released) and maps its answers to
 numpy arrays and result objects (``_records``: the native records read by field name;
 ``_results``). The functions live by subject in ``dual_euler.rotations``, ``.motions``,
-``.rates``, ``.follow`` and ``.robot``, the registry's generic functions in ``._problems``
+``.rates``, ``.follow``, ``.robot`` and ``.joints`` (joint angles from motion capture), the registry's generic functions in ``._problems``
 (one table: :func:`decompose`, :func:`follow`) (:class:`Tolerances` in ``._tolerances``); the API is
 this module's, every public name is importable from ``dual_euler``.
 
@@ -81,6 +81,7 @@ from ._problems import ProblemResult, PROBLEMS, _FUNCTIONS
 # The table's functions (dual_euler/_problems.py): decompose, follow and one per problem entry.
 globals().update(_FUNCTIONS)
 from .robot import ThreeC, _three_c_from_description  # noqa: F401  (pickles of older versions)
+from .joints import joints, JointsResult
 
 try:
     #: The installed distribution's version (the Rust workspace's version, set by maturin).
@@ -125,6 +126,8 @@ __all__ = [
     "ProblemResult",
     "PROBLEMS",
     *_FUNCTIONS,
+    "joints",
+    "JointsResult",
 ]
 
 

@@ -1,5 +1,5 @@
 from os import PathLike
-from typing import Any, Literal, NamedTuple
+from typing import Any, Literal, Mapping, NamedTuple, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -468,3 +468,35 @@ class ThreeC:
         errors: _Errors = ...,
         seed: npt.ArrayLike | None = ...,
     ) -> FollowScrewResult: ...
+
+class JointsResult:
+    frames: int
+    rate: float
+    unit: str
+    degrees: bool
+    time: np.ndarray
+    frame: np.ndarray
+    columns: list[str]
+    keys: list[tuple[str, str]]
+    angle_names: dict[tuple[str, str], tuple[str, ...]]
+    angles: dict[tuple[str, str], np.ndarray]
+    translations: dict[tuple[str, str], np.ndarray]
+    status: dict[tuple[str, str], np.ndarray]
+    moments_nonorthogonal: dict[tuple[str, str], np.ndarray]
+    moments_orthogonal: dict[tuple[str, str], np.ndarray]
+    def __init__(self, raw: Mapping[str, Any], degrees: bool) -> None: ...
+    @property
+    def table(self) -> Any: ...
+    def to_dataframe(self) -> Any: ...
+
+def joints(
+    capture: Any,
+    markers: Any,
+    joints: Sequence[str] = ...,
+    sides: Sequence[str] = ...,
+    *,
+    descriptions: Sequence[Any] = ...,
+    moments: Mapping[tuple[str, str], npt.ArrayLike] | None = ...,
+    degrees: bool = ...,
+    errors: _Errors = ...,
+) -> JointsResult: ...

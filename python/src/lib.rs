@@ -15,6 +15,7 @@ use numpy::{PyArrayDescrMethods, PyReadonlyArray2, PyUntypedArray, PyUntypedArra
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+mod joints;
 mod motions;
 mod problems;
 mod robot;
@@ -350,6 +351,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rotations::register(m)?;
     motions::register(m)?;
     problems::register(m)?;
+    joints::register(m)?;
     m.add_class::<robot::NativeThreeC>()?;
     m.add_function(wrap_pyfunction!(resolve_tolerances, m)?)?;
     m.add_function(wrap_pyfunction!(scipy_tolerances, m)?)?;
