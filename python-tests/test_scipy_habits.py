@@ -356,7 +356,7 @@ PUBLIC = [
     "DavenportResult", "DualZxzResult", "ScrewResult", "InverseResult", "RatesResult",
     "JointRatesResult", "FollowResult", "FollowScrewResult", "PoseFitResult", "Tolerances",
     "nearest_in_pose", "KINDS", "STATUSES", "MAX_WORKERS", "ProblemResult", "PROBLEMS",
-    "decompose", "follow", "kappa_angles",
+    "decompose", "follow", "kappa_angles", "joints", "JointsResult",
 ]
 SUBJECTS = {
     "rotations": ["euler_angles", "euler_decomposition", "from_euler_angles", "davenport_angles",
@@ -367,6 +367,7 @@ SUBJECTS = {
     "follow": ["follow_euler", "follow_davenport", "follow_screws"],
     "robot": ["ThreeC"],
     "_problems": ["decompose", "follow", "kappa_angles", "ProblemResult", "PROBLEMS"],
+    "joints": ["joints", "JointsResult"],
 }
 
 

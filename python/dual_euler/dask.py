@@ -60,6 +60,7 @@ __all__ = [
     "follow_davenport",
     "follow_screws",
     "follow",
+    "study",
 ]
 
 #: Item axes of each kind of per-item argument: a rotation (a 3x3 matrix, or a quaternion), a
@@ -344,3 +345,80 @@ def follow(robot: Any, poses: Any, start: Any = None, **kwargs: Any) -> Any:
 
 
 _example(follow, "rb.follow(t)", "dual_euler.dask.follow(rb, d(t))")
+
+
+# --- a whole study: one task per trial ----------------------------------------------------------
+
+
+def _trial_table(path: str, name: str, markers: Any, joints: Sequence[str], sides: Sequence[str],
+                 descriptions: Sequence[Any]) -> Any:
+    """One trial's table (:meth:`dual_euler.JointsResult.to_dataframe`) with its ``trial``
+    column first."""
+    df = _de.joints(path, markers, joints, sides, descriptions=descriptions).to_dataframe()
+    df.insert(0, "trial", name)
+    return df
+
+
+def study(
+    paths: Any,
+    markers: Any,
+    joints: Sequence[str] = ("hip", "knee", "ankle"),
+    sides: Sequence[str] = ("right", "left"),
+    *,
+    descriptions: Sequence[Any] = (),
+    out: Any = None,
+    scheduler: Any = None,
+) -> Any:
+    """The joint angles of a whole study on Dask: :func:`dual_euler.joints` on every trial,
+    one task per trial (on the active ``dask.distributed`` client, else Dask's default
+    scheduler), as one pandas DataFrame: a ``trial`` column (the file's name without
+    ``.c3d``) and then the CLI's columns, the trials in the order given.
+
+    ``paths``: a folder (its ``*.c3d`` files, sorted) or a list of ``.c3d`` paths; the other
+    arguments are :func:`dual_euler.joints`'s; ``scheduler`` is passed to ``dask.compute``
+    (``"sync"``, ``"processes"``, a client; by default the active one). With ``out``, the table is also written there:
+    Parquet when pyarrow is installed, else CSV (``out``'s suffix is left as given). Returns
+    the DataFrame.
+
+    >>> import os, tempfile, numpy as np, dual_euler, dual_euler.dask
+    >>> toml = dual_euler._native.EXAMPLE_MAP_TOML
+    >>> folder = tempfile.mkdtemp()
+    >>> for name, n in (("a", 20), ("b", 30)):
+    ...     p, labels, rate, unit, _ = dual_euler._native.synthetic_capture(["knee"], toml, n, 100.0)
+    ...     dual_euler._native.write_c3d(os.path.join(folder, name + ".c3d"), labels, rate, unit, p)
+    >>> df = dual_euler.dask.study(folder, toml, ["knee"], scheduler="sync")
+    >>> df.shape, sorted(set(df["trial"]))
+    ((50, 10), ['a', 'b'])
+    """
+    import os
+
+    import dask
+    import pandas as pd
+
+    if isinstance(paths, (str, os.PathLike)) and os.path.isdir(paths):
+        folder = os.fspath(paths)
+        paths = sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.lower().endswith(".c3d"))
+    elif isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    paths = [os.fspath(p) for p in paths]
+    if not paths:
+        raise ValueError("paths: no .c3d trial")
+    names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
+    if isinstance(markers, os.PathLike):
+        markers = os.fspath(markers)
+    joints, sides = list(joints), list(sides)
+    descriptions = [os.fspath(d) for d in descriptions]
+    tasks = [
+        dask.delayed(_trial_table)(p, n, markers, joints, sides, descriptions)
+        for p, n in zip(paths, names)
+    ]
+    tables = dask.compute(*tasks, **({} if scheduler is None else {"scheduler": scheduler}))
+    df = pd.concat(tables, ignore_index=True)
+    if out is not None:
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            df.to_csv(out, index=False)
+        else:
+            df.to_parquet(out, index=False)
+    return df

@@ -38,3 +38,13 @@ def follow_davenport(
 ) -> Any: ...
 def follow_screws(transforms: Any, lines: Any, start: Any = ..., **kwargs: Any) -> Any: ...
 def follow(robot: Any, poses: Any, start: Any = ..., **kwargs: Any) -> Any: ...
+def study(
+    paths: Any,
+    markers: Any,
+    joints: Sequence[str] = ...,
+    sides: Sequence[str] = ...,
+    *,
+    descriptions: Sequence[Any] = ...,
+    out: Any = ...,
+    scheduler: Any = ...,
+) -> Any: ...
