@@ -388,7 +388,7 @@ def study(
     ...     dual_euler._native.write_c3d(os.path.join(folder, name + ".c3d"), labels, rate, unit, p)
     >>> df = dual_euler.dask.study(folder, toml, ["knee"], scheduler="sync")
     >>> df.shape, sorted(set(df["trial"]))
-    ((50, 10), ['a', 'b'])
+    ((50, 17), ['a', 'b'])
     """
     import os
 

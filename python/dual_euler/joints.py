@@ -27,7 +27,7 @@ class JointsResult:
 
     - ``angles`` ``(frames, 3)``: the three clinical angles (degrees, or radians with
       ``degrees=False``), named by ``angle_names[(side, joint)]`` (``("flexion", "adduction",
-      "rotation")`` for the hip);
+      "internal_rotation")`` for the hip);
     - ``translations`` ``(frames, 3)``: ``e1, e2, e3`` in the capture's length ``unit``;
     - ``status`` ``(frames,)``: the kind of each frame (``"regular"``, ``"gimbal_lock"``,
       ``"invalid"`` for a frame missing a landmark's marker, ...);
@@ -39,7 +39,7 @@ class JointsResult:
     CLI's table: its columns, angles in degrees whatever ``degrees``.
     """
 
-    def __init__(self, raw: Mapping[str, Any], degrees: bool) -> None:
+    def __init__(self, raw: Mapping[str, Any], *, degrees: bool) -> None:
         self.frames: int = raw["frames"]
         self.rate: float = raw["rate"]
         self.unit: str = raw["unit"]
@@ -223,7 +223,7 @@ def joints(
     ...     ["hip", "knee", "ankle"], toml, 50, 200.0)
     >>> res = dual_euler.joints((points.reshape(50, len(labels), 3), labels, rate, unit), toml)
     >>> res.angle_names["right", "knee"]
-    ('flexion', 'adduction', 'rotation')
+    ('flexion', 'adduction', 'internal_rotation')
     >>> bool(np.all(res.status["left", "ankle"] == "regular"))
     True
     >>> bool(np.abs(res.angles["right", "hip"] - np.degrees(known["right", "hip"][0])).max() < 1e-9)
@@ -267,7 +267,7 @@ def joints(
         native_moments,
         not degrees,
     )
-    res = JointsResult(raw, bool(degrees))
+    res = JointsResult(raw, degrees=bool(degrees))
     if errors == "raise":
         for key in res.keys:
             bad = np.flatnonzero(res.status[key] == "invalid")
