@@ -277,11 +277,12 @@ def test_three_c_round_trip_and_errors():
         robot.forward(angles, slides[:3])
 
 
-def test_readme_python_example_runs():
+def test_readme_python_example_runs(monkeypatch):
     import pathlib
     import re
 
     readme = pathlib.Path(__file__).resolve().parent.parent / "README.md"
+    monkeypatch.chdir(readme.parent)  # the examples' paths are the repository's
     blocks = re.findall(r"```python\n(.*?)```", readme.read_text(), re.S)
     assert blocks
     for block in blocks:

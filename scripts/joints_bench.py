@@ -10,8 +10,10 @@ synthetic trial of known angles (the mocap crate's synthetic capture, written by
   the JCS basis ``[e1 e2 e3]``, the clinical signs and the left side's mirroring, pandas'
   ``to_csv`` with the same columns.
 
-All three in one run, alternated, medians of ``repeat``; the in-memory parts (arrays in, arrays
-out) are timed too. The script checks that the three agree (the reference has no follower: on
+All three in one run, alternated, medians of ``repeat``, on the trial as two files written by
+ezc3d (which writes at most 65535 frames per file); the CLI and ``dual_euler.joints`` also on
+the whole trial in one file (the mocap crate's writer, which neither ezc3d nor py-c3d parse);
+the in-memory parts (arrays in, arrays out) are timed too. The script checks that the three agree (the reference has no follower: on
 these motions no angle leaves SciPy's ranges).
 
     .venv/bin/python scripts/joints_bench.py 120000 5
@@ -151,85 +153,115 @@ def cli():
     return None
 
 
-def write_trial(path, frames):
-    flat, labels, rate, unit, known = dual_euler._native.synthetic_capture(JOINTS, TOML, frames, RATE)
-    pts = flat.reshape(frames, len(labels), 3)
+def write_ezc3d(path, pts, labels, rate, unit):
     c = ezc3d.c3d()
     c["parameters"]["POINT"]["RATE"]["value"] = [rate]
     c["parameters"]["POINT"]["LABELS"]["value"] = list(labels)
     c["parameters"]["POINT"]["UNITS"]["value"] = [unit]
-    data = np.ones((4, len(labels), frames))
+    data = np.ones((4, len(labels), pts.shape[0]))
     data[:3] = pts.transpose(2, 1, 0)
     c["data"]["points"] = data
     c.write(str(path))
-    return known
+
+
+def medians(runs, repeat):
+    """Medians of each run, the runs alternated, after one untimed call of each."""
+    times = {k: [] for k in runs}
+    for f in runs.values():
+        f()
+    for _ in range(repeat):
+        for k, f in runs.items():
+            t0 = time.perf_counter()
+            f()
+            times[k].append(time.perf_counter() - t0)
+    return {k: float(np.median(ts)) for k, ts in times.items()}
+
+
+def show(title, meds, frames):
+    print(title)
+    width = max(map(len, meds))
+    for k, med in meds.items():
+        print(f"  {k:<{width}}  {med:8.3f} s   {med / frames * 1e6:7.2f} us/frame")
+
+
+def max_gap(a, b):
+    return max(np.abs(a[c].to_numpy(float) - b[c].to_numpy(float)).max()
+               for c in a.columns if not c.endswith("_status"))
 
 
 def main():
     frames = int(sys.argv[1]) if len(sys.argv) > 1 else 120_000
     repeat = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     tmp = pathlib.Path(tempfile.mkdtemp())
-    trial, mp = tmp / "trial.c3d", tmp / "map.toml"
+    mp = tmp / "map.toml"
     mp.write_text(TOML)
-    known = write_trial(trial, frames)
+    flat, labels, rate, unit, known = dual_euler._native.synthetic_capture(JOINTS, TOML, frames, RATE)
+    pts = flat.reshape(frames, len(labels), 3)
+    # The whole trial in one file: the mocap crate's writer (c3dio). ezc3d (1.6) writes at most
+    # 65535 frames and neither ezc3d nor py-c3d parse c3dio's parameter section, so the
+    # comparison with the numpy/SciPy script reads the same trial as two halves written by ezc3d.
+    whole = tmp / "trial.c3d"
+    dual_euler._native.write_c3d(str(whole), labels, rate, unit, flat)
+    cut = frames // 2
+    halves = [tmp / "first.c3d", tmp / "second.c3d"]
+    write_ezc3d(halves[0], pts[:cut], labels, rate, unit)
+    write_ezc3d(halves[1], pts[cut:], labels, rate, unit)
     exe = cli()
-    print(f"{frames} frames at {RATE:g} Hz ({frames / RATE / 60:g} min), hip, knee, ankle x 2 sides; "
-          f"{trial.stat().st_size / 1e6:.1f} MB C3D; medians of {repeat}")
+    print(f"{frames} frames at {RATE:g} Hz ({frames / RATE / 60:g} min), hip, knee, ankle x 2 sides "
+          f"({len(labels)} markers); medians of {repeat}")
 
-    runs = {
-        "dual_euler.joints + to_dataframe().to_csv": lambda: dual_euler.joints(trial, str(mp))
-        .to_dataframe().to_csv(tmp / "py.csv", index=False),
-        "numpy/SciPy script (ezc3d, Rotation.as_euler, np.linalg.solve, to_csv)": lambda: reference_file(
-            trial, tmp / "ref.csv"),
-    }
+    def cli_run(src, out):
+        subprocess.run([exe, "joints", str(src), "--markers", str(mp), "--out", str(out)], check=True)
+
+    def ours(src, out):
+        dual_euler.joints(src, str(mp)).to_dataframe().to_csv(out, index=False)
+
+    both = {}
     if exe:
-        runs = {
-            "dual-euler joints (CLI, subprocess)": lambda: subprocess.run(
-                [exe, "joints", str(trial), "--markers", str(mp), "--out", str(tmp / "cli.csv")],
-                check=True),
-            **runs,
-        }
+        both["dual-euler joints (CLI, subprocess)"] = lambda: [cli_run(h, tmp / f"cli{i}.csv") for i, h in enumerate(halves)]
     else:
         print("(the CLI is not built: cargo build --release -p dual-euler-cli)")
-    pts, labels, rate = read_ezc3d(trial)
+    both["dual_euler.joints + to_dataframe().to_csv"] = lambda: [ours(h, tmp / f"py{i}.csv") for i, h in enumerate(halves)]
+    both["numpy/SciPy script (ezc3d, as_euler, solve, to_csv)"] = lambda: [
+        reference_file(h, tmp / f"ref{i}.csv") for i, h in enumerate(halves)]
+    both["ezc3d read alone"] = lambda: [read_ezc3d(h) for h in halves]
+    show(f"C3D to CSV, the trial as two ezc3d files of {cut} and {frames - cut} frames:",
+         medians(both, repeat), frames)
+
+    one = {}
+    if exe:
+        one["dual-euler joints (CLI, subprocess)"] = lambda: cli_run(whole, tmp / "cli.csv")
+    one["dual_euler.joints + to_dataframe().to_csv"] = lambda: ours(whole, tmp / "py.csv")
+    one["dual_euler.joints alone (read + decompose)"] = lambda: dual_euler.joints(whole, TOML)
+    show(f"C3D to CSV, the trial as one file of {frames} frames (the mocap crate's writer):",
+         medians(one, repeat), frames)
+
+    f32 = pts.astype(np.float32).astype(np.float64)
     memory = {
-        "dual_euler.joints, arrays in memory": lambda: dual_euler.joints((pts, labels, rate, "mm"), TOML),
-        "numpy/SciPy, arrays in memory": lambda: reference(pts, labels, rate),
-        "dual_euler.joints, .c3d read + decomposition (no CSV)": lambda: dual_euler.joints(trial, TOML),
-        "ezc3d read alone": lambda: read_ezc3d(trial),
+        "dual_euler.joints, arrays in": lambda: dual_euler.joints((f32, labels, rate, "mm"), TOML),
+        "numpy/SciPy, arrays in": lambda: reference(f32, labels, rate),
     }
-    times = {k: [] for k in (*runs, *memory)}
-    for f in (*runs.values(), *memory.values()):
-        f()  # warm up (page cache, imports)
-    for _ in range(repeat):
-        for k, f in (*runs.items(), *memory.items()):
-            t0 = time.perf_counter()
-            f()
-            times[k].append(time.perf_counter() - t0)
-    width = max(map(len, times))
-    for k, ts in times.items():
-        med = float(np.median(ts))
-        print(f"{k:<{width}}  {med:8.3f} s   {med / frames * 1e6:7.2f} us/frame")
+    show("In memory (no file, no CSV):", medians(memory, repeat), frames)
 
     # They agree: ours with the known angles (float32 storage), the reference and the CLI with ours.
-    ours = pd.read_csv(tmp / "py.csv")
-    ref = pd.read_csv(tmp / "ref.csv")
+    py = pd.concat([pd.read_csv(tmp / f"py{i}.csv") for i in range(2)], ignore_index=True)
+    ref = pd.concat([pd.read_csv(tmp / f"ref{i}.csv") for i in range(2)], ignore_index=True)
+    whole_py = pd.read_csv(tmp / "py.csv")
     worst = 0.0
     for j in JOINTS:
         for s in SIDES:
-            a = ours[[f"{s}_{j}_{n}" for n in NAMES[j]]].to_numpy()
-            worst = max(worst, np.abs(a - np.degrees(known[s, j][0])).max())
-    gap = max(np.abs(ours[c].to_numpy(float) - ref[c].to_numpy(float)).max()
-              for c in ours.columns if not c.endswith("_status"))
-    print(f"largest error from the known angles: {worst:.2e} deg; largest gap ours - numpy/SciPy: {gap:.2e}")
+            for table in (py, whole_py):
+                a = table[[f"{s}_{j}_{n}" for n in NAMES[j]]].to_numpy()
+                worst = max(worst, np.abs(a - np.degrees(known[s, j][0])).max())
+    gap = max_gap(py, ref)
+    print(f"largest error from the known angles: {worst:.2e} deg; largest gap dual_euler - numpy/SciPy: {gap:.2e}")
     assert worst < 1e-3 and gap < 1e-6
     if exe:
-        theirs = pd.read_csv(tmp / "cli.csv")
-        assert list(theirs.columns) == list(ours.columns)
-        assert all(np.array_equal(theirs[c], ours[c]) for c in ours.columns if c.endswith("_status"))
-        cli_gap = max(np.abs(ours[c].to_numpy(float) - theirs[c].to_numpy(float)).max()
-                      for c in ours.columns if not c.endswith("_status"))
-        print(f"largest gap CLI - dual_euler.joints: {cli_gap:.2e}")
+        for theirs, mine in ((pd.read_csv(tmp / "cli.csv"), whole_py),
+                             (pd.concat([pd.read_csv(tmp / f"cli{i}.csv") for i in range(2)], ignore_index=True), py)):
+            assert list(theirs.columns) == list(mine.columns)
+            assert all(np.array_equal(theirs[c], mine[c]) for c in mine.columns if c.endswith("_status"))
+            print(f"largest gap CLI - dual_euler.joints: {max_gap(theirs, mine):.2e}")
     shutil.rmtree(tmp)
 
 

@@ -135,7 +135,8 @@ def _map_toml(markers: Any) -> tuple[str, str]:
                 lines.append(f"{json.dumps(str(name))} = {json.dumps(value)}")
         return "\n".join(lines) + "\n", "dict"
     if isinstance(markers, str):
-        if "=" not in markers and "[" not in markers:
+        # A string is a path when such a file exists or it cannot be TOML (no "=", one line).
+        if os.path.isfile(markers) or ("=" not in markers and "\n" not in markers):
             try:
                 with open(markers, encoding="utf-8") as f:
                     return f.read(), markers
