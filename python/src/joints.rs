@@ -53,7 +53,7 @@ fn kind_code(k: Kind) -> u8 {
 
 /// An `(n, 3)` array of `rows`.
 fn array3<'py>(py: Python<'py>, rows: impl Iterator<Item = [f64; 3]>) -> Bound<'py, PyArray2<f64>> {
-    let flat: Vec<f64> = rows.flat_map(|r| r).collect();
+    let flat: Vec<f64> = rows.flatten().collect();
     let n = flat.len() / 3;
     flat.into_pyarray(py)
         .reshape([n, 3])
@@ -101,7 +101,9 @@ pub fn joints_trial<'py>(
     if let Some(m) = &moments
         && m.len() != trial.series.len()
     {
-        return Err(PyValueError::new_err("internal: one moment entry per series"));
+        return Err(PyValueError::new_err(
+            "internal: one moment entry per series",
+        ));
     }
     let mut series = Vec::with_capacity(trial.series.len());
     for (k, s) in trial.series.iter().enumerate() {
