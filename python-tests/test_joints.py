@@ -7,7 +7,6 @@ two projections; the study on a LocalCluster equals the trials one by one."""
 
 import os
 import pathlib
-import re
 import shutil
 import subprocess
 
@@ -327,3 +326,34 @@ def test_study_on_a_local_cluster(tmp_path):
     np.testing.assert_array_equal(back["left_knee_flexion"].to_numpy(float), ref["left_knee_flexion"].to_numpy(float))
     assert (back["right_ankle_status"] == ref["right_ankle_status"]).all()
     assert (ref["right_ankle_status"] == "invalid").sum() == 4  # one gap per trial (RTOE)
+
+
+def test_descriptions_add_a_joint(tmp_path, trial):
+    points, labels, rate, unit, _ = trial
+    (tmp_path / "mine.toml").write_text('''
+[joint.knee_gs]
+source = "the knee with other names"
+proximal = "femur"
+distal = "tibia"
+sequence = "ZXY"
+proximal_point = ["LE", "ME"]
+distal_point = ["MC", "LC"]
+angles = [
+  { name = "extension", sign = 1 },
+  { name = "varus", sign = 1 },
+  { name = "twist", sign = 1 },
+]
+''')
+    cap = (points, labels, rate, unit)
+    ref = de.joints(cap, TOML, ["knee"])
+    got = de.joints(cap, TOML, ["knee_gs"], descriptions=[tmp_path / "mine.toml"])
+    assert got.angle_names["left", "knee_gs"] == ("extension", "varus", "twist")
+    assert "right_knee_gs_extension" in got.columns
+    for s in ("right", "left"):
+        np.testing.assert_array_equal(got.angles[s, "knee_gs"][:, 0], -ref.angles[s, "knee"][:, 0])
+        np.testing.assert_array_equal(got.angles[s, "knee_gs"][:, 1:], ref.angles[s, "knee"][:, 1:])
+    with pytest.raises(ValueError, match="knee_gs"):
+        de.joints(cap, TOML, ["knee_gs"])
+    (tmp_path / "bad.toml").write_text("[joint.x]\nnope = 1\n")
+    with pytest.raises(ValueError, match="bad.toml: not a description file"):
+        de.joints(cap, TOML, descriptions=[tmp_path / "bad.toml"])
