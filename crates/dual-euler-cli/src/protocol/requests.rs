@@ -16,7 +16,7 @@ fn present<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Value>, D::Error> {
 
 /// One request line: its id, its op, and every other field by name, read as JSON: the op
 /// takes its input fields out ([`Op::inputs`]) and its problem's description from the rest
-/// ([`Op::description`]).
+/// (the fields [`Op::fields`] lists before the inputs).
 #[derive(Deserialize)]
 pub struct Request<'a> {
     /// Echoed byte for byte.
