@@ -7,7 +7,6 @@ two projections; the study on a LocalCluster equals the trials one by one."""
 
 import os
 import pathlib
-import shutil
 import subprocess
 
 import numpy as np
@@ -247,14 +246,12 @@ def test_table_has_the_clis_columns(trial):
 
 
 def cli():
-    for c in (os.environ.get("DUAL_EULER_CLI"), shutil.which("dual-euler")):
-        if c and os.path.exists(c):
-            return c
-    root = pathlib.Path(__file__).resolve().parent.parent
-    for t in (os.environ.get("CARGO_TARGET_DIR"), root / "target"):
-        if t and (pathlib.Path(t) / "release" / "dual-euler").exists():
-            return str(pathlib.Path(t) / "release" / "dual-euler")
-    pytest.skip("the dual-euler CLI is not built")
+    """The CLI the test command built (``scripts/test`` sets ``DUAL_EULER_CLI`` to the debug
+    binary ``cargo test`` just built): a binary found elsewhere may be an older build."""
+    c = os.environ.get("DUAL_EULER_CLI")
+    if c and os.path.exists(c):
+        return c
+    pytest.skip("DUAL_EULER_CLI names no dual-euler binary (scripts/test sets it)")
 
 
 def test_the_table_equals_the_clis_csv(tmp_path, trial):
