@@ -254,3 +254,56 @@ fn the_batch_protocol_answers_jacobians_and_covariances() {
     assert_eq!(a["status"], "error");
     assert!(a["error"].as_str().unwrap().contains("3x3"), "{a}");
 }
+
+#[test]
+fn one_shots_take_the_uncertainty_flags_as_the_batch_fields() {
+    let args = [
+        "euler",
+        "--convention",
+        "ZYX",
+        "--axis-angle",
+        "0.3,0.2,1,0.7",
+        "--covariance",
+        "4e-6,1e-6,0,1e-6,2e-6,0,0,0,1e-6",
+        "--perturbation",
+        "left",
+        "--json",
+    ];
+    let one = json_of(&args);
+    let sol = &one["solutions"][0];
+    assert_eq!(sol["adequate"], true, "{one}");
+    // The same request through the batch protocol.
+    let m = matrix_arg(&Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(0.3, 0.2, 1.0)),
+        0.7,
+    ));
+    let v: Vec<f64> = m.split(',').map(|x| x.parse().unwrap()).collect();
+    let rows: Vec<Vec<f64>> = (0..3).map(|i| v[3 * i..3 * i + 3].to_vec()).collect();
+    let line = json!({"op": "euler", "convention": "ZYX", "rotation": rows, "perturbation": "left",
+        "covariance": [[4e-6, 1e-6, 0.0], [1e-6, 2e-6, 0.0], [0.0, 0.0, 1e-6]]});
+    let out = bin()
+        .arg("batch")
+        .write_stdin(line.to_string())
+        .assert()
+        .success();
+    let batch: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let c1: Vec<Vec<f64>> = serde_json::from_value(sol["covariance"].clone()).unwrap();
+    let c2: Vec<Vec<f64>> =
+        serde_json::from_value(batch["solutions"][0]["covariance"].clone()).unwrap();
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!((c1[i][j] - c2[i][j]).abs() < 1e-15, "{one} {batch}");
+        }
+    }
+    // A 6x6 for a rigid motion; a count that is neither is refused by name.
+    let text = fails(&[
+        "euler",
+        "--convention",
+        "ZYX",
+        "--axis-angle",
+        "0,0,1,1",
+        "--covariance",
+        "1,2",
+    ]);
+    assert!(text.contains("--covariance"), "{text}");
+}

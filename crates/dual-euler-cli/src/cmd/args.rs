@@ -43,6 +43,41 @@ pub struct Output {
     pub json: bool,
 }
 
+/// What a one-shot asks of its answer's uncertainty: the batch protocol's `covariance`,
+/// `perturbation` and `jacobian` fields (`dual_euler::jacobian`).
+#[derive(Args)]
+pub struct UncertaintyArgs {
+    /// The input's covariance in the tangent space, radians, row-major: 9 numbers (3x3, a
+    /// rotation) or 36 (6x6 [omega, v], a rigid motion). Each solution then prints its
+    /// Jacobian, the propagated covariance J S J^T (angles in the answer's unit), the
+    /// conditioning (the joint axes' smallest singular value) and whether first order is
+    /// adequate.
+    #[arg(long, allow_hyphen_values = true)]
+    pub covariance: Option<String>,
+    /// The side of the input's perturbation: "right" (R Exp(d), body frame; the default) or
+    /// "left" (Exp(d) R, space frame).
+    #[arg(long, value_parser = ["right", "left"])]
+    pub perturbation: Option<String>,
+    /// Print each solution's Jacobian and conditioning, without a covariance.
+    #[arg(long)]
+    pub jacobian: bool,
+}
+
+/// Adds the uncertainty fields a one-shot was given to its request.
+pub fn uncertainty_fields(req: &mut Value, u: &UncertaintyArgs) -> Result<(), String> {
+    if let Some(c) = &u.covariance {
+        let n = if c.split(',').count() == 36 { 6 } else { 3 };
+        req["covariance"] = rows(&numbers(c, n * n, "--covariance")?, n);
+    }
+    if let Some(p) = &u.perturbation {
+        req["perturbation"] = json!(p);
+    }
+    if u.jacobian {
+        req["jacobian"] = json!(true);
+    }
+    Ok(())
+}
+
 /// `n` comma-separated finite numbers.
 pub fn numbers(s: &str, n: usize, what: &str) -> Result<Vec<f64>, String> {
     let v: Vec<f64> = s

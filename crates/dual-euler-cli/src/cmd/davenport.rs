@@ -1,7 +1,8 @@
 //! `dual-euler davenport`: generalized (Davenport) Euler angles about three axes.
 
 use super::args::{
-    Output, RotationInput, RotationOptions, axes_parts, print_answer, rotation_fields,
+    Output, RotationInput, RotationOptions, UncertaintyArgs, axes_parts, print_answer,
+    rotation_fields, uncertainty_fields,
 };
 use serde_json::json;
 
@@ -19,6 +20,8 @@ pub struct Args {
     #[command(flatten)]
     options: RotationOptions,
     #[command(flatten)]
+    uncertainty: UncertaintyArgs,
+    #[command(flatten)]
     out: Output,
 }
 
@@ -26,5 +29,6 @@ pub fn run(a: &Args) -> Result<(), String> {
     let axes = axes_parts(&a.axes)?;
     let mut req = json!({"op": "davenport", "axes": axes, "extrinsic": a.extrinsic});
     rotation_fields(&mut req, &a.rotation, &a.options, a.out.degrees)?;
+    uncertainty_fields(&mut req, &a.uncertainty)?;
     print_answer(req, &a.out)
 }

@@ -2,7 +2,8 @@
 //! one-shot every problem has without a subcommand of its own.
 
 use super::args::{
-    Output, RotationInput, RotationOptions, numbers, print_answer, rotation_fields, rows,
+    Output, RotationInput, RotationOptions, UncertaintyArgs, numbers, print_answer,
+    rotation_fields, rows, uncertainty_fields,
 };
 use serde_json::{Value, json};
 
@@ -37,6 +38,8 @@ pub struct Args {
     /// onto the nearest rotation, and report how far it was.
     #[arg(long)]
     normalize: bool,
+    #[command(flatten)]
+    uncertainty: UncertaintyArgs,
     #[command(flatten)]
     out: Output,
 }
@@ -107,5 +110,6 @@ pub fn run(a: &Args) -> Result<(), String> {
             req["normalize"] = json!(true);
         }
     }
+    uncertainty_fields(&mut req, &a.uncertainty)?;
     print_answer(req, &a.out)
 }

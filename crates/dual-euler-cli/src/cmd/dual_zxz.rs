@@ -1,6 +1,6 @@
 //! `dual-euler dual-zxz`: dual ZXZ Euler angles, three screws about z, x and z.
 
-use super::args::{Output, numbers, print_answer, rows};
+use super::args::{Output, UncertaintyArgs, numbers, print_answer, rows, uncertainty_fields};
 use serde_json::json;
 
 /// Dual ZXZ Euler angles: three screws about z, the new x and the new z.
@@ -14,6 +14,8 @@ pub struct Args {
     #[arg(long)]
     normalize: bool,
     #[command(flatten)]
+    uncertainty: UncertaintyArgs,
+    #[command(flatten)]
     out: Output,
 }
 
@@ -23,5 +25,6 @@ pub fn run(a: &Args) -> Result<(), String> {
     if a.normalize {
         req["normalize"] = json!(true);
     }
+    uncertainty_fields(&mut req, &a.uncertainty)?;
     print_answer(req, &a.out)
 }

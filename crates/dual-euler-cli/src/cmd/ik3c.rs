@@ -1,6 +1,9 @@
 //! `dual-euler ik3c`: inverse kinematics of a 3C robot.
 
-use super::args::{Output, file_degrees, numbers, print_answer, read_robot, robot_degrees, rows};
+use super::args::{
+    Output, UncertaintyArgs, file_degrees, numbers, print_answer, read_robot, robot_degrees, rows,
+    uncertainty_fields,
+};
 use serde_json::json;
 
 /// Inverse kinematics of a 3C robot: every solution.
@@ -17,6 +20,8 @@ pub struct Args {
     #[arg(long)]
     normalize: bool,
     #[command(flatten)]
+    uncertainty: UncertaintyArgs,
+    #[command(flatten)]
     out: Output,
 }
 
@@ -29,5 +34,6 @@ pub fn run(a: &Args) -> Result<(), String> {
     if a.normalize {
         req["normalize"] = json!(true);
     }
+    uncertainty_fields(&mut req, &a.uncertainty)?;
     print_answer(req, &a.out)
 }

@@ -1,6 +1,9 @@
 //! `dual-euler kappa`: kappa goniometer settings (omega, kappa, phi) of a rotation.
 
-use super::args::{Output, RotationInput, RotationOptions, print_answer, rotation_fields};
+use super::args::{
+    Output, RotationInput, RotationOptions, UncertaintyArgs, print_answer, rotation_fields,
+    uncertainty_fields,
+};
 use serde_json::json;
 
 /// Kappa goniometer settings (omega, kappa, phi): R = R_z(omega) R_k(kappa) R_z(phi), the
@@ -16,6 +19,8 @@ pub struct Args {
     #[command(flatten)]
     options: RotationOptions,
     #[command(flatten)]
+    uncertainty: UncertaintyArgs,
+    #[command(flatten)]
     out: Output,
 }
 
@@ -23,5 +28,6 @@ pub fn run(a: &Args) -> Result<(), String> {
     let alpha = dual_euler_cli::units::angle_in(a.alpha, a.out.degrees);
     let mut req = json!({"op": "kappa", "alpha": alpha});
     rotation_fields(&mut req, &a.rotation, &a.options, a.out.degrees)?;
+    uncertainty_fields(&mut req, &a.uncertainty)?;
     print_answer(req, &a.out)
 }

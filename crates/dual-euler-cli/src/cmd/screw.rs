@@ -1,6 +1,8 @@
 //! `dual-euler screw`: generalized dual Euler angles, three screws about three lines.
 
-use super::args::{Output, line_parts, numbers, print_answer, rows};
+use super::args::{
+    Output, UncertaintyArgs, line_parts, numbers, print_answer, rows, uncertainty_fields,
+};
 use serde_json::json;
 
 /// Generalized dual Euler angles: three screws about three lines.
@@ -22,6 +24,8 @@ pub struct Args {
     #[arg(long)]
     normalize: bool,
     #[command(flatten)]
+    uncertainty: UncertaintyArgs,
+    #[command(flatten)]
     out: Output,
 }
 
@@ -35,5 +39,6 @@ pub fn run(a: &Args) -> Result<(), String> {
     if a.normalize {
         req["normalize"] = json!(true);
     }
+    uncertainty_fields(&mut req, &a.uncertainty)?;
     print_answer(req, &a.out)
 }

@@ -75,6 +75,16 @@ impl Answer<'_> {
                 for (i, s) in solutions.iter().enumerate() {
                     let label = format!("solution {}", i + 1);
                     out.push_str(&table_row(&label, unit, &s.angles, s.slides.as_ref()));
+                    if let Some(u) = &s.uncertainty {
+                        out.push_str(&format!("  jacobian: {}\n", json_text(&u.jacobian)));
+                        if let Some(c) = &u.covariance {
+                            out.push_str(&format!("  covariance: {}\n", json_text(c)));
+                        }
+                        out.push_str(&format!("  conditioning: {}\n", u.conditioning));
+                        if let Some(a) = u.adequate {
+                            out.push_str(&format!("  first order adequate: {a}\n"));
+                        }
+                    }
                 }
                 match degenerate {
                     Some(Degenerate::GimbalLock(l)) => {
