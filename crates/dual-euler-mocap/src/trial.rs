@@ -12,6 +12,7 @@ use dual_euler::jcs::{
     Descriptions, ISB_TOML, Joint, JointAngles, MomentComponents, Side, moment_components,
 };
 use nalgebra::Vector3;
+use rayon::prelude::*;
 use std::io::Write;
 
 /// The shipped ISB descriptions ([`dual_euler::jcs::ISB_TOML`]), parsed.
@@ -128,18 +129,21 @@ impl Trial {
         let built = self::joints(joints, descriptions)?;
         let landmarks = map.check(&built, sides, capture)?;
         let frames = capture.frames();
-        let mut series = Vec::with_capacity(built.len() * sides.len());
-        for j in &built {
-            for &side in sides {
-                let f = j.trajectory(side, frames, |f, n| landmarks.landmark(f, side, n));
-                series.push(JointSeries {
-                    joint: j.name().to_string(),
-                    side,
-                    angle_names: j.description().angles.clone().map(|a| a.name),
-                    frames: f,
-                });
-            }
-        }
+        // Each (joint, side) series is followed on its own, so the series run in parallel on
+        // rayon's pool; collected in order, the table is the same whatever the threads.
+        let pairs: Vec<(&Joint, Side)> = built
+            .iter()
+            .flat_map(|j| sides.iter().map(move |&s| (j, s)))
+            .collect();
+        let series = pairs
+            .par_iter()
+            .map(|&(j, side)| JointSeries {
+                joint: j.name().to_string(),
+                side,
+                angle_names: j.description().angles.clone().map(|a| a.name),
+                frames: j.trajectory(side, frames, |f, n| landmarks.landmark(f, side, n)),
+            })
+            .collect();
         Ok(Trial {
             frames,
             rate: capture.rate,
