@@ -32,7 +32,8 @@ use dual_euler::problem::{self, Description, Input, InputKind, Solver, angles_se
 use dual_euler::screw::{Screw, check_rigid};
 use nalgebra::{Matrix6, UnitQuaternion};
 use requests::{
-    Inputs, RotationIn, field, flag, get, parse, rigid_in, rotation_error, rotation_in, vector,
+    Inputs, RotationIn, field, flag, get, matrix, parse, rigid_in, rotation_error, rotation_in,
+    vector,
 };
 use serde_json::Value;
 
@@ -101,27 +102,13 @@ fn asked(inputs: &Inputs, k: usize) -> Result<Option<Asked>, String> {
             ));
         }
     };
+    // The request's numbers read as every other matrix field is (`requests::matrix`).
     let covariance = match inputs.get("covariance") {
         None => None,
-        Some(v) => {
-            let rows = v
-                .as_array()
-                .filter(|r| r.len() == k)
-                .ok_or_else(|| format!("field `covariance` must be {k}x{k} (rows of numbers)"))?;
-            let mut s = Matrix6::zeros();
-            for (r, row) in rows.iter().enumerate() {
-                let row = row.as_array().filter(|x| x.len() == k).ok_or_else(|| {
-                    format!("field `covariance` must be {k}x{k} (rows of numbers)")
-                })?;
-                for (c, x) in row.iter().enumerate() {
-                    s[(r, c)] = x.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
-                        format!("field `covariance`: entry [{r}][{c}] is not a finite number")
-                    })?;
-                }
-            }
-            Some(s)
-        }
-    };
+        Some(v) if k == 3 => Some(matrix::<3>(v, "covariance")?.as_flattened().to_vec()),
+        Some(v) => Some(matrix::<6>(v, "covariance")?.as_flattened().to_vec()),
+    }
+    .map(|flat| Matrix6::from_fn(|r, c| if r < k && c < k { flat[k * r + c] } else { 0.0 }));
     let jacobian = flag(inputs.get("jacobian"), "jacobian")?;
     let any = covariance.is_some() || jacobian || inputs.get("perturbation").is_some();
     Ok(any.then_some(Asked { side, covariance }))
@@ -165,15 +152,13 @@ fn decompose(op: &Op, solver: &Solver<f64>, inputs: &Inputs) -> Result<Solved, S
     let (answer, input, normalized) = match solver.input() {
         InputKind::Rotation => {
             let (input, normalized) = rotation_in(inputs)?;
-            let r = match &input {
-                RotationIn::Matrix(m) => *m,
-                RotationIn::Quaternion(q) => *UnitQuaternion::new_normalize(*q)
-                    .to_rotation_matrix()
-                    .matrix(),
-            };
+            // The rotation the Jacobian is taken at, only when one is asked for.
+            let at = asked.as_ref().map(|_| match &input {
+                RotationIn::Matrix(m) => nalgebra::Rotation3::from_matrix_unchecked(*m),
+                RotationIn::Quaternion(q) => UnitQuaternion::new_normalize(*q).to_rotation_matrix(),
+            });
             let answer = decompose_rotation(solver, input)?;
-            let r = nalgebra::Rotation3::from_matrix_unchecked(r);
-            (answer, Input::Rotation(r), normalized)
+            (answer, at.map(Input::Rotation), normalized)
         }
         InputKind::Motion => {
             let name = op.inputs().first().map_or("transform", |(n, _)| *n);
@@ -182,12 +167,12 @@ fn decompose(op: &Op, solver: &Solver<f64>, inputs: &Inputs) -> Result<Solved, S
             let answer = solver
                 .decompose(&Input::Motion(rigid))
                 .map_err(|e| e.to_string())?;
-            (answer, Input::Motion(rigid), normalized)
+            (answer, Some(Input::Motion(rigid)), normalized)
         }
     };
     let mut b = body(&answer, solver.input());
-    if let Some(a) = &asked {
-        b = with_uncertainty(b, solver, &input, a);
+    if let (Some(a), Some(input)) = (&asked, &input) {
+        b = with_uncertainty(b, solver, input, a);
     }
     Ok(Solved {
         normalized,

@@ -426,7 +426,7 @@ pub(super) fn vector<const N: usize>(v: &Value, what: &str) -> Result<[f64; N], 
     Ok(out)
 }
 
-fn matrix<const N: usize>(v: &Value, what: &str) -> Result<[[f64; N]; N], String> {
+pub(super) fn matrix<const N: usize>(v: &Value, what: &str) -> Result<[[f64; N]; N], String> {
     let rows = v
         .as_array()
         .ok_or_else(|| format!("{what} must be a {N}x{N} array (row-major)"))?;
