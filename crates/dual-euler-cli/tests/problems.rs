@@ -252,7 +252,13 @@ fn the_batch_protocol_answers_jacobians_and_covariances() {
         .success();
     let a: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
     assert_eq!(a["status"], "error");
-    assert!(a["error"].as_str().unwrap().contains("covariance must have 3 rows"), "{a}");
+    assert!(
+        a["error"]
+            .as_str()
+            .unwrap()
+            .contains("covariance must have 3 rows"),
+        "{a}"
+    );
 }
 
 #[test]

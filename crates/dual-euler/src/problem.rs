@@ -674,42 +674,62 @@ pub const RECORD_WIDTH: usize = {
     w
 };
 
+/// Writes a record field by field in [`RECORD`]'s order, so that no position is written twice
+/// in the code: the layout's table is the one place they come from.
+struct Fields<'a, T> {
+    out: &'a mut [T; RECORD_WIDTH],
+    at: usize,
+    field: usize,
+}
+
+impl<T: Copy> Fields<'_, T> {
+    fn put(&mut self, name: &str, values: &[T]) {
+        let f = RECORD[self.field];
+        debug_assert!(
+            f.name == name && f.width == values.len(),
+            "{name} out of order"
+        );
+        self.out[self.at..self.at + values.len()].copy_from_slice(values);
+        self.at += f.width;
+        self.field += 1;
+    }
+}
+
 /// The record of an answer ([`RECORD`]'s layout).
 pub fn record<O: Outcome<Set = Set<T>, Scalar = T>, T: RealField + Copy>(
     answer: &O,
 ) -> [T; RECORD_WIDTH] {
     let nan = T::zero() / T::zero();
+    let flag = |b: bool| if b { T::one() } else { T::zero() };
     let mut out = [nan; RECORD_WIDTH];
+    let mut w = Fields {
+        out: &mut out,
+        at: 0,
+        field: 0,
+    };
     let slots = answer.slots();
-    for (k, set) in slots.iter().enumerate() {
-        for i in 0..3 {
-            out[3 * k + i] = set[i].angle;
-            out[6 + 3 * k + i] = set[i].slide;
-        }
-    }
-    out[12] = answer.residual().unwrap_or_else(T::zero);
-    let (c, v) = match answer.lock() {
-        Some((c, v)) => (c.sign(), v),
-        None => (T::zero(), nan),
-    };
-    out[13] = c;
-    out[14] = v;
-    if let Some(f) = answer.free_slides() {
-        out[15..18].copy_from_slice(&f);
-    }
-    if let Some((o, r)) = answer.other() {
-        for i in 0..3 {
-            out[18 + i] = o[i].angle;
-            out[21 + i] = o[i].slide;
-        }
-        out[24] = r;
-    }
-    out[25] = if answer.angle_free() {
-        T::one()
-    } else {
-        T::zero()
-    };
-    out[26] = nalgebra::convert(answer.exact_count() as f64);
+    let part =
+        |f: fn(&Screw<T>) -> T| -> [T; 6] { core::array::from_fn(|i| f(&slots[i / 3][i % 3])) };
+    w.put("angles", &part(|s| s.angle));
+    w.put("slides", &part(|s| s.slide));
+    w.put("residual", &[answer.residual().unwrap_or_else(T::zero)]);
+    let (c, v) = answer
+        .lock()
+        .map_or((T::zero(), nan), |(c, v)| (c.sign(), v));
+    w.put("lock_combination", &[c]);
+    w.put("lock_value", &[v]);
+    w.put("free_slides", &answer.free_slides().unwrap_or([nan; 3]));
+    let (o, r) = answer
+        .other()
+        .map_or(([Screw::new(nan, nan); 3], nan), |(o, r)| (o, r));
+    w.put("other_angles", &o.map(|s| s.angle));
+    w.put("other_slides", &o.map(|s| s.slide));
+    w.put("other_residual", &[r]);
+    w.put("angle_free", &[flag(answer.angle_free())]);
+    w.put(
+        "exact_count",
+        &[nalgebra::convert(answer.exact_count() as f64)],
+    );
     out
 }
 
@@ -717,9 +737,19 @@ pub fn record<O: Outcome<Set = Set<T>, Scalar = T>, T: RealField + Copy>(
 pub fn invalid_record<T: RealField + Copy>() -> [T; RECORD_WIDTH] {
     let nan = T::zero() / T::zero();
     let mut out = [nan; RECORD_WIDTH];
-    out[13] = T::zero();
-    out[25] = T::zero();
-    out[26] = T::zero();
+    let mut w = Fields {
+        out: &mut out,
+        at: 0,
+        field: 0,
+    };
+    for f in RECORD {
+        // No lock, no free angles, no exact solution; NaN for everything else.
+        let value = match f.name {
+            "lock_combination" | "angle_free" | "exact_count" => T::zero(),
+            _ => nan,
+        };
+        w.put(f.name, &[value; 6][..f.width]);
+    }
     out
 }
 
