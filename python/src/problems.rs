@@ -385,19 +385,24 @@ fn jacobians_t<'py, T: Real>(
                 let s = cov_rows.map(|c| {
                     let m = if c.len() == width * width { 0 } else { i };
                     let row = &c[m * width * width..(m + 1) * width * width];
-                    let full = nalgebra::DMatrix::from_row_slice(width, width, row);
-                    // To the tangent (a quaternion's covariance projected), 6x6 padded.
-                    let tangent = match &q_map {
-                        Some(p) => {
-                            let p = nalgebra::DMatrix::from_iterator(3, 4, p.iter().copied());
-                            &p * &full * p.transpose()
+                    // The covariance as given, 6x6 padded; a quaternion's projected onto the
+                    // tangent. Fixed sizes: no allocation per item.
+                    let given = Matrix6::<T>::from_fn(|r, c| {
+                        if r < width && c < width {
+                            row[width * r + c]
+                        } else {
+                            T::zero()
                         }
-                        None => full,
-                    };
-                    let mut s6 = Matrix6::<T>::zeros();
-                    let n = tangent.nrows();
-                    s6.view_mut((0, 0), (n, n)).copy_from(&tangent);
-                    s6
+                    });
+                    match &q_map {
+                        Some(p) => {
+                            let t = p * given.fixed_view::<4, 4>(0, 0) * p.transpose();
+                            let mut s6 = Matrix6::<T>::zeros();
+                            s6.fixed_view_mut::<3, 3>(0, 0).copy_from(&t);
+                            s6
+                        }
+                        None => given,
+                    }
                 });
                 let slots = answer.slots();
                 for k in 0..answer.exact_count().min(2) {
