@@ -487,3 +487,49 @@ fn descriptions_refuse_what_they_lack() {
     let e = toml::from_str::<Descriptions>("[joint.j]\nsource = 1\n").unwrap_err();
     assert!(e.to_string().contains("source"), "{e}");
 }
+
+/// The shoulder's path passing 1e-12..1e-4 from its rest lock (and exactly at it): every frame
+/// exact, the sum of plane of elevation and axial rotation right at every frame, the split
+/// within a frame's step of the path, and the frames after it on the path again.
+#[test]
+fn the_shoulder_passes_near_its_lock_without_a_jump() {
+    let isb = isb();
+    let j = Joint::new("shoulder", &isb).unwrap();
+    let mut rng = StdRng::seed_from_u64(40);
+    let p = random_pose(&mut rng);
+    for e in [0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4] {
+        for sign in [1.0, -1.0] {
+            let raw: Vec<[Screw<f64>; 3]> = (0..=20)
+                .map(|k| {
+                    let t = f64::from(k) / 20.0;
+                    let b = if k == 10 { sign * e } else { -0.1 + 0.2 * t };
+                    [
+                        Screw::new(0.3 + 0.4 * t, 0.01),
+                        Screw::new(b, 0.0),
+                        Screw::new(-0.2 + 0.6 * t, 0.02),
+                    ]
+                })
+                .collect();
+            let labs: Vec<_> = raw
+                .iter()
+                .map(|r| capture(&j, Side::Right, &p, r))
+                .collect();
+            let got = j.trajectory(Side::Right, labs.len(), |f, n| labs[f].get(n).copied());
+            for (f, g) in got.iter().enumerate() {
+                let (want, _) = clinical(&j, Side::Right, &raw[f]);
+                assert!(g.kind.is_exact(), "{e} {f}: {:?}", g.kind);
+                let sum = g.angles[0] + g.angles[2];
+                assert!(
+                    (sum - (want[0] + want[2])).abs() < 1e-9,
+                    "{e} {f}: {g:?} vs {want:?}"
+                );
+                assert!((g.angles[1] - want[1]).abs() < 1e-9, "{e} {f}: {g:?}");
+                let tol = if f == 10 { 0.05 } else { 1e-8 };
+                assert!(
+                    (g.angles[0] - want[0]).abs() < tol,
+                    "{e} {f}: {g:?} vs {want:?}"
+                );
+            }
+        }
+    }
+}

@@ -144,3 +144,34 @@ fn alpha_outside_its_range_is_refused_by_name() {
         }
     }
 }
+
+/// With SciPy's loosened lock threshold the family near `kappa = 0` is the lock, reported with
+/// the residual it really has (about the distance to the lock), never unreachable; beyond the
+/// threshold the settings are regular and compose back.
+#[test]
+fn a_loosened_lock_threshold_reports_the_lock_with_its_residual() {
+    let tol = dual_euler::Tolerances::<f64>::scipy();
+    let g = KappaGoniometer::with_tolerances(50f64.to_radians(), &tol).unwrap();
+    for e in [0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4] {
+        let r = g.compose([0.4, e, 0.7]);
+        match g.decompose(&r) {
+            Davenport::GimbalLock(lock) => {
+                assert!(e < 1e-6, "{e}: a lock beyond the threshold");
+                assert!((lock.value - 1.1).abs() < 1e-6, "{e}: {}", lock.value);
+                let res = residual(&g, lock.representative, &r);
+                assert!(
+                    (lock.residual - res).abs() <= 1e-15 + 1e-9 * res,
+                    "{e}: {lock:?} {res}"
+                );
+                assert!(res <= 2.0 * e + 1e-15, "{e}: {res}");
+            }
+            Davenport::Regular { sets } => {
+                assert!(e > 1e-8, "{e}: regular inside the loosened threshold");
+                for s in sets {
+                    assert!(residual(&g, s, &r) < 1e-12, "{e}: {s:?}");
+                }
+            }
+            other => panic!("{e}: {:?}", other.kind()),
+        }
+    }
+}
